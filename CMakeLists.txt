@@ -1,0 +1,92 @@
+cmake_minimum_required(VERSION 3.25)
+project(roadschool VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(ROADSCHOOL_WERROR "Treat warnings in our code as errors" ON)
+option(ROADSCHOOL_BUILD_TESTS "Build the tests" ON)
+option(ROADSCHOOL_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+find_package(PkgConfig REQUIRED)
+find_package(SUMO REQUIRED CONFIG)         # SUMO::libsumocpp
+find_package(box2d 2.4 REQUIRED CONFIG)    # box2d::box2d
+find_package(pugixml REQUIRED CONFIG)
+find_package(yaml-cpp REQUIRED CONFIG)
+find_package(nlohmann_json REQUIRED CONFIG)
+find_package(CLI11 REQUIRED CONFIG)
+
+# warnings for our own code only
+add_library(roadschool_warnings INTERFACE)
+target_compile_options(roadschool_warnings INTERFACE -Wall -Wextra -Wpedantic
+  # GCC 12 reports false -Wrestrict on std::string concatenation (GCC bug 105329)
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+if(ROADSCHOOL_WERROR)
+  target_compile_options(roadschool_warnings INTERFACE -Werror)
+endif()
+
+# SUMO's data folder (tools, shipped example networks), from its CMake package
+get_filename_component(ROADSCHOOL_SUMO_HOME "${SUMO_DIR}/.." ABSOLUTE)
+set(ROADSCHOOL_MAPS_DIR "${CMAKE_BINARY_DIR}/maps")
+
+# one static library per module; each third-party library is private to one module
+function(roadschool_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(roadschool_${name} STATIC ${M_SOURCES})
+  target_include_directories(roadschool_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include
+                             PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(roadschool_${name} PUBLIC ${M_DEPS} PRIVATE ${M_PRIVATE_DEPS} roadschool_warnings)
+endfunction()
+
+roadschool_module(core SOURCES src/core/core.cc)
+roadschool_module(map SOURCES src/map/network.cc src/map/lane_path.cc
+                  DEPS roadschool_core PRIVATE_DEPS pugixml::pugixml)
+roadschool_module(traffic SOURCES src/traffic/traffic.cc
+                  DEPS roadschool_map PRIVATE_DEPS SUMO::libsumocpp)
+roadschool_module(vehicle SOURCES src/vehicle/physics.cc
+                  DEPS roadschool_core PRIVATE_DEPS box2d::box2d)
+roadschool_module(sim SOURCES src/sim/world.cc
+                  DEPS roadschool_map roadschool_traffic roadschool_vehicle)
+roadschool_module(agents SOURCES src/agents/builtin.cc DEPS roadschool_sim)
+roadschool_module(io SOURCES src/io/suite.cc DEPS roadschool_sim PRIVATE_DEPS yaml-cpp)
+target_compile_definitions(roadschool_io PRIVATE
+  ROADSCHOOL_DEFAULT_MAPS_DIR="${ROADSCHOOL_MAPS_DIR}"
+  ROADSCHOOL_SUMO_HOME="${ROADSCHOOL_SUMO_HOME}")
+roadschool_module(tools SOURCES src/cli/bench.cc
+                  DEPS roadschool_io roadschool_agents PRIVATE_DEPS nlohmann_json::nlohmann_json)
+
+add_executable(roadschool src/cli/main.cc)
+target_link_libraries(roadschool PRIVATE roadschool_tools CLI11::CLI11 roadschool_warnings)
+target_compile_definitions(roadschool PRIVATE ROADSCHOOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           ROADSCHOOL_VERSION="${PROJECT_VERSION}")
+
+# maps: SUMO plain-XML sources compiled by netconvert (a warning fails the build)
+file(GLOB ROADSCHOOL_MAP_CONFIGS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/maps/*/*.netccfg)
+set(ROADSCHOOL_NETS)
+foreach(cfg ${ROADSCHOOL_MAP_CONFIGS})
+  get_filename_component(name ${cfg} NAME_WE)
+  get_filename_component(dir ${cfg} DIRECTORY)
+  file(GLOB sources CONFIGURE_DEPENDS ${dir}/*.xml)
+  set(net ${ROADSCHOOL_MAPS_DIR}/${name}.net.xml)
+  add_custom_command(OUTPUT ${net}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${ROADSCHOOL_MAPS_DIR}
+    COMMAND ${CMAKE_COMMAND} -E env SUMO_HOME=${ROADSCHOOL_SUMO_HOME}
+            ${PROJECT_SOURCE_DIR}/scripts/build-map ${cfg} ${net}
+    DEPENDS ${cfg} ${sources} ${PROJECT_SOURCE_DIR}/scripts/build-map
+    COMMENT "netconvert: map ${name}")
+  list(APPEND ROADSCHOOL_NETS ${net})
+endforeach()
+add_custom_target(roadschool_maps ALL DEPENDS ${ROADSCHOOL_NETS})
+
+if(ROADSCHOOL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ROADSCHOOL_BUILD_BENCHMARKS)
+  add_subdirectory(benchmark)
+endif()

@@ -1,0 +1,5 @@
+find_package(benchmark REQUIRED CONFIG)
+add_executable(cosim_benchmark cosim_benchmark.cc)
+target_link_libraries(cosim_benchmark PRIVATE roadschool_tools benchmark::benchmark roadschool_warnings)
+target_compile_definitions(cosim_benchmark PRIVATE ROADSCHOOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(cosim_benchmark roadschool_maps)

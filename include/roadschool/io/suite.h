@@ -1,0 +1,44 @@
+#pragma once
+// Suites: YAML files listing routes (schema: docs/suites.md). Loading checks
+// everything a run would trip over later: unknown keys, wrong types, unknown
+// maps and edges, unreachable routes; each error is an InputError of one line
+// naming the file, the line and the key.
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "roadschool/map/network.h"
+#include "roadschool/sim/scenario.h"
+#include "roadschool/sim/world.h"
+
+namespace roadschool::io {
+
+struct Suite {
+  std::string name;
+  std::string description;
+  std::string file;
+  std::vector<sim::RouteSpec> routes;
+  /// Loaded networks by file, shared by the routes that use them.
+  std::map<std::string, std::shared_ptr<const map::RoadNetwork>> networks;
+
+  const sim::RouteSpec* FindRoute(const std::string& id) const;
+  std::shared_ptr<const map::RoadNetwork> NetworkOf(const sim::RouteSpec& route) const {
+    return networks.at(route.net_file);
+  }
+};
+
+/// Parses and validates a suite (building every route's model once).
+Suite LoadSuite(const std::string& path);
+
+/// Where map names resolve: $ROADSCHOOL_MAPS_DIR, else the build's maps folder.
+std::string MapsDir();
+/// Resolves a suite's `map` value: a name in MapsDir(), "sumo:RELATIVE" (a
+/// network shipped with SUMO, under $SUMO_HOME), or a path to a .net.xml
+/// (relative to the suite file's folder). Returns "" if no such file exists.
+std::string ResolveMap(const std::string& map, const std::string& suite_dir);
+/// The map names found in MapsDir(), sorted.
+std::vector<std::string> ListMaps();
+
+}  // namespace roadschool::io

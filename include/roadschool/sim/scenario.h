@@ -1,0 +1,60 @@
+#pragma once
+// A route of a suite, as the suite file states it (io/ parses the YAML).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "roadschool/core/types.h"
+#include "roadschool/traffic/traffic.h"
+
+namespace roadschool::sim {
+
+/// A place on the network: an edge (with an optional position on it) or a map point.
+struct Place {
+  std::string edge;      // edge id; empty when given as a point
+  double pos_m = -1.0;   // [m] along the edge; < 0: the default for its role
+  bool has_xy = false;
+  Vec2 xy;               // [m] map point, snapped to the nearest car lane
+  std::string source;    // "file:line: key" where it is given, for messages
+};
+
+/// How long a route may take.
+struct TimeLimit {
+  /// "leaderboard": seconds_per_m * length + initial_s, as the CARLA
+  /// Leaderboard's route timeout (SECONDS_GIVEN_PER_METERS = 0.8,
+  /// INITIAL_SECONDS_DELAY = 8.0); "fixed": `fixed_s`.
+  std::string policy = "leaderboard";
+  double seconds_per_m = 0.8;  // [s/m]
+  double initial_s = 8.0;      // [s]
+  double fixed_s = 0.0;        // [s] for policy "fixed"
+};
+
+/// Background traffic density names and what they mean, per km of car lane.
+/// empty 0, regular 5, dense 12 vehicles; pedestrians per km of sidewalk:
+/// none 0, low 2, regular 5, high 12.
+double VehiclesPerLaneKm(const std::string& density);
+double PedestriansPerSidewalkKm(const std::string& density);
+
+/// The visual conditions a route may name (the renderer draws each).
+inline constexpr const char* kConditions[] = {"clear_noon", "clear_morning", "cloudy", "sunset",
+                                              "wet_sunset", "night", "fog", "rain"};
+
+struct RouteSpec {
+  std::string id;
+  std::string map;           // map name (maps/) or a path to a .net.xml
+  std::string net_file;      // resolved network file
+  Place start, end;
+  std::vector<Place> waypoints;  // passed through in order, between start and end
+  std::string traffic = "regular";  // empty | regular | dense | custom
+  int vehicles = -1;                // explicit vehicle count (custom), else from density
+  std::vector<traffic::Flow> flows;
+  std::string pedestrians = "low";  // none | low | regular | high | custom
+  int pedestrian_count = -1;        // explicit count (custom), else from density
+  uint64_t seed = 1;
+  std::string condition = "clear_noon";  // visual condition, for the renderer
+  TimeLimit time_limit;
+  std::string source;  // "file:line" where the route is defined, for messages
+};
+
+}  // namespace roadschool::sim

@@ -1,0 +1,105 @@
+#pragma once
+// The simulation: a const WorldModel (what is fixed after loading: map,
+// route, vehicle, traffic settings) apart from a WorldState (what changes each
+// step), and the step itself, whose phases are written down once, in
+// Simulation::Step.
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "roadschool/core/actor.h"
+#include "roadschool/map/lane_path.h"
+#include "roadschool/map/network.h"
+#include "roadschool/sim/scenario.h"
+#include "roadschool/traffic/traffic.h"
+#include "roadschool/vehicle/physics.h"
+
+namespace roadschool::sim {
+
+inline constexpr double kDefaultDt_s = 0.05;  // 20 Hz, as the CARLA Leaderboard
+
+/// Everything fixed for an episode.
+struct WorldModel {
+  RouteSpec route;
+  std::shared_ptr<const map::RoadNetwork> net;
+  map::LanePath path;                  // the ego's lane-level route
+  std::vector<std::string> route_edges;  // edge ids of the path
+  Pose2 start_pose;                    // ego footprint centre at t = 0
+  double start_speed_mps = 0.0;        // [m/s]
+  vehicle::VehicleParams vehicle;
+  traffic::TrafficConfig traffic;
+  double dt_s = kDefaultDt_s;          // [s]
+  double time_limit_s = 0.0;           // [s] from the route's time-limit policy
+  double deviation_limit_m = 30.0;     // [m] farther off the route ends it
+  double blocked_limit_s = 180.0;      // [s] below 0.1 m/s this long ends it
+};
+
+/// Builds the model of one route: resolves places to edges, routes between
+/// them and builds the lane path. Throws InputError naming route.source.
+WorldModel BuildWorldModel(const RouteSpec& route, std::shared_ptr<const map::RoadNetwork> net);
+
+/// Why an episode ended.
+enum class EndReason { kRunning, kCompleted, kTimeout, kDeviated, kBlocked, kEgoLost };
+const char* EndReasonName(EndReason r);
+
+/// The phases of a step, in order; the profile times each.
+enum Phase { kPhaseSumo, kPhaseRead, kPhaseMirror, kPhaseAct, kPhaseDynamics, kPhasePush, kPhaseCriteria, kPhaseCount };
+const char* PhaseName(int phase);
+
+/// Everything that changes during an episode; allocated once.
+struct WorldState {
+  int64_t step = 0;
+  double time_s = 0.0;                  // [s] simulated
+  vehicle::EgoState ego;
+  vehicle::Controls controls;           // applied during the last step
+  std::vector<Actor> actors;            // background vehicles and pedestrians
+  std::vector<LightState> lights;
+  std::vector<vehicle::Contact> contacts;  // contact episodes begun this step
+  double route_s_m = 0.0;               // [m] ego's projection on the route
+  double route_lateral_m = 0.0;         // [m] signed offset from the route (left +)
+  double progress_m = 0.0;              // [m] farthest point reached along the route
+  double distance_m = 0.0;              // [m] driven
+  double stopped_s = 0.0;               // [s] continuously below 0.1 m/s
+  int collisions = 0;                   // contact episodes so far
+  EndReason end = EndReason::kRunning;
+  std::array<double, kPhaseCount> phase_s{};  // [s] wall time spent in each phase, cumulative
+};
+
+/// Whatever chooses the controls each step (agents adapt to this).
+class Driver {
+ public:
+  virtual ~Driver() = default;
+  /// Called in the act phase with the state after traffic moved.
+  virtual vehicle::Controls Act(const WorldModel& model, const WorldState& state) = 0;
+};
+
+class Simulation {
+ public:
+  /// Starts SUMO, places the ego, fills the network with traffic.
+  explicit Simulation(const WorldModel& model);
+  ~Simulation();
+
+  /// One step of dt: SUMO, mirror, act, dynamics, push, criteria.
+  void Step(Driver& driver);
+  /// Steps until the episode ends or `max_steps` (if > 0) pass.
+  void Run(Driver& driver, int64_t max_steps = 0);
+
+  const WorldModel& model() const { return model_; }
+  const WorldState& state() const { return state_; }
+  bool done() const { return state_.end != EndReason::kRunning; }
+  /// A hash of the whole state (ego, actors, lights, counters): same model and
+  /// seed give the same hash after the same steps.
+  uint64_t StateHash() const;
+  traffic::TrafficSim& traffic() { return *traffic_; }
+
+ private:
+  const WorldModel& model_;
+  WorldState state_;
+  std::unique_ptr<traffic::TrafficSim> traffic_;
+  std::unique_ptr<vehicle::PhysicsWorld> physics_;
+};
+
+}  // namespace roadschool::sim

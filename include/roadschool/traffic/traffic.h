@@ -1,0 +1,91 @@
+#pragma once
+// The only place that talks to SUMO. libsumo holds one simulation per
+// process; TrafficSim owns it for its lifetime. SUMO's string ids become
+// ActorHandles here, and SUMO's front-bumper positions and compass angles
+// become footprint centres and yaw at this border.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "roadschool/core/actor.h"
+#include "roadschool/core/types.h"
+#include "roadschool/map/network.h"
+
+namespace roadschool::traffic {
+
+/// An explicit stream of vehicles between two edges.
+struct Flow {
+  std::string from_edge;
+  std::string to_edge;
+  double vehicles_per_hour = 0.0;  // [1/h]
+};
+
+/// Settings of the background traffic of one episode.
+struct TrafficConfig {
+  std::string net_file;        // SUMO .net.xml
+  uint64_t seed = 1;           // seeds SUMO and our demand generator
+  double dt_s = 0.05;          // [s] SUMO step length
+  int vehicles = 0;            // background vehicles kept in the network (random trips)
+  int pedestrians = 0;         // pedestrians kept walking (random walks)
+  std::vector<Flow> flows;     // explicit flows, on top of `vehicles`
+  double keep_clear_m = 40.0;  // [m] no vehicle is inserted this close to the ego
+  double time_to_teleport_s = 300.0;  // [s] SUMO removes a vehicle stuck this long (-1: never)
+};
+
+/// The ego as SUMO should know it.
+struct EgoSpec {
+  std::vector<std::string> edges;  // its route
+  int lane_index = 0;              // lane index on the first edge
+  double front_s_m = 0.0;          // [m] front bumper position on the first lane
+  double speed_mps = 0.0;          // [m/s]
+  double length_m = 4.8;           // [m]
+  double width_m = 1.9;            // [m]
+};
+
+class TrafficSim {
+ public:
+  /// Starts SUMO on the network. Only one TrafficSim may live in a process.
+  TrafficSim(const TrafficConfig& config, const map::RoadNetwork& net);
+  ~TrafficSim();
+  TrafficSim(const TrafficSim&) = delete;
+  TrafficSim& operator=(const TrafficSim&) = delete;
+
+  /// SUMO's router (travel time, passenger car): edge ids from `from` to `to`,
+  /// empty if there is no route.
+  std::vector<std::string> FindRoute(const std::string& from_edge, const std::string& to_edge) const;
+
+  /// Inserts the ego vehicle (before the first step). Background traffic is
+  /// placed after it, keeping clear of its start.
+  void AddEgo(const EgoSpec& ego);
+
+  /// Adds a background vehicle standing on a lane (front bumper at `front_s_m`)
+  /// for `duration_s`: a parked or broken-down car, for scenarios and tests.
+  void AddStoppedVehicle(const std::string& edge, int lane_index, double front_s_m, double duration_s);
+
+  /// Tops up demand (random trips, flows, pedestrians) and advances SUMO one step.
+  void Step();
+
+  /// Every vehicle (but the ego) and pedestrian; `out` keeps its capacity.
+  void ReadActors(std::vector<Actor>* out);
+  /// Every traffic light's state; `out` keeps its size after the first call.
+  void ReadLights(std::vector<LightState>* out);
+  /// Moves SUMO's ego to this footprint centre pose (SUMO then derives its
+  /// speed from the displacement), so that traffic reacts to it.
+  void PushEgo(const Pose2& centre);
+  /// Whether SUMO still has the ego (it may lose it, e.g. when teleporting).
+  bool ego_in_sumo() const { return ego_in_sumo_; }
+
+  double time_s() const;
+  /// Background vehicles in the network now (inserted, not arrived), without the ego.
+  int vehicle_count() const;
+  int pedestrian_count() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  bool ego_in_sumo_ = false;
+};
+
+}  // namespace roadschool::traffic

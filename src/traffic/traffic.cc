@@ -1,0 +1,367 @@
+#include "roadschool/traffic/traffic.h"
+
+#include <libsumo/libsumo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+#include "roadschool/core/rng.h"
+
+namespace roadschool::traffic {
+namespace {
+
+constexpr const char* kEgoId = "ego";
+constexpr const char* kEgoType = "roadschool_ego";
+constexpr double kEgoMatchRadius_m = 100.0;  // SUMO maps the ego to lanes this close (default 100 m is slow)
+constexpr double kLaneRadius_m = 150.0;    // actors' lanes are read within this range of the ego
+constexpr int kMaxInsertPerStep = 2;  // top-ups per step, so insertion queues stay short
+
+// background vehicle types: footprint and share of the fleet
+struct FleetType {
+  const char* id;
+  double length_m, width_m, share;
+};
+constexpr FleetType kFleet[] = {
+    {"rs_compact", 4.0, 1.75, 0.30}, {"rs_sedan", 4.7, 1.85, 0.35}, {"rs_suv", 4.9, 2.0, 0.20},
+    {"rs_van", 5.5, 2.05, 0.10},     {"rs_truck", 7.5, 2.4, 0.05},
+};
+
+std::string Num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+}  // namespace
+
+struct TrafficSim::Impl {
+  const map::RoadNetwork* net = nullptr;
+  TrafficConfig config;
+  Rng rng{1};
+
+  // demand
+  std::vector<int> car_edges;      // normal edges cars may start and end on
+  std::vector<double> car_cdf;     // cumulative length over car_edges, for weighted picks
+  std::vector<int> fringe_edges;   // car edges with no car predecessor: where top-ups enter
+  std::vector<int> walk_edges;     // normal edges with a sidewalk
+  int64_t next_vehicle = 0, next_person = 0;
+  int vehicles_alive = 0, persons_alive = 0;
+  std::vector<double> flow_next_s;  // next insertion time of each flow
+
+  // ego
+  bool has_ego = false;
+  Pose2 ego_pose;
+  double ego_length_m = 4.8;
+
+  // SUMO id -> our handle and fixed footprint
+  struct Known {
+    ActorHandle handle;
+    double length_m, width_m;
+  };
+  std::unordered_map<std::string, Known> known;
+  ActorHandle next_handle = 0;
+  std::vector<std::string> light_ids;
+
+  const Known& Lookup(const std::string& id, bool person) {
+    auto it = known.find(id);
+    if (it != known.end()) return it->second;
+    Known k;
+    k.handle = next_handle++;
+    k.length_m = person ? libsumo::Person::getLength(id) : libsumo::Vehicle::getLength(id);
+    k.width_m = person ? libsumo::Person::getWidth(id) : libsumo::Vehicle::getWidth(id);
+    return known.emplace(id, k).first->second;
+  }
+
+  bool NearEgo(int edge) const {
+    if (!has_ego) return false;
+    for (int l : net->edges()[edge].lanes) {
+      double d;
+      net->lanes()[l].Project(ego_pose.Position(), &d);
+      if (d < config.keep_clear_m) return true;
+    }
+    return false;
+  }
+
+  int PickCarEdge() {
+    const double u = rng.Uniform() * car_cdf.back();
+    const size_t i = std::upper_bound(car_cdf.begin(), car_cdf.end(), u) - car_cdf.begin();
+    return car_edges[std::min(i, car_edges.size() - 1)];
+  }
+
+  const char* PickType() {
+    double u = rng.Uniform();
+    for (const FleetType& t : kFleet) {
+      if ((u -= t.share) < 0.0) return t.id;
+    }
+    return kFleet[0].id;
+  }
+
+  // inserts one vehicle from `from` to `to`; false if there is no route
+  bool Insert(int from, int to, const char* type, const char* depart_pos) {
+    const auto& edges = net->edges();
+    const libsumo::TraCIStage stage = libsumo::Simulation::findRoute(edges[from].id, edges[to].id, type);
+    if (stage.edges.empty()) return false;
+    const std::string id = "v" + std::to_string(next_vehicle++);
+    libsumo::Route::add("r" + id, stage.edges);
+    libsumo::Vehicle::add(id, "r" + id, type, "now", "best", depart_pos, "max");
+    ++vehicles_alive;
+    return true;
+  }
+
+  // one random trip; `anywhere` places it at a free spot of any edge (initial fill)
+  void InsertRandomTrip(bool anywhere) {
+    for (int attempt = 0; attempt < 10; ++attempt) {
+      const int from = anywhere || fringe_edges.empty()
+                           ? PickCarEdge()
+                           : fringe_edges[rng.Index(fringe_edges.size())];
+      const int to = car_edges[rng.Index(car_edges.size())];
+      const char* type = PickType();
+      if (from == to || NearEgo(from)) continue;
+      if (Insert(from, to, type, anywhere ? "random_free" : "base")) return;
+    }
+  }
+
+  void InsertPedestrian() {
+    const auto& edges = net->edges();
+    for (int attempt = 0; attempt < 10; ++attempt) {
+      const int from = walk_edges[rng.Index(walk_edges.size())];
+      const int to = walk_edges[rng.Index(walk_edges.size())];
+      if (from == to) continue;
+      const double depart_pos = rng.Uniform(0.0, edges[from].length_m);
+      const double arrival_pos = rng.Uniform(0.0, edges[to].length_m);
+      const auto stages = libsumo::Simulation::findIntermodalRoute(
+          edges[from].id, edges[to].id, "", -1.0, 0, -1.0, -1.0, depart_pos, arrival_pos);
+      if (stages.empty() || stages.front().edges.empty()) continue;
+      const std::string id = "p" + std::to_string(next_person++);
+      libsumo::Person::add(id, edges[from].id, depart_pos);
+      for (const auto& s : stages) libsumo::Person::appendStage(id, s);
+      ++persons_alive;
+      return;
+    }
+  }
+};
+
+TrafficSim::TrafficSim(const TrafficConfig& config, const map::RoadNetwork& net)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.net = &net;
+  m.config = config;
+  m.rng = Rng(config.seed * 0x9E3779B97F4A7C15ULL + 17);
+
+  try {
+    libsumo::Simulation::start({"sumo", "-n", config.net_file, "--step-length", Num(config.dt_s),
+                                "--seed", std::to_string(config.seed % 2147483647), "--begin", "0",
+                                "--no-step-log", "true", "--no-warnings", "true",
+                                "--collision.action", "warn", "--time-to-teleport",
+                                Num(config.time_to_teleport_s), "--pedestrian.model", "striping",
+                                "--verbose", "false", "--duration-log.disable", "true"});
+  } catch (const std::exception& e) {
+    throw InputError(config.net_file + ": SUMO could not load the network (" + e.what() + ")");
+  }
+
+  for (const FleetType& t : kFleet) {
+    libsumo::VehicleType::copy("DEFAULT_VEHTYPE", t.id);
+    libsumo::VehicleType::setLength(t.id, t.length_m);
+    libsumo::VehicleType::setWidth(t.id, t.width_m);
+  }
+
+  // demand edges
+  const auto& edges = net.edges();
+  std::vector<char> has_car_predecessor(edges.size(), 0);
+  for (const map::Connection& c : net.connections()) {
+    if (net.lanes()[c.from_lane].allows_car && net.lanes()[c.to_lane].allows_car) {
+      has_car_predecessor[net.lanes()[c.to_lane].edge] = 1;
+    }
+  }
+  double total = 0.0;
+  for (size_t e = 0; e < edges.size(); ++e) {
+    if (edges[e].function != map::EdgeFunction::kNormal) continue;
+    if (edges[e].allows_car && edges[e].length_m >= 10.0) {
+      m.car_edges.push_back(static_cast<int>(e));
+      total += edges[e].length_m;
+      m.car_cdf.push_back(total);
+      if (!has_car_predecessor[e]) m.fringe_edges.push_back(static_cast<int>(e));
+    }
+    if (edges[e].allows_pedestrian) m.walk_edges.push_back(static_cast<int>(e));
+  }
+  if (config.vehicles > 0 && m.car_edges.size() < 2) {
+    throw InputError(config.net_file + ": background traffic needs at least two car edges");
+  }
+  if (config.pedestrians > 0 && m.walk_edges.size() < 2) {
+    throw InputError(config.net_file + ": pedestrians need sidewalks; set pedestrians to none");
+  }
+  for (const Flow& f : config.flows) {
+    if (net.FindEdge(f.from_edge) < 0 || net.FindEdge(f.to_edge) < 0) {
+      throw InputError(config.net_file + ": flow edge '" + f.from_edge + "' or '" + f.to_edge +
+                       "' is not in the network");
+    }
+    m.flow_next_s.push_back(0.0);
+  }
+  m.light_ids = libsumo::TrafficLight::getIDList();
+  std::sort(m.light_ids.begin(), m.light_ids.end());
+}
+
+TrafficSim::~TrafficSim() {
+  try {
+    // SUMO 1.15 keeps remote-controlled vehicles in a static list that close()
+    // does not clear; a later simulation then crashes in moveToXY's
+    // post-processing. Removing the ego first (and stepping) clears it.
+    if (ego_in_sumo_) {
+      libsumo::Vehicle::remove(kEgoId);
+      libsumo::Simulation::step();
+    }
+    libsumo::Simulation::close();
+  } catch (...) {
+  }
+}
+
+std::vector<std::string> TrafficSim::FindRoute(const std::string& from_edge,
+                                               const std::string& to_edge) const {
+  try {
+    return libsumo::Simulation::findRoute(from_edge, to_edge, kFleet[1].id).edges;
+  } catch (const libsumo::TraCIException&) {
+    return {};
+  }
+}
+
+void TrafficSim::AddEgo(const EgoSpec& ego) {
+  Impl& m = *impl_;
+  libsumo::VehicleType::copy("DEFAULT_VEHTYPE", kEgoType);
+  libsumo::VehicleType::setLength(kEgoType, ego.length_m);
+  libsumo::VehicleType::setWidth(kEgoType, ego.width_m);
+  libsumo::Route::add("roadschool_ego_route", ego.edges);
+  libsumo::Vehicle::add(kEgoId, "roadschool_ego_route", kEgoType, "now",
+                        std::to_string(ego.lane_index), Num(ego.front_s_m), Num(ego.speed_mps));
+  // the ego goes where we put it: SUMO must not steer, slow or remove it
+  libsumo::Vehicle::setSpeedMode(kEgoId, 0);
+  libsumo::Vehicle::setLaneChangeMode(kEgoId, 0);
+  const int lane = m.net->edges()[m.net->FindEdge(ego.edges.front())].lanes[ego.lane_index];
+  double heading;
+  const Vec2 front = m.net->lanes()[lane].PointAt(ego.front_s_m, &heading);
+  m.ego_pose = {front.x - 0.5 * ego.length_m * std::cos(heading),
+                front.y - 0.5 * ego.length_m * std::sin(heading), heading};
+  m.ego_length_m = ego.length_m;
+  m.has_ego = true;
+  ego_in_sumo_ = true;
+}
+
+void TrafficSim::AddStoppedVehicle(const std::string& edge, int lane_index, double front_s_m,
+                                   double duration_s) {
+  Impl& m = *impl_;
+  const std::string id = "s" + std::to_string(m.next_vehicle++);
+  libsumo::Route::add("r" + id, {edge});
+  libsumo::Vehicle::add(id, "r" + id, kFleet[1].id, "now", std::to_string(lane_index), Num(front_s_m), "0");
+  libsumo::Vehicle::setStop(id, edge, front_s_m, lane_index, duration_s);
+}
+
+void TrafficSim::Step() {
+  Impl& m = *impl_;
+  const double now = libsumo::Simulation::getTime();
+  // random trips: fill the network at the start, then top up at its fringe
+  const bool initial = now <= 0.0;
+  for (int k = 0; m.vehicles_alive < m.config.vehicles && (initial || k < kMaxInsertPerStep); ++k) {
+    const int before = m.vehicles_alive;
+    m.InsertRandomTrip(initial);
+    if (m.vehicles_alive == before) break;
+  }
+  // explicit flows, evenly spaced
+  for (size_t f = 0; f < m.config.flows.size(); ++f) {
+    const Flow& flow = m.config.flows[f];
+    if (flow.vehicles_per_hour <= 0.0 || now + 1e-9 < m.flow_next_s[f]) continue;
+    m.Insert(m.net->FindEdge(flow.from_edge), m.net->FindEdge(flow.to_edge), m.PickType(), "base");
+    m.flow_next_s[f] += 3600.0 / flow.vehicles_per_hour;
+  }
+  for (int k = 0; m.persons_alive < m.config.pedestrians && (initial || k < 1); ++k) {
+    const int before = m.persons_alive;
+    m.InsertPedestrian();
+    if (m.persons_alive == before) break;
+  }
+
+  libsumo::Simulation::step();
+
+  // bookkeeping of who left
+  if (libsumo::Simulation::getArrivedNumber() > 0) {
+    for (const std::string& id : libsumo::Simulation::getArrivedIDList()) {
+      if (id == kEgoId) {
+        ego_in_sumo_ = false;
+      } else {
+        --m.vehicles_alive;
+      }
+      m.known.erase(id);
+    }
+  }
+  if (libsumo::Simulation::getArrivedPersonNumber() > 0) {
+    for (const std::string& id : libsumo::Simulation::getArrivedPersonIDList()) {
+      --m.persons_alive;
+      m.known.erase(id);
+    }
+  }
+}
+
+void TrafficSim::ReadActors(std::vector<Actor>* out) {
+  Impl& m = *impl_;
+  out->clear();
+  const auto read = [&](const std::string& id, bool person) {
+    const Impl::Known& k = m.Lookup(id, person);
+    const libsumo::TraCIPosition front =
+        person ? libsumo::Person::getPosition(id) : libsumo::Vehicle::getPosition(id);
+    const double yaw = CompassDegToYaw(person ? libsumo::Person::getAngle(id)
+                                              : libsumo::Vehicle::getAngle(id));
+    Actor a;
+    a.handle = k.handle;
+    a.kind = person ? ActorKind::kPedestrian : ActorKind::kVehicle;
+    // SUMO reports the front bumper: the centre is half a length behind it
+    a.pose = {front.x - 0.5 * k.length_m * std::cos(yaw), front.y - 0.5 * k.length_m * std::sin(yaw),
+              yaw};
+    a.speed_mps = person ? libsumo::Person::getSpeed(id) : libsumo::Vehicle::getSpeed(id);
+    a.length_m = k.length_m;
+    a.width_m = k.width_m;
+    // lanes matter to whoever plans around the ego; reading one costs as much as the pose
+    const double dx = a.pose.x - m.ego_pose.x, dy = a.pose.y - m.ego_pose.y;
+    a.lane = m.has_ego && dx * dx + dy * dy > kLaneRadius_m * kLaneRadius_m
+                 ? -1
+                 : m.net->FindLane(person ? libsumo::Person::getLaneID(id) : libsumo::Vehicle::getLaneID(id));
+    out->push_back(a);
+  };
+  for (const std::string& id : libsumo::Vehicle::getIDList()) {
+    if (id != kEgoId) read(id, false);
+  }
+  if (m.persons_alive > 0) {
+    for (const std::string& id : libsumo::Person::getIDList()) read(id, true);
+  }
+}
+
+void TrafficSim::ReadLights(std::vector<LightState>* out) {
+  const Impl& m = *impl_;
+  const double now = libsumo::Simulation::getTime();
+  out->resize(m.light_ids.size());
+  for (size_t i = 0; i < m.light_ids.size(); ++i) {
+    LightState& l = (*out)[i];
+    // a light's state holds until its next switch: read it again only then
+    if (!l.id.empty() && now + 1e-9 < l.next_switch_s) continue;
+    l.id = m.light_ids[i];
+    l.state = libsumo::TrafficLight::getRedYellowGreenState(m.light_ids[i]);
+    l.next_switch_s = libsumo::TrafficLight::getNextSwitch(m.light_ids[i]);
+  }
+}
+
+void TrafficSim::PushEgo(const Pose2& centre) {
+  Impl& m = *impl_;
+  m.ego_pose = centre;
+  if (!ego_in_sumo_) return;
+  const Vec2 front = centre.ToWorld({0.5 * m.ego_length_m, 0.0});
+  try {
+    // keepRoute=2: SUMO maps the ego to whatever lane it is on, off its route too
+    libsumo::Vehicle::moveToXY(kEgoId, "", -1, front.x, front.y, YawToCompassDeg(centre.yaw_rad), 2,
+                                 kEgoMatchRadius_m);
+  } catch (const libsumo::TraCIException&) {
+    ego_in_sumo_ = false;  // not inserted or removed by SUMO; traffic no longer sees it
+  }
+}
+
+double TrafficSim::time_s() const { return libsumo::Simulation::getTime(); }
+int TrafficSim::vehicle_count() const { return impl_->vehicles_alive; }
+int TrafficSim::pedestrian_count() const { return impl_->persons_alive; }
+
+}  // namespace roadschool::traffic

@@ -1,0 +1,21 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# one test program per module; they share the scenario builders in test_util.h
+function(roadschool_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE roadschool_tools GTest::gtest_main roadschool_warnings)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(${name} PRIVATE ROADSCHOOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             ROADSCHOOL_BINARY="$<TARGET_FILE:roadschool>")
+  add_dependencies(${name} roadschool_maps roadschool)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+roadschool_test(map_test map/network_test.cc map/lane_path_test.cc)
+roadschool_test(traffic_test traffic/traffic_test.cc)
+roadschool_test(vehicle_test vehicle/physics_test.cc)
+roadschool_test(sim_test sim/world_test.cc)
+roadschool_test(io_test io/suite_test.cc)
+roadschool_test(agents_test agents/builtin_test.cc)
+roadschool_test(cli_test cli/cli_test.cc)

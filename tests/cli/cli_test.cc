@@ -1,0 +1,77 @@
+// The command line as a user runs it: exit codes and what it prints.
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace {
+
+struct Result {
+  int code;
+  std::string out;  // stdout and stderr
+};
+
+Result RunCli(const std::string& args) {
+  const std::string cmd = std::string(ROADSCHOOL_BINARY) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  while (size_t n = fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
+  const int status = pclose(pipe);
+  return {WEXITSTATUS(status), out};
+}
+
+std::string Smoke() { return std::string(ROADSCHOOL_SOURCE_DIR) + "/scenarios/smoke.yaml"; }
+
+TEST(Cli, HelpListsTheVerbs) {
+  const Result r = RunCli("--help");
+  EXPECT_EQ(r.code, 0);
+  for (const char* verb : {"maps", "suites", "drive", "bench"}) EXPECT_NE(r.out.find(verb), std::string::npos);
+}
+
+TEST(Cli, MapsListsTheTowns) {
+  const Result r = RunCli("maps");
+  EXPECT_EQ(r.code, 0) << r.out;
+  for (const char* town : {"grid", "suburb", "roundabout", "highway"}) {
+    EXPECT_NE(r.out.find(town), std::string::npos) << r.out;
+  }
+}
+
+TEST(Cli, SuitesValidatesTheShippedSuites) {
+  const Result r = RunCli("suites");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("smoke"), std::string::npos);
+}
+
+TEST(Cli, DriveRunsARouteToItsEndAndSummarises) {
+  const Result r = RunCli("drive --suite " + Smoke() + " --route grid_left --agent idle");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("grid_left:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("collision"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("blocked"), std::string::npos) << r.out;  // idle never moves
+}
+
+TEST(Cli, BadInputExitsTwoWithOneLine) {
+  const auto dir = std::filesystem::temp_directory_path();
+  const std::string bad = (dir / "roadschool_cli_bad.yaml").string();
+  std::ofstream(bad) << "suite: x\nroutes:\n  - id: a\n    mapp: grid\n";
+  for (const std::string& args :
+       {"drive --suite " + bad + " --route a", "drive --suite " + Smoke() + " --route nope",
+        "drive --suite " + Smoke() + " --route grid_left --agent wizard",
+        "drive --suite " + Smoke() + " --route grid_left --agent scripted:1,2", "suites " + bad,
+        std::string("drive --suite missing.yaml --route a"), std::string("frobnicate")}) {
+    const Result r = RunCli(args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.out;
+    EXPECT_FALSE(r.out.empty());
+    if (args.rfind("frobnicate", 0) != 0) {
+      EXPECT_EQ(r.out.find('\n'), r.out.size() - 1) << "one line: " << r.out;
+      EXPECT_EQ(r.out.rfind("roadschool: ", 0), 0u) << r.out;
+    }
+  }
+}
+
+}  // namespace

@@ -1,0 +1,149 @@
+#include "roadschool/io/suite.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "test_util.h"
+
+namespace roadschool::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+// writes a suite into a fresh temporary folder and returns its path
+std::string Write(const std::string& name, const std::string& text) {
+  const fs::path dir = fs::temp_directory_path() / ("roadschool_suite_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path file = dir / name;
+  std::ofstream(file) << text;
+  return file.string();
+}
+
+// the error of loading `text`, or "" if it loads
+std::string ErrorOf(const std::string& text) {
+  const std::string file = Write("s.yaml", text);
+  try {
+    LoadSuite(file);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const char* kGood = R"(suite: t
+routes:
+  - id: a
+    map: grid
+    start: {edge: A0B0}
+    end: {edge: B1C1}
+)";
+
+TEST(LoadSuite, LoadsAGoodSuiteWithDefaults) {
+  const Suite s = LoadSuite(Write("good.yaml", kGood));
+  ASSERT_EQ(s.routes.size(), 1u);
+  const auto& r = s.routes[0];
+  EXPECT_EQ(r.traffic, "regular");
+  EXPECT_EQ(r.pedestrians, "low");
+  EXPECT_EQ(r.condition, "clear_noon");
+  EXPECT_EQ(r.time_limit.policy, "leaderboard");
+  EXPECT_NE(s.NetworkOf(r), nullptr);
+}
+
+TEST(LoadSuite, DefaultsAndExplicitTraffic) {
+  const Suite s = LoadSuite(Write("d.yaml", R"(suite: t
+defaults: {map: grid, traffic: dense, pedestrians: high, condition: night, seed: 4}
+routes:
+  - {id: a, start: {edge: A0B0}, end: {edge: B1C1}}
+  - id: b
+    start: {x: 50, y: -3}
+    end: {edge: B1C1, pos: 20}
+    traffic: {vehicles: 7, flows: [{from: A0B0, to: B1C1, per_hour: 300}]}
+    pedestrians: 3
+    time_limit: {policy: fixed, seconds: 60}
+)"));
+  ASSERT_EQ(s.routes.size(), 2u);
+  EXPECT_EQ(s.routes[0].traffic, "dense");
+  EXPECT_EQ(s.routes[0].condition, "night");
+  EXPECT_EQ(s.routes[0].seed, 4u);
+  EXPECT_EQ(s.routes[1].vehicles, 7);
+  ASSERT_EQ(s.routes[1].flows.size(), 1u);
+  EXPECT_EQ(s.routes[1].pedestrian_count, 3);
+  EXPECT_TRUE(s.routes[1].start.has_xy);
+  EXPECT_EQ(s.routes[1].time_limit.fixed_s, 60.0);
+}
+
+struct BadCase {
+  const char* name;
+  const char* text;
+  const char* line;     // "file:LINE" expected in the message
+  const char* mention;  // a word the message must name (the key or value)
+};
+
+class LoadSuiteErrors : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(LoadSuiteErrors, NamesFileLineAndKey) {
+  const BadCase& c = GetParam();
+  const std::string err = ErrorOf(c.text);
+  ASSERT_FALSE(err.empty()) << c.name << " was accepted";
+  EXPECT_NE(err.find(std::string("s.yaml:") + c.line + ":"), std::string::npos) << err;
+  EXPECT_NE(err.find(c.mention), std::string::npos) << err;
+  EXPECT_EQ(err.find('\n'), std::string::npos) << "one line: " << err;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, LoadSuiteErrors,
+    ::testing::Values(
+        BadCase{"unknown_key", "suite: t\nroutes:\n  - id: a\n    map: grid\n    trafic: dense\n"
+                               "    start: {edge: A0B0}\n    end: {edge: B1C1}\n", "5", "trafic"},
+        BadCase{"unknown_top_key", "suite: t\nrootes: []\n", "2", "rootes"},
+        BadCase{"wrong_type", "suite: t\nroutes:\n  - id: a\n    map: grid\n    seed: many\n"
+                              "    start: {edge: A0B0}\n    end: {edge: B1C1}\n", "5", "seed"},
+        BadCase{"bad_density", "suite: t\nroutes:\n  - id: a\n    map: grid\n    traffic: jammed\n"
+                               "    start: {edge: A0B0}\n    end: {edge: B1C1}\n", "5", "jammed"},
+        BadCase{"unknown_map", "suite: t\nroutes:\n  - id: a\n    map: atlantis\n"
+                               "    start: {edge: A0B0}\n    end: {edge: B1C1}\n", "4", "atlantis"},
+        BadCase{"unknown_edge", "suite: t\nroutes:\n  - id: a\n    map: grid\n"
+                                "    start: {edge: NOPE}\n    end: {edge: B1C1}\n", "5", "NOPE"},
+        BadCase{"unreachable", "suite: t\nroutes:\n  - id: a\n    map: grid\n"
+                               "    start: {edge: A0B0}\n    end: {edge: A0B0, pos: 1}\n", "3", "behind"},
+        BadCase{"condition", "suite: t\nroutes:\n  - id: a\n    map: grid\n    condition: disco\n"
+                             "    start: {edge: A0B0}\n    end: {edge: B1C1}\n", "5", "disco"},
+        BadCase{"duplicate_id", "suite: t\nroutes:\n  - {id: a, map: grid, start: {edge: A0B0}, end: {edge: B1C1}}\n"
+                                "  - {id: a, map: grid, start: {edge: A0B0}, end: {edge: B1C1}}\n", "4", "twice"},
+        BadCase{"bad_place", "suite: t\nroutes:\n  - id: a\n    map: grid\n    start: {pos: 3}\n"
+                             "    end: {edge: B1C1}\n", "5", "start"},
+        BadCase{"bad_yaml", "suite: t\nroutes: [\n", "3", "YAML"}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+TEST(LoadSuite, MissingFileNamesIt) {
+  try {
+    LoadSuite("no/such/suite.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no/such/suite.yaml"), std::string::npos);
+  }
+}
+
+TEST(LoadSuite, EveryShippedSuiteLoads) {
+  int suites = 0;
+  for (const auto& entry : fs::directory_iterator(roadschool::testing::Source("scenarios"))) {
+    if (entry.path().extension() != ".yaml") continue;
+    const Suite s = LoadSuite(entry.path().string());
+    EXPECT_FALSE(s.routes.empty()) << entry.path();
+    ++suites;
+  }
+  EXPECT_GE(suites, 4);  // smoke, train, val, test (and bench)
+}
+
+TEST(LoadSuite, TestTownIsNotInTrain) {
+  const Suite train = LoadSuite(roadschool::testing::Source("scenarios/train.yaml"));
+  const Suite test = LoadSuite(roadschool::testing::Source("scenarios/test.yaml"));
+  for (const auto& t : test.routes) {
+    for (const auto& r : train.routes) EXPECT_NE(t.map, r.map) << t.id << " shares its town with " << r.id;
+  }
+}
+
+}  // namespace
+}  // namespace roadschool::io

@@ -1,0 +1,132 @@
+#include "roadschool/map/network.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "test_util.h"
+
+namespace roadschool::map {
+namespace {
+
+using roadschool::testing::Net;
+
+TEST(ParseShape, ReadsPointsAndRejectsGarbage) {
+  std::vector<Vec2> pts;
+  ASSERT_TRUE(ParseShape("0,0 10.5,-2 3,4,1.5", &pts));
+  ASSERT_EQ(pts.size(), 3u);
+  EXPECT_DOUBLE_EQ(pts[1].x, 10.5);
+  EXPECT_DOUBLE_EQ(pts[1].y, -2.0);
+  EXPECT_DOUBLE_EQ(pts[2].y, 4.0);  // z is dropped
+  EXPECT_FALSE(ParseShape("0,0", &pts));  // one point is no line
+  EXPECT_FALSE(ParseShape("0,0 a,b", &pts));
+}
+
+TEST(RoadNetwork, MissingFileIsAnInputErrorNamingIt) {
+  try {
+    RoadNetwork::Load("no/such/town.net.xml");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no/such/town.net.xml"), std::string::npos);
+  }
+}
+
+TEST(RoadNetwork, GridHasSidewalksLightsAndCarLanes) {
+  const auto net = Net("grid");
+  const int e = net->FindEdge("A0B0");
+  ASSERT_GE(e, 0);
+  int car = 0, walk = 0;
+  for (int l : net->edges()[e].lanes) {
+    const Lane& lane = net->lanes()[l];
+    car += lane.allows_car;
+    walk += lane.allows_pedestrian && !lane.allows_car;
+    EXPECT_GE(lane.shape.size(), 2u);
+    EXPECT_NEAR(lane.shape_s.back(), lane.length_m, 0.05 * lane.length_m + 0.1);
+  }
+  EXPECT_GE(car, 2);   // two lanes a direction
+  EXPECT_EQ(walk, 1);  // and a sidewalk
+  int lights = 0;
+  for (const auto& j : net->junctions()) lights += j.type == "traffic_light";
+  EXPECT_GE(lights, 9);  // at least 3 x 3 signalized junctions
+  EXPECT_GT(net->CarLaneLength_m(), 5000.0);
+  EXPECT_GT(net->SidewalkLength_m(), 1000.0);
+  // every connection into a junction with a light names the light and its link
+  for (const Connection& c : net->connections()) {
+    const Edge& from = net->edges()[net->lanes()[c.from_lane].edge];
+    const int j = net->FindJunction(from.to_junction);
+    if (j >= 0 && net->junctions()[j].type == "traffic_light" && net->lanes()[c.from_lane].allows_car) {
+      EXPECT_FALSE(c.tl.empty()) << net->lanes()[c.from_lane].id;
+      EXPECT_GE(c.link_index, 0);
+    }
+  }
+}
+
+TEST(RoadNetwork, FastestRouteTurnsWhereTheMapSays) {
+  const auto net = Net("grid");
+  const auto route = net->FastestCarRoute(net->FindEdge("A0B0"), net->FindEdge("B1C1"));
+  ASSERT_FALSE(route.empty());
+  EXPECT_EQ(net->edges()[route.front()].id, "A0B0");
+  EXPECT_EQ(net->edges()[route.back()].id, "B1C1");
+  for (size_t i = 1; i < route.size(); ++i) {
+    EXPECT_FALSE(net->CarConnections(route[i - 1], route[i]).empty());
+  }
+  // a sidewalk-only or unknown edge has no car route
+  EXPECT_TRUE(net->FastestCarRoute(-1, route.back()).empty());
+}
+
+TEST(RoadNetwork, NearestCarLaneSnapsAPoint) {
+  const auto net = Net("grid");
+  const Lane& lane = net->lanes()[net->edges()[net->FindEdge("A0B0")].lanes.back()];
+  const Vec2 p = lane.PointAt(30.0);
+  double s, d;
+  const int found = net->NearestCarLane(p + Vec2{0.0, 0.3}, &s, &d);
+  ASSERT_GE(found, 0);
+  EXPECT_TRUE(net->lanes()[found].allows_car);
+  EXPECT_LT(d, 1.0);
+}
+
+// A network converted from OpenStreetMap and shipped with SUMO: rails, bus and
+// bicycle lanes, internal junction lanes. Cars may use only passenger lanes.
+TEST(RoadNetwork, LoadsAnOpenStreetMapNetworkAndKeepsCarsOffOtherLanes) {
+  const std::string file = io::ResolveMap("sumo:tools/game/DRT/osm.net.xml", ".");
+  ASSERT_FALSE(file.empty()) << "sumo-tools ships tools/game/DRT/osm.net.xml";
+  const RoadNetwork net = RoadNetwork::Load(file);
+  int internal = 0, car = 0, not_car = 0;
+  for (const Lane& lane : net.lanes()) {
+    const Edge& e = net.edges()[lane.edge];
+    internal += e.function == EdgeFunction::kInternal;
+    car += lane.allows_car;
+    not_car += !lane.allows_car;
+  }
+  EXPECT_GT(internal, 100);
+  EXPECT_GT(car, 1000);
+  EXPECT_GT(not_car, 1000);  // rails, bus-only, bicycle and sidewalk lanes
+  // the bus/bicycle lane and the rail lanes of the file are not for cars
+  int checked = 0;
+  for (const Lane& lane : net.lanes()) {
+    if (lane.id.find(":") == 0) continue;
+    if (!lane.allows_car && lane.allows_pedestrian) ++checked;
+  }
+  EXPECT_GT(checked, 100);
+  // routes between car edges cross internal lanes only where cars may go
+  std::vector<int> car_edges;
+  for (size_t e = 0; e < net.edges().size(); ++e) {
+    if (net.edges()[e].function == EdgeFunction::kNormal && net.edges()[e].allows_car &&
+        net.edges()[e].length_m > 50) {
+      car_edges.push_back(static_cast<int>(e));
+    }
+  }
+  ASSERT_GT(car_edges.size(), 20u);
+  int routed = 0;
+  for (size_t k = 0; k + 1 < 20; ++k) {
+    const auto route = net.FastestCarRoute(car_edges[k * 7 % car_edges.size()],
+                                           car_edges[(k * 13 + 5) % car_edges.size()]);
+    if (route.empty()) continue;
+    ++routed;
+    for (int e : route) EXPECT_TRUE(net.edges()[e].allows_car);
+  }
+  EXPECT_GT(routed, 5);
+}
+
+}  // namespace
+}  // namespace roadschool::map
