@@ -13,8 +13,7 @@ namespace {
 
 constexpr const char* kEgoId = "ego";
 constexpr const char* kEgoType = "roadschool_ego";
-constexpr double kEgoMatchRadius_m = 100.0;  // SUMO maps the ego to lanes this close (default 100 m is slow)
-constexpr double kLaneRadius_m = 150.0;    // actors' lanes are read within this range of the ego
+constexpr double kEgoMatchRadius_m = 5.0;  // SUMO maps the ego to lanes this close (default 100 m is slow)
 constexpr int kMaxInsertPerStep = 2;  // top-ups per step, so insertion queues stay short
 
 // background vehicle types: footprint and share of the fleet
@@ -58,12 +57,13 @@ struct TrafficSim::Impl {
   struct Known {
     ActorHandle handle;
     double length_m, width_m;
+    int lane = -1;  // last lane SUMO reported
   };
   std::unordered_map<std::string, Known> known;
   ActorHandle next_handle = 0;
   std::vector<std::string> light_ids;
 
-  const Known& Lookup(const std::string& id, bool person) {
+  Known& Lookup(const std::string& id, bool person) {
     auto it = known.find(id);
     if (it != known.end()) return it->second;
     Known k;
@@ -71,6 +71,14 @@ struct TrafficSim::Impl {
     k.length_m = person ? libsumo::Person::getLength(id) : libsumo::Vehicle::getLength(id);
     k.width_m = person ? libsumo::Person::getWidth(id) : libsumo::Vehicle::getWidth(id);
     return known.emplace(id, k).first->second;
+  }
+
+  // whether p lies within a lane's extent: between its ends, within half its width
+  bool OnLane(int lane, Vec2 p) const {
+    const map::Lane& l = net->lanes()[lane];
+    double d;
+    const double s = l.Project(p, &d);
+    return d < 0.5 * l.width_m && s > 0.0 && s < l.shape_s.back();
   }
 
   bool NearEgo(int edge) const {
@@ -303,7 +311,7 @@ void TrafficSim::ReadActors(std::vector<Actor>* out) {
   Impl& m = *impl_;
   out->clear();
   const auto read = [&](const std::string& id, bool person) {
-    const Impl::Known& k = m.Lookup(id, person);
+    Impl::Known& k = m.Lookup(id, person);
     const libsumo::TraCIPosition front =
         person ? libsumo::Person::getPosition(id) : libsumo::Vehicle::getPosition(id);
     const double yaw = CompassDegToYaw(person ? libsumo::Person::getAngle(id)
@@ -317,11 +325,11 @@ void TrafficSim::ReadActors(std::vector<Actor>* out) {
     a.speed_mps = person ? libsumo::Person::getSpeed(id) : libsumo::Vehicle::getSpeed(id);
     a.length_m = k.length_m;
     a.width_m = k.width_m;
-    // lanes matter to whoever plans around the ego; reading one costs as much as the pose
-    const double dx = a.pose.x - m.ego_pose.x, dy = a.pose.y - m.ego_pose.y;
-    a.lane = m.has_ego && dx * dx + dy * dy > kLaneRadius_m * kLaneRadius_m
-                 ? -1
-                 : m.net->FindLane(person ? libsumo::Person::getLaneID(id) : libsumo::Vehicle::getLaneID(id));
+    // the lane: SUMO is asked again only when the actor has left the lane it was on
+    if (k.lane < 0 || !m.OnLane(k.lane, a.pose.Position())) {
+      k.lane = m.net->FindLane(person ? libsumo::Person::getLaneID(id) : libsumo::Vehicle::getLaneID(id));
+    }
+    a.lane = k.lane;
     out->push_back(a);
   };
   for (const std::string& id : libsumo::Vehicle::getIDList()) {

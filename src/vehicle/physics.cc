@@ -32,7 +32,9 @@ struct PhysicsWorld::Impl : public b2ContactListener {
     int touching = 0;  // fixtures of the ego touching this actor now
     uint64_t stamp = 0;
   };
-  std::unordered_map<ActorHandle, ActorBody> actors;
+  std::unordered_map<ActorHandle, ActorBody> statics;  // static obstacles, by negative handle
+  std::vector<ActorBody> by_handle;                    // mirrored actors, indexed by handle
+  std::vector<ActorHandle> alive;                      // handles with a body
   uint64_t stamp = 0;
   int static_count = 0;
   std::vector<Contact>* new_contacts = nullptr;
@@ -56,23 +58,30 @@ struct PhysicsWorld::Impl : public b2ContactListener {
     return false;
   }
 
+  ActorBody* Find(ActorHandle h) {
+    if (h < 0) {
+      auto it = statics.find(h);
+      return it == statics.end() ? nullptr : &it->second;
+    }
+    return h < static_cast<ActorHandle>(by_handle.size()) && by_handle[h].body ? &by_handle[h] : nullptr;
+  }
+
   void BeginContact(b2Contact* c) override {
     ActorHandle h;
     if (!EgoContact(c, &h)) return;
-    auto it = actors.find(h);
-    if (it == actors.end()) return;
-    if (it->second.touching++ == 0 && new_contacts) {
+    ActorBody* a = Find(h);
+    if (!a) return;
+    if (a->touching++ == 0 && new_contacts) {
       const b2Vec2 pos = ego->GetPosition();
-      new_contacts->push_back({h, it->second.kind, {pos.x, pos.y},
-                               b2Dot(ego->GetLinearVelocity(), ego->GetWorldVector({1, 0})),
-                               it->second.speed_mps});
+      new_contacts->push_back({h, a->kind, {pos.x, pos.y},
+                               b2Dot(ego->GetLinearVelocity(), ego->GetWorldVector({1, 0})), a->speed_mps});
     }
   }
   void EndContact(b2Contact* c) override {
     ActorHandle h;
     if (!EgoContact(c, &h)) return;
-    auto it = actors.find(h);
-    if (it != actors.end() && it->second.touching > 0) --it->second.touching;
+    ActorBody* a = Find(h);
+    if (a && a->touching > 0) --a->touching;
   }
 
   b2Body* MakeActorBody(ActorHandle h, ActorKind kind, double length_m, double width_m) {
@@ -138,28 +147,34 @@ void PhysicsWorld::MirrorActors(const std::vector<Actor>& actors) {
   Impl& m = *impl_;
   ++m.stamp;
   for (const Actor& a : actors) {
-    auto [it, inserted] = m.actors.try_emplace(a.handle);
-    Impl::ActorBody& ab = it->second;
-    if (inserted) {
+    if (a.handle >= static_cast<ActorHandle>(m.by_handle.size())) m.by_handle.resize(a.handle + 1);
+    Impl::ActorBody& ab = m.by_handle[a.handle];
+    const b2Vec2 position = B(a.pose.Position());
+    const float angle = static_cast<float>(a.pose.yaw_rad);
+    if (!ab.body) {
       ab.kind = a.kind;
       ab.length_m = a.length_m;
       ab.width_m = a.width_m;
       ab.body = m.MakeActorBody(a.handle, a.kind, a.length_m, a.width_m);
+      m.alive.push_back(a.handle);
+      ab.body->SetTransform(position, angle);
+    } else if (ab.body->GetPosition() != position || ab.body->GetAngle() != angle) {
+      // kinematic bodies keep zero velocity: we give the pose, Step moves nothing
+      ab.body->SetTransform(position, angle);
     }
-    // kinematic bodies move by v*dt inside Step: give the pose, keep them still
-    ab.body->SetTransform(B(a.pose.Position()), static_cast<float>(a.pose.yaw_rad));
-    ab.body->SetLinearVelocity({0.0f, 0.0f});
-    ab.body->SetAngularVelocity(0.0f);
     ab.speed_mps = a.speed_mps;
     ab.stamp = m.stamp;
   }
   // actors that left SUMO leave the world
-  for (auto it = m.actors.begin(); it != m.actors.end();) {
-    if (it->second.kind != ActorKind::kStatic && it->second.stamp != m.stamp) {
-      m.world.DestroyBody(it->second.body);
-      it = m.actors.erase(it);
+  for (size_t i = 0; i < m.alive.size();) {
+    Impl::ActorBody& ab = m.by_handle[m.alive[i]];
+    if (ab.stamp != m.stamp) {
+      m.world.DestroyBody(ab.body);
+      ab = Impl::ActorBody{};
+      m.alive[i] = m.alive.back();
+      m.alive.pop_back();
     } else {
-      ++it;
+      ++i;
     }
   }
 }
@@ -194,7 +209,7 @@ void PhysicsWorld::AddStaticObstacle(const std::vector<Vec2>& polygon) {
   fd.isSensor = true;
   fd.userData.pointer = static_cast<uintptr_t>(h) + kActorTagOffset;
   ab.body->CreateFixture(&fd);
-  m.actors.emplace(h, ab);
+  m.statics.emplace(h, ab);
 }
 
 void PhysicsWorld::Step(const Controls& controls, double dt_s) {
@@ -309,6 +324,8 @@ void PhysicsWorld::Step(const Controls& controls, double dt_s) {
   ego_.accel_mps2 = (ego_.speed_mps - speed_before) / dt_s;
 }
 
-int PhysicsWorld::actor_count() const { return static_cast<int>(impl_->actors.size()); }
+int PhysicsWorld::actor_count() const {
+  return static_cast<int>(impl_->alive.size() + impl_->statics.size());
+}
 
 }  // namespace roadschool::vehicle

@@ -29,7 +29,7 @@ struct Actor {
   double speed_mps = 0.0;   // [m/s] along its heading
   double length_m = 0.0;    // [m] footprint, along the heading
   double width_m = 0.0;     // [m] footprint, across
-  int lane = -1;            // index into the map's lanes; -1 off any lane or > 150 m from the ego
+  int lane = -1;            // index into the map's lanes (as SUMO places it), -1 off any lane
 };
 
 /// One traffic light (a SUMO traffic-light logic) at one step.
