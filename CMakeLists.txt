@@ -60,7 +60,7 @@ target_compile_definitions(roadschool_io PRIVATE
 roadschool_module(tools SOURCES src/cli/bench.cc
                   DEPS roadschool_io roadschool_agents PRIVATE_DEPS nlohmann_json::nlohmann_json)
 
-add_executable(roadschool src/cli/main.cc)
+add_executable(roadschool src/cli/main.cc src/cli/maps.cc src/cli/drive.cc src/cli/bench_verb.cc)
 target_link_libraries(roadschool PRIVATE roadschool_tools CLI11::CLI11 roadschool_warnings)
 target_compile_definitions(roadschool PRIVATE ROADSCHOOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            ROADSCHOOL_VERSION="${PROJECT_VERSION}")

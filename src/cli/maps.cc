@@ -1,0 +1,80 @@
+// roadschool maps, roadschool suites
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "roadschool/io/suite.h"
+#include "roadschool/sim/world.h"
+#include "verbs.h"
+
+namespace roadschool::cli {
+namespace fs = std::filesystem;
+
+std::string DataFile(const std::string& path) {
+  std::error_code ec;
+  if (fs::exists(path, ec) || fs::path(path).is_absolute()) return path;
+  const fs::path shipped = fs::path(ROADSCHOOL_SOURCE_DIR) / path;
+  return fs::exists(shipped, ec) ? shipped.string() : path;
+}
+
+Verb AddMaps(CLI::App& app) {
+  Verb v;
+  v.command = app.add_subcommand("maps", "list the built maps");
+  v.run = [] {
+    const auto names = io::ListMaps();
+    if (names.empty()) throw InputError("no maps in " + io::MapsDir() + "; build them with make");
+    std::printf("%-12s %7s %9s %6s %12s %12s  %s\n", "map", "edges", "junctions", "lights", "car lanes km",
+                "sidewalk km", "file");
+    for (const auto& name : names) {
+      const std::string file = io::ResolveMap(name, ".");
+      const auto net = map::RoadNetwork::Load(file);
+      int edges = 0, lights = 0, junctions = 0;
+      for (const auto& e : net.edges()) edges += e.function == map::EdgeFunction::kNormal;
+      for (const auto& j : net.junctions()) {
+        if (j.type == "internal" || j.type == "dead_end") continue;
+        ++junctions;
+        lights += j.type.rfind("traffic_light", 0) == 0;
+      }
+      std::printf("%-12s %7d %9d %6d %12.1f %12.1f  %s\n", name.c_str(), edges, junctions, lights,
+                  net.CarLaneLength_m() / 1000.0, net.SidewalkLength_m() / 1000.0, file.c_str());
+    }
+    return 0;
+  };
+  return v;
+}
+
+Verb AddSuites(CLI::App& app) {
+  Verb v;
+  v.command = app.add_subcommand("suites", "list and validate suites (default: scenarios/*.yaml)");
+  auto files = std::make_shared<std::vector<std::string>>();
+  v.command->add_option("files", *files, "suite files");
+  v.run = [files] {
+    if (files->empty()) {
+      std::error_code ec;
+      for (const auto& entry : fs::directory_iterator(DataFile("scenarios"), ec)) {
+        if (entry.path().extension() == ".yaml") files->push_back(entry.path().string());
+      }
+      std::sort(files->begin(), files->end());
+    }
+    for (const auto& file : *files) {
+      const io::Suite suite = io::LoadSuite(DataFile(file));
+      std::printf("%s (%s): %zu routes%s%s\n", suite.name.c_str(), suite.file.c_str(), suite.routes.size(),
+                  suite.description.empty() ? "" : " - ", suite.description.c_str());
+      for (const auto& r : suite.routes) {
+        const sim::WorldModel m = sim::BuildWorldModel(r, suite.NetworkOf(r));
+        std::printf(
+            "  %-24s %-11s %7.0f m %4zu junctions  traffic %-7s (%d)  pedestrians %-7s (%d)  %-13s seed %llu\n",
+            r.id.c_str(), r.map.c_str(), m.path.length_m(), m.path.junctions().size(), r.traffic.c_str(),
+            m.traffic.vehicles, r.pedestrians.c_str(), m.traffic.pedestrians, r.condition.c_str(),
+            static_cast<unsigned long long>(r.seed));
+      }
+    }
+    return 0;
+  };
+  return v;
+}
+
+}  // namespace roadschool::cli
