@@ -38,7 +38,8 @@ void BM_BareSumo(benchmark::State& state) {
 void BM_Cosim(benchmark::State& state) {
   const sim::WorldModel m = Model(static_cast<int>(state.range(0)));
   sim::Simulation sim(m);
-  agents::IdleDriver idle;
+  agents::IdleAgent idle_agent;
+  agents::AgentDriver idle(&idle_agent, m);
   for (int i = 0; i < 200; ++i) sim.Step(idle);
   for (auto _ : state) sim.Step(idle);
   state.counters["vehicles"] = static_cast<double>(sim.state().actors.size());

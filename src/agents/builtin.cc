@@ -1,16 +1,14 @@
 #include "roadschool/agents/builtin.h"
 
-#include <cstdlib>
 #include <sstream>
 
 namespace roadschool::agents {
 
-std::vector<ScriptedDriver::Segment> ScriptedDriver::Parse(const std::string& text) {
+std::vector<ScriptedAgent::Segment> ScriptedAgent::Parse(const std::string& text) {
   std::vector<Segment> out;
   std::stringstream all(text);
   for (std::string part; std::getline(all, part, ';');) {
     if (part.empty()) continue;
-    Segment seg;
     double steer, throttle, brake, seconds;
     char c1, c2, at;
     std::stringstream ss(part);
@@ -23,30 +21,20 @@ std::vector<ScriptedDriver::Segment> ScriptedDriver::Parse(const std::string& te
       throw InputError("agent scripted: segment '" + part +
                        "' is out of range (steer in [-1,1], throttle and brake in [0,1], seconds > 0)");
     }
-    seg.controls = {steer, throttle, brake};
-    seg.duration_s = seconds;
-    out.push_back(seg);
+    out.push_back({{steer, throttle, brake}, seconds});
   }
   if (out.empty()) throw InputError("agent scripted: needs at least one segment, e.g. scripted:0,0.5,0@10");
   return out;
 }
 
-vehicle::Controls ScriptedDriver::Act(const sim::WorldModel& model, const sim::WorldState& state) {
-  // the controls for the step that starts now
-  double t = state.time_s - model.dt_s;
+vehicle::Controls ScriptedAgent::RunStep(const Observation& obs, double time_s) {
+  (void)obs;
+  double t = time_s - sim::kDefaultDt_s;
   for (const Segment& seg : segments_) {
     if (t < seg.duration_s - 1e-9) return seg.controls;
     t -= seg.duration_s;
   }
   return {0.0, 0.0, 1.0};
-}
-
-std::unique_ptr<sim::Driver> MakeDriver(const std::string& agent) {
-  if (agent == "idle") return std::make_unique<IdleDriver>();
-  if (agent.rfind("scripted:", 0) == 0) {
-    return std::make_unique<ScriptedDriver>(ScriptedDriver::Parse(agent.substr(9)));
-  }
-  throw InputError("unknown agent '" + agent + "' (known: idle, scripted:STEER,THROTTLE,BRAKE@SECONDS;...)");
 }
 
 }  // namespace roadschool::agents

@@ -40,7 +40,8 @@ CosimFigures MeasureCosim(const io::Suite& suite, const sim::RouteSpec& route, i
     }
     // the co-simulation with an idle ego
     sim::Simulation sim(model);
-    agents::IdleDriver idle;
+    agents::IdleAgent idle_agent;
+    agents::AgentDriver idle(&idle_agent, model);
     for (int i = 0; i < warmup_steps; ++i) sim.Step(idle);
     const auto phases_before = sim.state().phase_s;
     double vehicle_sum = 0.0;

@@ -28,11 +28,12 @@ int Drive(const DriveOptions& o) {
     for (const auto& r : suite.routes) ids += (ids.empty() ? "" : ", ") + r.id;
     throw InputError(suite.file + ": no route '" + o.route_id + "' (routes: " + ids + ")");
   }
-  auto driver = agents::MakeDriver(o.agent);
+  auto agent = agents::MakeAgent(o.agent);
   const sim::WorldModel model = sim::BuildWorldModel(*route, suite.NetworkOf(*route));
+  agents::AgentDriver driver(agent.get(), model);
   sim::Simulation sim(model);
   Timer timer;
-  sim.Run(*driver, o.max_steps);
+  sim.Run(driver, o.max_steps);
   const double wall_s = timer.Seconds();
   const sim::WorldState& s = sim.state();
   if (o.quiet) return 0;

@@ -21,8 +21,9 @@ RouteSpec Busy(uint64_t seed) {
 uint64_t HashAfter(const RouteSpec& r, int steps, const std::string& agent) {
   const WorldModel model = BuildWorldModel(r, Net(r.map));
   Simulation sim(model);
-  auto driver = agents::MakeDriver(agent);
-  for (int i = 0; i < steps; ++i) sim.Step(*driver);
+  auto a = agents::MakeAgent(agent);
+  agents::AgentDriver driver(a.get(), model);
+  for (int i = 0; i < steps; ++i) sim.Step(driver);
   return sim.StateHash();
 }
 
@@ -55,7 +56,8 @@ TEST(Simulation, IdleEgoStaysAndTimesOutOrBlocks) {
   r.time_limit.fixed_s = 5.0;
   const WorldModel model = BuildWorldModel(r, Net("grid"));
   Simulation sim(model);
-  agents::IdleDriver idle;
+  agents::IdleAgent idle_agent;
+  agents::AgentDriver idle(&idle_agent, model);
   sim.Run(idle);
   EXPECT_EQ(sim.state().end, EndReason::kTimeout);
   EXPECT_EQ(sim.state().step, 100);
@@ -67,8 +69,9 @@ TEST(Simulation, DrivingStraightMakesProgressAlongTheRoute) {
   RouteSpec r = Route("grid", "A0B0", "B0C0");
   const WorldModel model = BuildWorldModel(r, Net("grid"));
   Simulation sim(model);
-  auto driver = agents::MakeDriver("scripted:0,0.6,0@4;0,0,0@4");
-  sim.Run(*driver, 160);
+  auto agent = agents::MakeAgent("scripted:0,0.6,0@4;0,0,0@4");
+  agents::AgentDriver driver(agent.get(), model);
+  sim.Run(driver, 160);
   const WorldState& s = sim.state();
   EXPECT_GT(s.progress_m, 30.0);
   EXPECT_NEAR(s.progress_m, s.distance_m, 2.0);
@@ -84,10 +87,11 @@ TEST(Simulation, DrivingThroughParkedCarsCountsEachOnce) {
   Simulation sim(model);
   sim.traffic().AddStoppedVehicle("J2K2", 1, 80.0, 1000.0);
   sim.traffic().AddStoppedVehicle("J2K2", 1, 110.0, 1000.0);
-  auto driver = agents::MakeDriver("scripted:0,0.5,0@20");
+  auto agent = agents::MakeAgent("scripted:0,0.5,0@20");
+  agents::AgentDriver driver(agent.get(), model);
   std::vector<ActorHandle> hit;
   for (int i = 0; i < 400 && !sim.done(); ++i) {
-    sim.Step(*driver);
+    sim.Step(driver);
     for (const auto& c : sim.state().contacts) {
       EXPECT_EQ(c.kind, ActorKind::kVehicle);
       hit.push_back(c.actor);

@@ -147,7 +147,8 @@ QueueResult RunQueue(bool with_ego) {
   };
   if (with_ego) {
     sim::Simulation sim(model);
-    agents::IdleDriver idle;
+    agents::IdleAgent idle_agent;
+    agents::AgentDriver idle(&idle_agent, model);
     for (int i = 0; i < 800; ++i) sim.Step(idle);  // 40 s
     return tally(sim.state().actors);
   }
@@ -176,7 +177,8 @@ TEST(TrafficReactsToEgo, ChangesLanesAroundAStoppedEgo) {
   r.flows = {{"A0B0", "B0C0", 900.0}};
   const sim::WorldModel model = sim::BuildWorldModel(r, net);
   sim::Simulation sim(model);
-  agents::IdleDriver idle;
+  agents::IdleAgent idle_agent;
+  agents::AgentDriver idle(&idle_agent, model);
   const int ego_lane = model.path.segments().front().lane;
   const double ego_s = net->lanes()[ego_lane].Project(model.start_pose.Position());
   std::set<ActorHandle> overtook;

@@ -1,43 +1,43 @@
 #pragma once
-// Built-in drivers for tests and baselines: `idle` (holds the brake) and
-// `scripted:...` (a fixed control sequence).
+// Built-in agents for tests and baselines: `idle` (holds the brake) and
+// `scripted:...` (a fixed control sequence). Both run on the sensors track
+// and need no sensors.
 
-#include <memory>
 #include <string>
 #include <vector>
 
-#include "roadschool/sim/world.h"
+#include "roadschool/agents/agent.h"
 
 namespace roadschool::agents {
 
 /// Holds the brake: the ego never moves.
-class IdleDriver : public sim::Driver {
+class IdleAgent : public Agent {
  public:
-  vehicle::Controls Act(const sim::WorldModel&, const sim::WorldState&) override {
-    return {0.0, 0.0, 1.0};
-  }
+  Track track() const override { return Track::kSensors; }
+  SensorSpec sensors() const override { return {}; }
+  vehicle::Controls RunStep(const Observation&, double) override { return {0.0, 0.0, 1.0}; }
 };
 
 /// Plays a fixed sequence of controls, each held for a duration; after the
 /// last it holds the brake.
-class ScriptedDriver : public sim::Driver {
+class ScriptedAgent : public Agent {
  public:
   struct Segment {
     vehicle::Controls controls;
     double duration_s = 0.0;  // [s]
   };
-  explicit ScriptedDriver(std::vector<Segment> segments) : segments_(std::move(segments)) {}
+  explicit ScriptedAgent(std::vector<Segment> segments) : segments_(std::move(segments)) {}
   /// Parses "STEER,THROTTLE,BRAKE@SECONDS;..." e.g. "0,0.6,0@8;0,0,1@2".
   /// Throws InputError naming the bad part.
   static std::vector<Segment> Parse(const std::string& text);
-  vehicle::Controls Act(const sim::WorldModel& model, const sim::WorldState& state) override;
+
+  Track track() const override { return Track::kSensors; }
+  SensorSpec sensors() const override { return {}; }
+  /// The controls for the step that ends at `time_s` (it starts one dt earlier).
+  vehicle::Controls RunStep(const Observation& obs, double time_s) override;
 
  private:
   std::vector<Segment> segments_;
 };
-
-/// Makes a driver from an agent name: "idle" or "scripted:SEQUENCE".
-/// Throws InputError for an unknown name.
-std::unique_ptr<sim::Driver> MakeDriver(const std::string& agent);
 
 }  // namespace roadschool::agents

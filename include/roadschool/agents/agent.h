@@ -1,0 +1,100 @@
+#pragma once
+// The one interface of every agent, as the CARLA Leaderboard's: setup(config),
+// sensors() (what it needs), run_step(observation, time) -> controls,
+// destroy(). An agent declares its track; the evaluator refuses an agent that
+// asks for privileged state on the sensors track, at setup.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "roadschool/sim/world.h"
+
+namespace roadschool::agents {
+
+/// Which observations a run allows: a real car's sensors, or everything.
+enum class Track { kSensors, kPrivileged };
+const char* TrackName(Track t);
+
+/// Navigation commands, as CARLA's RoadOption.
+enum class Command { kLaneFollow, kLeft, kRight, kStraight, kChangeLaneLeft, kChangeLaneRight };
+const char* CommandName(Command c);  // "LANEFOLLOW", "LEFT", ... as CARLA names them
+
+/// A point of the route plan a real car's navigation would give: sparse
+/// points along the route, each with the command that holds from it on.
+struct PlanPoint {
+  Vec2 position;             // [m] map frame
+  double s_m = 0.0;          // [m] along the route
+  Command command = Command::kLaneFollow;
+};
+
+/// The global plan of a route: points at most `spacing_m` apart, and at every
+/// junction entry and exit and lane change (CARLA's downsampled global plan).
+std::vector<PlanPoint> MakeRoutePlan(const sim::WorldModel& model, double spacing_m = 50.0);
+
+/// What an agent asks for.
+struct SensorSpec {
+  bool privileged = false;  // the full WorldModel and WorldState (teacher only)
+  bool bev = false;         // bird's-eye semantic view (renderer)
+  int cameras = 0;          // front camera rig (renderer)
+};
+
+/// A real car's measurements.
+struct Measurements {
+  double speed_mps = 0.0;       // [m/s]
+  Command command = Command::kLaneFollow;  // the command of the next plan point
+  Vec2 target_point;            // [m] the next plan point in the ego frame (x forward, y left)
+  double route_progress = 0.0;  // [0, 1]
+};
+
+/// One step's observation. Privileged pointers are null unless the agent asked
+/// for them on the privileged track.
+struct Observation {
+  double time_s = 0.0;
+  Measurements measurements;
+  const std::vector<PlanPoint>* plan = nullptr;  // the route plan (every agent has it)
+  const sim::WorldModel* model = nullptr;        // privileged
+  const sim::WorldState* world = nullptr;        // privileged
+};
+
+struct AgentConfig {
+  std::string name;          // as given on the command line, e.g. "scripted:0,0.5,0@3"
+  std::string route_id;
+  uint64_t seed = 0;
+};
+
+class Agent {
+ public:
+  virtual ~Agent() = default;
+  virtual Track track() const = 0;
+  virtual SensorSpec sensors() const = 0;
+  virtual void Setup(const AgentConfig& config) { (void)config; }
+  virtual vehicle::Controls RunStep(const Observation& obs, double time_s) = 0;
+  virtual void Destroy() {}
+};
+
+/// Makes an agent from its name: "idle", "scripted:SEQUENCE". Throws
+/// InputError for an unknown name.
+std::unique_ptr<Agent> MakeAgent(const std::string& name);
+
+/// Checks an agent against the run's track; throws InputError (agent refused)
+/// if it asks for privileged state on the sensors track.
+void CheckTrack(const Agent& agent, Track run_track, const std::string& agent_name);
+
+/// Runs an Agent as the simulation's driver: builds its observation each step.
+class AgentDriver : public sim::Driver {
+ public:
+  AgentDriver(Agent* agent, const sim::WorldModel& model);
+  vehicle::Controls Act(const sim::WorldModel& model, const sim::WorldState& state) override;
+  const std::vector<PlanPoint>& plan() const { return plan_; }
+  const Measurements& last_measurements() const { return obs_.measurements; }
+
+ private:
+  Agent* agent_;
+  std::vector<PlanPoint> plan_;
+  Observation obs_;
+  bool privileged_;
+  size_t next_ = 0;  // index of the next plan point ahead
+};
+
+}  // namespace roadschool::agents

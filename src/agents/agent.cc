@@ -1,0 +1,125 @@
+#include "roadschool/agents/agent.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "roadschool/agents/builtin.h"
+
+namespace roadschool::agents {
+namespace {
+
+constexpr double kPassedPoint_m = 2.0;  // a plan point this close behind... is passed
+
+Command JunctionCommand(char dir) {
+  switch (dir) {
+    case 'l':
+    case 'L':
+    case 't':
+      return Command::kLeft;
+    case 'r':
+    case 'R':
+      return Command::kRight;
+    default:
+      return Command::kStraight;
+  }
+}
+
+}  // namespace
+
+const char* TrackName(Track t) { return t == Track::kPrivileged ? "privileged" : "sensors"; }
+
+const char* CommandName(Command c) {
+  switch (c) {
+    case Command::kLaneFollow: return "LANEFOLLOW";
+    case Command::kLeft: return "LEFT";
+    case Command::kRight: return "RIGHT";
+    case Command::kStraight: return "STRAIGHT";
+    case Command::kChangeLaneLeft: return "CHANGELANELEFT";
+    case Command::kChangeLaneRight: return "CHANGELANERIGHT";
+  }
+  return "LANEFOLLOW";
+}
+
+std::vector<PlanPoint> MakeRoutePlan(const sim::WorldModel& model, double spacing_m) {
+  const map::LanePath& path = model.path;
+  const auto& lanes = model.net->lanes();
+  std::vector<PlanPoint> key;  // junctions and lane changes
+  for (const map::JunctionEntry& j : path.junctions()) {
+    key.push_back({path.PointAt(j.s_m), j.s_m, JunctionCommand(model.net->connections()[j.connection].dir)});
+    key.push_back({path.PointAt(j.exit_s_m), j.exit_s_m, Command::kLaneFollow});
+  }
+  for (const map::LaneChange& c : path.lane_changes()) {
+    // SUMO numbers lanes from the right: a higher index is to the left
+    const bool left = lanes[c.to_lane].index > lanes[c.from_lane].index;
+    const double start = std::max(0.0, c.s_m - 15.0);
+    key.push_back({path.PointAt(start), start, left ? Command::kChangeLaneLeft : Command::kChangeLaneRight});
+    key.push_back({path.PointAt(c.s_m + 15.0), std::min(path.length_m(), c.s_m + 15.0), Command::kLaneFollow});
+  }
+  key.push_back({path.PointAt(path.length_m()), path.length_m(), Command::kLaneFollow});
+  std::sort(key.begin(), key.end(), [](const PlanPoint& a, const PlanPoint& b) { return a.s_m < b.s_m; });
+
+  // fill gaps longer than the spacing with lane-follow points
+  std::vector<PlanPoint> plan;
+  double last = 0.0;
+  plan.push_back({path.PointAt(0.0), 0.0, Command::kLaneFollow});
+  for (const PlanPoint& k : key) {
+    const int fill = static_cast<int>(std::floor((k.s_m - last) / spacing_m));
+    for (int i = 1; i <= fill; ++i) {
+      const double s = last + (k.s_m - last) * i / (fill + 1);
+      plan.push_back({path.PointAt(s), s, plan.back().command == Command::kLaneFollow
+                                              ? Command::kLaneFollow
+                                              : plan.back().command});
+    }
+    if (k.s_m - plan.back().s_m < 1.0 && plan.size() > 1) {
+      plan.back() = k;  // a key point replaces a filler at the same place
+    } else {
+      plan.push_back(k);
+    }
+    last = k.s_m;
+  }
+  return plan;
+}
+
+std::unique_ptr<Agent> MakeAgent(const std::string& name) {
+  if (name == "idle") return std::make_unique<IdleAgent>();
+  if (name.rfind("scripted:", 0) == 0) {
+    return std::make_unique<ScriptedAgent>(ScriptedAgent::Parse(name.substr(9)));
+  }
+  throw InputError("unknown agent '" + name + "' (known: idle, scripted:STEER,THROTTLE,BRAKE@SECONDS;...)");
+}
+
+void CheckTrack(const Agent& agent, Track run_track, const std::string& agent_name) {
+  const bool wants_privileged = agent.sensors().privileged || agent.track() == Track::kPrivileged;
+  if (run_track == Track::kSensors && wants_privileged) {
+    throw InputError("agent '" + agent_name +
+                     "' asks for privileged world state, which the sensors track refuses; "
+                     "run it with --track privileged");
+  }
+}
+
+AgentDriver::AgentDriver(Agent* agent, const sim::WorldModel& model)
+    : agent_(agent), plan_(MakeRoutePlan(model)), privileged_(agent->sensors().privileged) {
+  obs_.plan = &plan_;
+}
+
+vehicle::Controls AgentDriver::Act(const sim::WorldModel& model, const sim::WorldState& state) {
+  // the next plan point ahead of the ego, and the command that holds now
+  while (next_ + 1 < plan_.size() && plan_[next_].s_m < state.route_s_m + kPassedPoint_m) ++next_;
+  Command command = plan_[next_].command;
+  for (const map::JunctionEntry& j : model.path.junctions()) {
+    if (state.route_s_m >= j.s_m && state.route_s_m <= j.exit_s_m) {
+      command = JunctionCommand(model.net->connections()[j.connection].dir);
+    }
+  }
+  Measurements& m = obs_.measurements;
+  m.speed_mps = state.ego.speed_mps;
+  m.command = command;
+  m.target_point = state.ego.pose.ToBody(plan_[next_].position);
+  m.route_progress = std::clamp(state.progress_m / model.path.length_m(), 0.0, 1.0);
+  obs_.time_s = state.time_s;
+  obs_.model = privileged_ ? &model : nullptr;
+  obs_.world = privileged_ ? &state : nullptr;
+  return agent_->RunStep(obs_, state.time_s);
+}
+
+}  // namespace roadschool::agents
