@@ -57,10 +57,15 @@ roadschool_module(io SOURCES src/io/suite.cc DEPS roadschool_sim PRIVATE_DEPS ya
 target_compile_definitions(roadschool_io PRIVATE
   ROADSCHOOL_DEFAULT_MAPS_DIR="${ROADSCHOOL_MAPS_DIR}"
   ROADSCHOOL_SUMO_HOME="${ROADSCHOOL_SUMO_HOME}")
-roadschool_module(tools SOURCES src/cli/bench.cc
+roadschool_module(eval SOURCES src/eval/criteria.cc src/eval/results.cc src/eval/runlog.cc
+                  src/eval/runner.cc src/eval/leaderboard.cc
                   DEPS roadschool_io roadschool_agents PRIVATE_DEPS nlohmann_json::nlohmann_json)
+target_compile_definitions(roadschool_eval PRIVATE ROADSCHOOL_VERSION="${PROJECT_VERSION}")
+roadschool_module(tools SOURCES src/cli/bench.cc
+                  DEPS roadschool_eval PRIVATE_DEPS nlohmann_json::nlohmann_json)
 
-add_executable(roadschool src/cli/main.cc src/cli/maps.cc src/cli/drive.cc src/cli/bench_verb.cc)
+add_executable(roadschool src/cli/main.cc src/cli/maps.cc src/cli/drive.cc src/cli/bench_verb.cc
+  src/cli/eval_verbs.cc)
 target_link_libraries(roadschool PRIVATE roadschool_tools CLI11::CLI11 roadschool_warnings)
 target_compile_definitions(roadschool PRIVATE ROADSCHOOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            ROADSCHOOL_VERSION="${PROJECT_VERSION}")

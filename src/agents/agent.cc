@@ -1,7 +1,10 @@
 #include "roadschool/agents/agent.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <thread>
 
 #include "roadschool/agents/builtin.h"
 
@@ -80,8 +83,37 @@ std::vector<PlanPoint> MakeRoutePlan(const sim::WorldModel& model, double spacin
   return plan;
 }
 
+// drives like idle until `at_s`, then fails in the chosen way
+class FaultAgent : public IdleAgent {
+ public:
+  FaultAgent(std::string mode, double at_s) : mode_(std::move(mode)), at_s_(at_s) {}
+  vehicle::Controls RunStep(const Observation& obs, double time_s) override {
+    if (time_s >= at_s_) {
+      if (mode_ == "throw") throw std::runtime_error("fault agent: thrown on purpose");
+      if (mode_ == "abort") std::abort();
+      for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));  // hang
+    }
+    return IdleAgent::RunStep(obs, time_s);
+  }
+
+ private:
+  std::string mode_;
+  double at_s_;
+};
+
 std::unique_ptr<Agent> MakeAgent(const std::string& name) {
   if (name == "idle") return std::make_unique<IdleAgent>();
+  if (name.rfind("fault:", 0) == 0) {
+    const std::string spec = name.substr(6);
+    const size_t at = spec.find('@');
+    const std::string mode = spec.substr(0, at);
+    char* end = nullptr;
+    const double seconds = at == std::string::npos ? -1.0 : std::strtod(spec.c_str() + at + 1, &end);
+    if ((mode != "throw" && mode != "abort" && mode != "hang") || seconds < 0 || !end || *end) {
+      throw InputError("agent '" + name + "': write fault:throw@SECONDS, fault:abort@SECONDS or fault:hang@SECONDS");
+    }
+    return std::make_unique<FaultAgent>(mode, seconds);
+  }
   if (name.rfind("scripted:", 0) == 0) {
     return std::make_unique<ScriptedAgent>(ScriptedAgent::Parse(name.substr(9)));
   }
@@ -119,7 +151,11 @@ vehicle::Controls AgentDriver::Act(const sim::WorldModel& model, const sim::Worl
   obs_.time_s = state.time_s;
   obs_.model = privileged_ ? &model : nullptr;
   obs_.world = privileged_ ? &state : nullptr;
-  return agent_->RunStep(obs_, state.time_s);
+  try {
+    return agent_->RunStep(obs_, state.time_s);
+  } catch (const std::exception& e) {
+    throw AgentError(e.what());
+  }
 }
 
 }  // namespace roadschool::agents

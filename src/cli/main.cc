@@ -11,8 +11,10 @@ int main(int argc, char** argv) {
   CLI::App app{"roadschool: a closed-loop driving benchmark for imitation learning (SUMO x Box2D)"};
   app.set_version_flag("--version", ROADSCHOOL_VERSION);
   app.require_subcommand(1);
-  const std::vector<cli::Verb> verbs = {cli::AddMaps(app), cli::AddSuites(app), cli::AddDrive(app),
-                                        cli::AddBench(app)};
+  const std::vector<cli::Verb> verbs = {cli::AddMaps(app),       cli::AddSuites(app),
+                                        cli::AddDrive(app),      cli::AddEval(app),
+                                        cli::AddMerge(app),      cli::AddLeaderboard(app),
+                                        cli::AddBench(app),      cli::AddEvalWorker(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

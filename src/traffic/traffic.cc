@@ -263,6 +263,14 @@ void TrafficSim::AddStoppedVehicle(const std::string& edge, int lane_index, doub
   libsumo::Vehicle::setStop(id, edge, front_s_m, lane_index, duration_s);
 }
 
+void TrafficSim::AddStandingPedestrian(const std::string& edge, double pos_m, double duration_s) {
+  Impl& m = *impl_;
+  const std::string id = "p" + std::to_string(m.next_person++);
+  libsumo::Person::add(id, edge, pos_m);
+  libsumo::Person::appendWaitingStage(id, duration_s);
+  ++m.persons_alive;
+}
+
 void TrafficSim::Step() {
   Impl& m = *impl_;
   const double now = libsumo::Simulation::getTime();

@@ -5,12 +5,20 @@
 // asks for privileged state on the sensors track, at setup.
 
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "roadschool/sim/world.h"
 
 namespace roadschool::agents {
+
+/// An agent failed while running (an exception from its RunStep); the
+/// evaluator records the route as "Failed - Agent crashed".
+class AgentError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 /// Which observations a run allows: a real car's sensors, or everything.
 enum class Track { kSensors, kPrivileged };
@@ -73,8 +81,10 @@ class Agent {
   virtual void Destroy() {}
 };
 
-/// Makes an agent from its name: "idle", "scripted:SEQUENCE". Throws
-/// InputError for an unknown name.
+/// Makes an agent from its name: "idle", "scripted:SEQUENCE", or a fault
+/// injector for testing evaluators, "fault:throw@SECONDS" (throws),
+/// "fault:abort@SECONDS" (kills its process), "fault:hang@SECONDS" (never
+/// returns). Throws InputError for an unknown name.
 std::unique_ptr<Agent> MakeAgent(const std::string& name);
 
 /// Checks an agent against the run's track; throws InputError (agent refused)

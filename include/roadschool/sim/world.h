@@ -94,6 +94,8 @@ class Simulation {
   /// seed give the same hash after the same steps.
   uint64_t StateHash() const;
   traffic::TrafficSim& traffic() { return *traffic_; }
+  /// Adds static layout the ego can hit (a closed polygon, map frame).
+  void AddStaticObstacle(const std::vector<Vec2>& polygon) { physics_->AddStaticObstacle(polygon); }
 
  private:
   const WorldModel& model_;

@@ -64,6 +64,9 @@ class TrafficSim {
   /// for `duration_s`: a parked or broken-down car, for scenarios and tests.
   void AddStoppedVehicle(const std::string& edge, int lane_index, double front_s_m, double duration_s);
 
+  /// Adds a pedestrian standing on a sidewalk edge at `pos_m` for `duration_s`.
+  void AddStandingPedestrian(const std::string& edge, double pos_m, double duration_s);
+
   /// Tops up demand (random trips, flows, pedestrians) and advances SUMO one step.
   void Step();
 

@@ -1,0 +1,86 @@
+#pragma once
+// Results in the CARLA Leaderboard's checkpoint schema (_checkpoint.records,
+// _checkpoint.global_record, _checkpoint.progress, entry_status, eligible,
+// sensors, labels, values), plus our own keys under "roadschool" (per record:
+// success, comfort, time to collision, typed events, end reason, seed, run
+// log; per file: suite, agent, track, the resolved config, versions).
+// Schema: docs/results.md.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "roadschool/eval/criteria.h"
+
+namespace roadschool::eval {
+
+struct RouteRecord {
+  int index = -1;               // position in the run: route index x repetitions + repetition
+  std::string route_id;         // CARLA's form: "RouteScenario_<route index>_rep<repetition>"
+  std::string route_name;       // the suite's route id
+  int repetition = 0;
+  std::string town;             // map name
+  std::string weather;          // visual condition
+  std::string status = "Started";  // Perfect | Completed | Failed[ - reason]
+  std::vector<Event> events;
+  Scores scores;
+  double route_length_m = 0.0;
+  double duration_game_s = 0.0;    // simulated
+  double duration_system_s = 0.0;  // wall clock
+  // ours
+  bool success = false;            // completed with no infraction but min speed (Bench2Drive's rule)
+  double distance_m = 0.0;         // driven
+  double infractions_per_km = 0.0; // penalised infractions per km driven along the route
+  Comfort comfort;
+  double min_ttc_s = -1.0;         // < 0: no closing situation seen
+  std::string end_reason;
+  uint64_t seed = 0;
+  std::string run_log;             // path of the route's run log
+  std::string video;               // path of its video, if recorded
+  int64_t steps = 0;
+};
+
+/// Fills status, success and infractions per km from events and scores.
+void Finalize(RouteRecord* r, const std::string& failure_message = "");
+
+/// A record of a route that never ran to its end (crash, hang).
+RouteRecord FailedRecord(int index, const std::string& route_id, const std::string& route_name, int repetition,
+                         const std::string& town, const std::string& weather, double route_length_m,
+                         const std::string& failure_message, double duration_system_s);
+
+struct Results {
+  std::string suite;        // suite name
+  std::string suite_file;
+  std::string agent;
+  std::string track;        // sensors | privileged
+  int total = 0;            // routes x repetitions in the whole run (all shards)
+  std::vector<RouteRecord> records;  // sorted by index
+  std::string config_json;  // the resolved run config, as JSON text
+};
+
+/// The Leaderboard's JSON of these results (records sorted, global record computed).
+std::string ToJson(const Results& results);
+/// Reads a results file written by ToJson; throws InputError naming the file.
+Results ReadResults(const std::string& path);
+/// Writes atomically: a temporary file, then rename.
+void WriteResults(const std::string& path, const Results& results);
+
+/// Record <-> JSON text, for worker processes.
+std::string RecordToJson(const RouteRecord& r);
+RouteRecord RecordFromJson(const std::string& text, const std::string& source);
+
+/// The global record's figures, as the Leaderboard computes them.
+struct Summary {
+  double driving_score = 0.0, route_completion = 0.0, infraction_penalty = 0.0;
+  double success_rate = 0.0;        // share of records with success
+  double infractions_per_km = 0.0;  // penalised infractions per km driven along routes
+  double km_driven = 0.0;
+  int records = 0;
+  std::string status;               // Perfect | Completed | Failed
+};
+Summary Summarize(const Results& results);
+
+/// Writes `text` to `path` atomically (temporary file in the same folder, then rename).
+void WriteFileAtomic(const std::string& path, const std::string& text);
+
+}  // namespace roadschool::eval

@@ -1,0 +1,387 @@
+#include "roadschool/eval/results.h"
+
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace roadschool::eval {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+constexpr int kRoundScore = 6, kRound = 3;  // the Leaderboard's ROUND_DIGITS_SCORE, ROUND_DIGITS
+
+double Round(double v, int digits) {
+  const double k = std::pow(10.0, digits);
+  return std::round(v * k) / k;
+}
+
+// every infraction list a CARLA record has, in the Leaderboard's order
+const std::vector<std::string>& InfractionKeys() {
+  static const std::vector<std::string> keys = {
+      "collisions_layout", "collisions_pedestrian", "collisions_vehicle", "red_light", "stop_infraction",
+      "outside_route_lanes", "min_speed_infractions", "yield_emergency_vehicle_infractions",
+      "scenario_timeouts", "route_dev", "vehicle_blocked", "route_timeout"};
+  return keys;
+}
+
+EventType TypeOf(const std::string& name, const std::string& source) {
+  for (const PenaltyRule& r : PenaltyTable()) {
+    if (name == r.name) return r.type;
+  }
+  throw InputError(source + ": unknown event type '" + name + "'");
+}
+
+bool Penalised(EventType t) {
+  const PenaltyKind k = Rule(t).kind;
+  return k == PenaltyKind::kFactor;
+}
+
+json RecordJson(const RouteRecord& r) {
+  json infractions = json::object();
+  for (const auto& k : InfractionKeys()) infractions[k] = json::array();
+  for (const Event& e : r.events) infractions[EventName(e.type)].push_back(e.message);
+  size_t count = 0;
+  for (const auto& [k, v] : infractions.items()) count += v.size();
+  json events = json::array();
+  for (const Event& e : r.events) {
+    events.push_back({{"type", EventName(e.type)}, {"t", Round(e.time_s, kRound)}, {"x", Round(e.position.x, kRound)},
+                      {"y", Round(e.position.y, kRound)}, {"actor", e.actor}, {"value", Round(e.value, kRound)},
+                      {"message", e.message}});
+  }
+  json j = {
+      {"index", r.index},
+      {"route_id", r.route_id},
+      {"scenario_name", r.route_name},
+      {"weather_id", r.weather},
+      {"save_name", r.route_name + "_rep" + std::to_string(r.repetition)},
+      {"town_name", r.town},
+      {"status", r.status},
+      {"num_infractions", count},
+      {"infractions", infractions},
+      {"scores",
+       {{"score_route", Round(r.scores.route, kRoundScore)},
+        {"score_penalty", Round(r.scores.penalty, kRoundScore)},
+        {"score_composed", Round(r.scores.composed, kRoundScore)}}},
+      {"meta",
+       {{"route_length", Round(r.route_length_m, kRound)},
+        {"duration_game", Round(r.duration_game_s, kRound)},
+        {"duration_system", Round(r.duration_system_s, kRound)}}},
+      {"roadschool",
+       {{"route", r.route_name},
+        {"repetition", r.repetition},
+        {"success", r.success},
+        {"distance_m", Round(r.distance_m, kRound)},
+        {"infractions_per_km", Round(r.infractions_per_km, kRound)},
+        {"comfort",
+         {{"comfortable_fraction", Round(r.comfort.comfortable_fraction, kRound)},
+          {"max_lon_accel_mps2", Round(r.comfort.max_lon_accel_mps2, kRound)},
+          {"min_lon_accel_mps2", Round(r.comfort.min_lon_accel_mps2, kRound)},
+          {"max_abs_lat_accel_mps2", Round(r.comfort.max_abs_lat_accel_mps2, kRound)},
+          {"max_abs_jerk_mps3", Round(r.comfort.max_abs_jerk_mps3, kRound)},
+          {"max_abs_yaw_rate_radps", Round(r.comfort.max_abs_yaw_rate_radps, kRound)}}},
+        {"min_ttc_s", r.min_ttc_s < 0 ? json(nullptr) : json(Round(r.min_ttc_s, kRound))},
+        {"end_reason", r.end_reason},
+        {"seed", r.seed},
+        {"steps", r.steps},
+        {"run_log", r.run_log},
+        {"video", r.video},
+        {"events", events}}}};
+  return j;
+}
+
+RouteRecord RecordOf(const json& j, const std::string& source) {
+  RouteRecord r;
+  try {
+    r.index = j.at("index").get<int>();
+    r.route_id = j.at("route_id").get<std::string>();
+    r.weather = j.value("weather_id", "");
+    r.town = j.value("town_name", "");
+    r.status = j.at("status").get<std::string>();
+    r.scores.route = j.at("scores").at("score_route").get<double>();
+    r.scores.penalty = j.at("scores").at("score_penalty").get<double>();
+    r.scores.composed = j.at("scores").at("score_composed").get<double>();
+    r.route_length_m = j.at("meta").at("route_length").get<double>();
+    r.duration_game_s = j.at("meta").at("duration_game").get<double>();
+    r.duration_system_s = j.at("meta").at("duration_system").get<double>();
+    const json& x = j.at("roadschool");
+    r.route_name = x.at("route").get<std::string>();
+    r.repetition = x.at("repetition").get<int>();
+    r.success = x.at("success").get<bool>();
+    r.distance_m = x.at("distance_m").get<double>();
+    r.infractions_per_km = x.at("infractions_per_km").get<double>();
+    const json& c = x.at("comfort");
+    r.comfort = {c.at("comfortable_fraction").get<double>(), c.at("max_lon_accel_mps2").get<double>(),
+                 c.at("min_lon_accel_mps2").get<double>(),   c.at("max_abs_lat_accel_mps2").get<double>(),
+                 c.at("max_abs_jerk_mps3").get<double>(),    c.at("max_abs_yaw_rate_radps").get<double>()};
+    r.min_ttc_s = x.at("min_ttc_s").is_null() ? -1.0 : x.at("min_ttc_s").get<double>();
+    r.end_reason = x.at("end_reason").get<std::string>();
+    r.seed = x.at("seed").get<uint64_t>();
+    r.steps = x.value("steps", int64_t{0});
+    r.run_log = x.value("run_log", "");
+    r.video = x.value("video", "");
+    for (const json& e : x.at("events")) {
+      r.events.push_back({TypeOf(e.at("type").get<std::string>(), source), e.at("t").get<double>(),
+                          {e.at("x").get<double>(), e.at("y").get<double>()}, e.at("actor").get<ActorHandle>(),
+                          e.at("value").get<double>(), e.at("message").get<std::string>()});
+    }
+  } catch (const json::exception& e) {
+    throw InputError(source + ": not a roadschool route record (" + e.what() + ")");
+  }
+  return r;
+}
+
+}  // namespace
+
+void Finalize(RouteRecord* r, const std::string& failure_message) {
+  // the Leaderboard's status: Perfect / Completed when the route was completed, else Failed - why
+  std::string failure = failure_message;
+  int infractions = 0, penalised = 0;
+  for (const Event& e : r->events) {
+    ++infractions;
+    penalised += Penalised(e.type);
+    if (Rule(e.type).kind == PenaltyKind::kFailure && failure.empty()) failure = Rule(e.type).failure;
+  }
+  const bool completed = r->scores.route >= 100.0;
+  if (completed) {
+    r->status = infractions > 0 ? "Completed" : "Perfect";
+  } else {
+    r->status = failure.empty() ? "Failed" : "Failed - " + failure;
+  }
+  bool only_min_speed = true;
+  for (const Event& e : r->events) only_min_speed &= e.type == EventType::kMinSpeed;
+  r->success = completed && only_min_speed;
+  const double km = r->route_length_m / 1000.0 * r->scores.route / 100.0;
+  r->infractions_per_km = penalised / std::max(km, 0.001);
+}
+
+RouteRecord FailedRecord(int index, const std::string& route_id, const std::string& route_name, int repetition,
+                         const std::string& town, const std::string& weather, double route_length_m,
+                         const std::string& failure_message, double duration_system_s) {
+  RouteRecord r;
+  r.index = index;
+  r.route_id = route_id;
+  r.route_name = route_name;
+  r.repetition = repetition;
+  r.town = town;
+  r.weather = weather;
+  r.route_length_m = route_length_m;
+  r.duration_system_s = duration_system_s;
+  r.scores = {0.0, 1.0, 0.0};
+  r.end_reason = failure_message;
+  Finalize(&r, failure_message);
+  return r;
+}
+
+Summary Summarize(const Results& results) {
+  Summary s;
+  s.records = static_cast<int>(results.records.size());
+  const int total = std::max(results.total, s.records);
+  s.status = "Perfect";
+  int penalised = 0, successes = 0;
+  for (const RouteRecord& r : results.records) {
+    s.driving_score += r.scores.composed / total;
+    s.route_completion += r.scores.route / total;
+    s.infraction_penalty += r.scores.penalty / total;
+    s.km_driven += r.route_length_m / 1000.0 * r.scores.route / 100.0;
+    successes += r.success;
+    for (const Event& e : r.events) penalised += Penalised(e.type);
+    const bool failed = r.status.rfind("Failed", 0) == 0;
+    if (failed) {
+      s.status = "Failed";
+    } else if (s.status == "Perfect" && r.status != "Perfect") {
+      s.status = r.status;
+    }
+  }
+  s.success_rate = total > 0 ? static_cast<double>(successes) / total : 0.0;
+  s.infractions_per_km = penalised / std::max(s.km_driven, 0.001);
+  return s;
+}
+
+std::string RecordToJson(const RouteRecord& r) { return RecordJson(r).dump(2); }
+
+RouteRecord RecordFromJson(const std::string& text, const std::string& source) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::exception& e) {
+    throw InputError(source + ": not JSON (" + e.what() + ")");
+  }
+  return RecordOf(j, source);
+}
+
+std::string ToJson(const Results& in) {
+  Results results = in;
+  std::sort(results.records.begin(), results.records.end(),
+            [](const RouteRecord& a, const RouteRecord& b) { return a.index < b.index; });
+  const int total = std::max(results.total, static_cast<int>(results.records.size()));
+  const Summary sum = Summarize(results);
+
+  // the global record, as compute_global_statistics
+  json global;
+  global["index"] = -1;
+  global["route_id"] = -1;
+  global["status"] = sum.status;
+  std::map<std::string, double> per_km;
+  for (const auto& k : InfractionKeys()) per_km[k] = 0.0;
+  json means = {{"score_composed", 0.0}, {"score_route", 0.0}, {"score_penalty", 0.0}};
+  means["score_composed"] = Round(sum.driving_score, kRoundScore);
+  means["score_route"] = Round(sum.route_completion, kRoundScore);
+  means["score_penalty"] = Round(sum.infraction_penalty, kRoundScore);
+  json std_dev = {{"score_composed", 0.0}, {"score_route", 0.0}, {"score_penalty", 0.0}};
+  json exceptions = json::array();
+  double total_length = 0, game = 0, system = 0;
+  for (const RouteRecord& r : results.records) {
+    total_length += r.route_length_m;
+    game += r.duration_game_s;
+    system += r.duration_system_s;
+    if (r.status.rfind("Failed", 0) == 0) exceptions.push_back({r.route_id, r.index, r.status});
+    for (const Event& e : r.events) {
+      // outside_route_lanes counts metres (the Leaderboard reads them off the message)
+      per_km[EventName(e.type)] += e.type == EventType::kOutsideRouteLanes ? 0.0 : 1.0;
+    }
+  }
+  if (results.records.size() > 1) {
+    const std::pair<const char*, double> keys[] = {{"score_composed", sum.driving_score},
+                                                   {"score_route", sum.route_completion},
+                                                   {"score_penalty", sum.infraction_penalty}};
+    for (const auto& [key, mean] : keys) {
+      double acc = 0.0;
+      for (const RouteRecord& r : results.records) {
+        const double v = std::string(key) == "score_composed" ? r.scores.composed
+                         : std::string(key) == "score_route"  ? r.scores.route
+                                                              : r.scores.penalty;
+        acc += (v - mean) * (v - mean);
+      }
+      std_dev[key] = Round(std::sqrt(acc / (results.records.size() - 1)), kRound);
+    }
+  }
+  double outside_m = 0.0;
+  for (const RouteRecord& r : results.records) {
+    for (const Event& e : r.events) {
+      if (e.type == EventType::kOutsideRouteLanes) outside_m += e.value / 100.0 * r.distance_m;
+    }
+  }
+  json infractions = json::object();
+  const double km = std::max(sum.km_driven, 0.001);
+  for (auto& [k, v] : per_km) {
+    infractions[k] = k == "outside_route_lanes" ? Round(outside_m / 1000.0, kRound) : Round(v / km, kRound);
+  }
+  global["infractions"] = infractions;
+  global["scores_mean"] = means;
+  global["scores_std_dev"] = std_dev;
+  global["meta"] = {{"total_length", Round(total_length, kRound)},
+                    {"duration_game", Round(game, kRound)},
+                    {"duration_system", Round(system, kRound)},
+                    {"exceptions", exceptions}};
+
+  json records = json::array();
+  for (const RouteRecord& r : results.records) records.push_back(RecordJson(r));
+  const bool finished = static_cast<int>(results.records.size()) == total;
+  std::string entry_status = finished ? "Finished" : "Started";
+  for (const RouteRecord& r : results.records) {
+    if (r.status.find("Simulation crashed") != std::string::npos) entry_status = "Crashed";
+  }
+  // as Python's str() of a rounded float, which the Leaderboard writes
+  const auto s = [](double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.6f", v);
+    std::string t = buf;
+    while (t.size() > 1 && t.back() == '0') t.pop_back();
+    if (t.back() == '.') t += '0';
+    return t;
+  };
+  json out;
+  out["_checkpoint"] = {{"global_record", global},
+                        {"progress", {static_cast<int>(results.records.size()), total}},
+                        {"records", records}};
+  out["entry_status"] = entry_status;
+  out["eligible"] = entry_status == "Finished";
+  out["sensors"] = json::array();
+  out["values"] = {s(means["score_composed"]),
+                   s(means["score_route"]),
+                   s(means["score_penalty"]),
+                   s(infractions["collisions_pedestrian"]),
+                   s(infractions["collisions_vehicle"]),
+                   s(infractions["collisions_layout"]),
+                   s(infractions["red_light"]),
+                   s(infractions["stop_infraction"]),
+                   s(infractions["outside_route_lanes"]),
+                   s(infractions["route_dev"]),
+                   s(infractions["route_timeout"]),
+                   s(infractions["vehicle_blocked"]),
+                   s(infractions["yield_emergency_vehicle_infractions"]),
+                   s(infractions["scenario_timeouts"]),
+                   s(infractions["min_speed_infractions"])};
+  out["labels"] = {"Avg. driving score", "Avg. route completion", "Avg. infraction penalty",
+                   "Collisions with pedestrians", "Collisions with vehicles", "Collisions with layout",
+                   "Red lights infractions", "Stop sign infractions", "Off-road infractions",
+                   "Route deviations", "Route timeouts", "Agent blocked",
+                   "Yield emergency vehicles infractions", "Scenario timeouts", "Min speed infractions"};
+  json config = json::object();
+  if (!results.config_json.empty()) config = json::parse(results.config_json);
+  out["roadschool"] = {{"suite", results.suite},
+                       {"suite_file", results.suite_file},
+                       {"agent", results.agent},
+                       {"track", results.track},
+                       {"success_rate", Round(sum.success_rate, kRound)},
+                       {"infractions_per_km", Round(sum.infractions_per_km, kRound)},
+                       {"km_driven", Round(sum.km_driven, kRound)},
+                       {"config", config},
+                       {"versions", {{"roadschool", ROADSCHOOL_VERSION}, {"sumo", "1.15"}, {"box2d", "2.4"}}}};
+  return out.dump(2);
+}
+
+Results ReadResults(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open the results file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  json j;
+  try {
+    j = json::parse(ss.str());
+  } catch (const json::exception& e) {
+    throw InputError(path + ": not JSON (" + e.what() + "); was it written by roadschool eval?");
+  }
+  Results r;
+  try {
+    const json& x = j.at("roadschool");
+    r.suite = x.at("suite").get<std::string>();
+    r.suite_file = x.value("suite_file", "");
+    r.agent = x.at("agent").get<std::string>();
+    r.track = x.at("track").get<std::string>();
+    r.config_json = x.value("config", json::object()).dump();
+    r.total = j.at("_checkpoint").at("progress").at(1).get<int>();
+    for (const json& rec : j.at("_checkpoint").at("records")) r.records.push_back(RecordOf(rec, path));
+  } catch (const json::exception& e) {
+    throw InputError(path + ": not a roadschool results file (" + e.what() + ")");
+  }
+  return r;
+}
+
+void WriteFileAtomic(const std::string& path, const std::string& text) {
+  const fs::path p(path);
+  if (p.has_parent_path()) fs::create_directories(p.parent_path());
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(path + ": cannot write here (check the folder exists and is writable)");
+    out << text;
+    out.flush();
+    if (!out) throw InputError(path + ": writing failed (disk full?)");
+  }
+  fs::rename(tmp, path);
+}
+
+void WriteResults(const std::string& path, const Results& results) { WriteFileAtomic(path, ToJson(results) + "\n"); }
+
+}  // namespace roadschool::eval
