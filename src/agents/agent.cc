@@ -103,6 +103,7 @@ class FaultAgent : public IdleAgent {
 
 std::unique_ptr<Agent> MakeAgent(const std::string& name) {
   if (name == "idle") return std::make_unique<IdleAgent>();
+  if (name == "teacher") return std::make_unique<TeacherAgent>();
   if (name.rfind("fault:", 0) == 0) {
     const std::string spec = name.substr(6);
     const size_t at = spec.find('@');
@@ -117,7 +118,7 @@ std::unique_ptr<Agent> MakeAgent(const std::string& name) {
   if (name.rfind("scripted:", 0) == 0) {
     return std::make_unique<ScriptedAgent>(ScriptedAgent::Parse(name.substr(9)));
   }
-  throw InputError("unknown agent '" + name + "' (known: idle, scripted:STEER,THROTTLE,BRAKE@SECONDS;...)");
+  throw InputError("unknown agent '" + name + "' (known: teacher, idle, scripted:STEER,THROTTLE,BRAKE@SECONDS;...)");
 }
 
 void CheckTrack(const Agent& agent, Track run_track, const std::string& agent_name) {

@@ -1,6 +1,9 @@
 #include "roadschool/agents/builtin.h"
 
 #include <sstream>
+#include <stdexcept>
+
+#include "roadschool/planner/teacher.h"
 
 namespace roadschool::agents {
 
@@ -36,5 +39,28 @@ vehicle::Controls ScriptedAgent::RunStep(const Observation& obs, double time_s) 
   }
   return {0.0, 0.0, 1.0};
 }
+
+struct TeacherAgent::Impl {
+  std::unique_ptr<planner::Teacher> teacher;
+  const sim::WorldModel* model = nullptr;
+  planner::TeacherOutput last;
+};
+
+TeacherAgent::TeacherAgent() : impl_(std::make_unique<Impl>()) {}
+TeacherAgent::~TeacherAgent() = default;
+
+vehicle::Controls TeacherAgent::RunStep(const Observation& obs, double time_s) {
+  (void)time_s;
+  if (!obs.model || !obs.world) throw std::runtime_error("the teacher needs the privileged world state");
+  if (impl_->model != obs.model) {
+    impl_->teacher = std::make_unique<planner::Teacher>(*obs.model);
+    impl_->model = obs.model;
+  }
+  impl_->last = impl_->teacher->Plan(*obs.world);
+  return impl_->last.controls;
+}
+
+const char* TeacherAgent::reason() const { return planner::ReasonName(impl_->last.reason); }
+const std::vector<Vec2>& TeacherAgent::waypoints() const { return impl_->last.waypoints; }
 
 }  // namespace roadschool::agents

@@ -259,6 +259,14 @@ double LanePath::Project(Vec2 p, double hint_s_m, double* lateral_m, double back
   return ProjectRange(p, 0, points_.size() - 1, &d, lateral_m);
 }
 
+double LanePath::ProjectWindow(Vec2 p, double lo_s, double hi_s, double* lateral_m, double* distance_m) const {
+  const auto lo = std::lower_bound(points_s_.begin(), points_s_.end(), lo_s);
+  const auto hi = std::upper_bound(points_s_.begin(), points_s_.end(), hi_s);
+  const size_t i0 = lo == points_s_.begin() ? 0 : (lo - points_s_.begin()) - 1;
+  const size_t i1 = std::min<size_t>(hi - points_s_.begin(), points_.size() - 1);
+  return ProjectRange(p, i0, i1, distance_m, lateral_m);
+}
+
 const PathSegment& LanePath::SegmentAt(double s_m) const {
   for (size_t i = segments_.size(); i-- > 0;) {
     if (segments_[i].path_s0_m <= s_m) return segments_[i];

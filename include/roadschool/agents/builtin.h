@@ -3,6 +3,7 @@
 // `scripted:...` (a fixed control sequence). Both run on the sensors track
 // and need no sensors.
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,23 @@ class ScriptedAgent : public Agent {
 
  private:
   std::vector<Segment> segments_;
+};
+
+/// The privileged teacher (planner::Teacher) as an agent.
+class TeacherAgent : public Agent {
+ public:
+  TeacherAgent();
+  ~TeacherAgent() override;
+  Track track() const override { return Track::kPrivileged; }
+  SensorSpec sensors() const override { return {true, false, 0}; }
+  vehicle::Controls RunStep(const Observation& obs, double time_s) override;
+  /// The last plan's reason and waypoints (labels for students, HUD).
+  const char* reason() const;
+  const std::vector<Vec2>& waypoints() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace roadschool::agents

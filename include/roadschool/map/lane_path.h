@@ -72,6 +72,9 @@ class LanePath {
   /// receives the signed offset (left positive).
   double Project(Vec2 p, double hint_s_m, double* lateral_m = nullptr, double back_m = 20.0,
                  double ahead_m = 60.0) const;
+  /// Projects p onto the part of the path between lo_s and hi_s only; returns
+  /// s, with `lateral_m` (left positive) and `distance_m` (unsigned).
+  double ProjectWindow(Vec2 p, double lo_s, double hi_s, double* lateral_m, double* distance_m) const;
   /// The segment that contains path arc length s.
   const PathSegment& SegmentAt(double s_m) const;
 

@@ -1,0 +1,32 @@
+#pragma once
+// Controllers that turn a plan (waypoints in the ego frame and a target
+// speed) into steer, throttle and brake for the Box2D car. The teacher uses
+// them; students reuse them to turn predicted waypoints into controls.
+
+#include <vector>
+
+#include "roadschool/core/types.h"
+#include "roadschool/vehicle/physics.h"
+
+namespace roadschool::planner {
+
+/// Pure pursuit on a polyline of waypoints in the ego frame (x forward, y left).
+struct LateralController {
+  double lookahead_min_m = 4.0;     // [m]
+  double lookahead_per_mps = 0.9;   // [s] lookahead grows with speed
+  double lookahead_max_m = 18.0;    // [m]
+  /// Steer in [-1, 1] for the car `vehicle` at `speed_mps`.
+  double Steer(const std::vector<Vec2>& waypoints, double speed_mps, const vehicle::VehicleParams& vehicle) const;
+};
+
+/// Tracks a target acceleration with feedforward from the vehicle model and
+/// a proportional speed term.
+struct LongitudinalController {
+  double speed_gain = 0.6;  // [1/s] acceleration per m/s of speed error
+  /// Controls (throttle, brake) that give `accel_mps2` at `speed_mps`.
+  vehicle::Controls Accelerate(double accel_mps2, double speed_mps, const vehicle::VehicleParams& vehicle) const;
+  /// Acceleration toward `target_mps`, bounded to [-decel_max, accel_max].
+  double TowardSpeed(double target_mps, double speed_mps, double accel_max = 2.0, double decel_max = 4.0) const;
+};
+
+}  // namespace roadschool::planner
