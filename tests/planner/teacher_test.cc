@@ -1,0 +1,202 @@
+// The teacher's behaviours in isolation: red and green lights, stop signs,
+// pedestrians, a braking leader, a ramp merge; and the controllers.
+
+#include "roadschool/planner/teacher.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "roadschool/agents/builtin.h"
+#include "roadschool/eval/criteria.h"
+#include "test_util.h"
+
+namespace roadschool::planner {
+namespace {
+
+using roadschool::testing::Net;
+using roadschool::testing::Route;
+
+// closed loop in the real co-simulation, with the criteria watching
+struct Drive {
+  std::vector<eval::Event> events;
+  sim::EndReason end = sim::EndReason::kRunning;
+  bool stopped_at_red = false, went_on_green = false, stopped_at_stop = false;
+};
+
+Drive RunTeacher(const sim::RouteSpec& r, int max_steps = 8000) {
+  const sim::WorldModel model = sim::BuildWorldModel(r, Net(r.map));
+  sim::Simulation sim(model);
+  agents::TeacherAgent teacher;
+  agents::AgentDriver driver(&teacher, model);
+  eval::Criteria criteria(model);
+  Drive d;
+  for (int i = 0; i < max_steps && !sim.done(); ++i) {
+    sim.Step(driver);
+    criteria.Update(sim.state());
+    const sim::WorldState& s = sim.state();
+    const double front = s.route_s_m + 0.5 * model.vehicle.length_m;
+    for (const map::JunctionEntry& j : model.path.junctions()) {
+      const double to_line = j.s_m - front;
+      if (j.control == map::Control::kTrafficLight && to_line > -0.5 && to_line < 4.0) {
+        char light = 'O';
+        for (const LightState& l : s.lights) {
+          if (l.id == j.tl) light = l.state[j.link_index];
+        }
+        if (light == 'r' && std::abs(s.ego.speed_mps) < 0.1) d.stopped_at_red = true;
+        if ((light == 'G' || light == 'g') && s.ego.speed_mps > 1.0 && to_line < 0.5) d.went_on_green = true;
+      }
+      if (j.control == map::Control::kStop && to_line > 0.0 && to_line < 4.0 && std::abs(s.ego.speed_mps) < 0.05) {
+        d.stopped_at_stop = true;
+      }
+    }
+  }
+  criteria.Finish(sim.state());
+  d.events = criteria.events();
+  d.end = sim.state().end;
+  return d;
+}
+
+int Scored(const std::vector<eval::Event>& events) {
+  int n = 0;
+  for (const auto& e : events) n += e.type != eval::EventType::kMinSpeed;
+  return n;
+}
+
+TEST(Teacher, StopsAtRedAndGoesAtGreen) {
+  sim::RouteSpec r = Route("grid", "W1A1", "D1E1");  // four signals
+  r.traffic = "regular";
+  const Drive d = RunTeacher(r);
+  EXPECT_EQ(d.end, sim::EndReason::kCompleted);
+  EXPECT_TRUE(d.stopped_at_red);
+  EXPECT_TRUE(d.went_on_green);
+  EXPECT_EQ(Scored(d.events), 0) << d.events.front().message;
+}
+
+TEST(Teacher, StopsFullyAtAStopSign) {
+  sim::RouteSpec r = Route("suburb", "SL", "K2C");  // stop sign at J2
+  r.traffic = "regular";
+  const Drive d = RunTeacher(r);
+  EXPECT_EQ(d.end, sim::EndReason::kCompleted);
+  EXPECT_TRUE(d.stopped_at_stop);
+  EXPECT_EQ(Scored(d.events), 0) << d.events.front().message;
+}
+
+TEST(Teacher, MergesFromARampIntoDenseTraffic) {
+  sim::RouteSpec r = Route("highway", "ASfAS", "EB2");
+  r.traffic = "dense";
+  const Drive d = RunTeacher(r);
+  EXPECT_EQ(d.end, sim::EndReason::kCompleted);
+  EXPECT_EQ(Scored(d.events), 0) << d.events.front().message;
+}
+
+TEST(Teacher, DrivesAmongPedestriansWithoutTouchingThem) {
+  sim::RouteSpec r = Route("grid", "B1C1", "B1B2");  // around the block: crossings at every turn
+  r.pedestrians = "high";
+  const Drive d = RunTeacher(r);
+  EXPECT_EQ(d.end, sim::EndReason::kCompleted);
+  for (const auto& e : d.events) EXPECT_NE(e.type, eval::EventType::kCollisionPedestrian) << e.message;
+}
+
+// open loop on a hand-made world: the ego moves as the teacher's acceleration says
+struct Kinematic {
+  const sim::WorldModel& model;
+  sim::WorldState state;
+  Teacher teacher;
+  explicit Kinematic(const sim::WorldModel& m, double speed) : model(m), teacher(m) {
+    state.ego.pose = m.start_pose;
+    state.ego.speed_mps = speed;
+  }
+  TeacherOutput Step() {
+    const TeacherOutput out = teacher.Plan(state);
+    const double dt = model.dt_s;
+    state.ego.speed_mps = std::max(0.0, state.ego.speed_mps + out.target_accel_mps2 * dt);
+    state.route_s_m += state.ego.speed_mps * dt;
+    double heading;
+    const Vec2 p = model.path.PointAt(state.route_s_m, &heading);
+    state.ego.pose = {p.x, p.y, heading};
+    state.time_s += dt;
+    return out;
+  }
+};
+
+Actor OnPath(const sim::WorldModel& m, double s, ActorKind kind, double speed) {
+  double heading;
+  const Vec2 p = m.path.PointAt(s, &heading);
+  Actor a;
+  a.handle = 1;
+  a.kind = kind;
+  a.pose = {p.x, p.y, heading};
+  a.speed_mps = speed;
+  a.length_m = kind == ActorKind::kPedestrian ? 0.3 : 4.6;
+  a.width_m = kind == ActorKind::kPedestrian ? 0.5 : 1.8;
+  return a;
+}
+
+TEST(Teacher, YieldsToAPedestrianInItsWay) {
+  const sim::WorldModel m = sim::BuildWorldModel(Route("grid", "W1A1", "D1E1"), Net("grid"));
+  Kinematic k(m, 10.0);
+  const double ped_s = 40.0;
+  Reason reason = Reason::kFreeRoad;
+  for (int i = 0; i < 400; ++i) {
+    Actor ped = OnPath(m, ped_s, ActorKind::kPedestrian, 0.0);
+    ped.pose.yaw_rad += kPi / 2;  // facing across the road
+    k.state.actors = {ped};
+    const TeacherOutput out = k.Step();
+    if (out.reason == Reason::kPedestrian) reason = out.reason;
+  }
+  EXPECT_EQ(reason, Reason::kPedestrian);
+  EXPECT_LT(k.state.ego.speed_mps, 0.05);
+  const double gap = ped_s - (k.state.route_s_m + 0.5 * m.vehicle.length_m);
+  EXPECT_GT(gap, 1.0);  // stopped short of it
+  EXPECT_LT(gap, 6.0);  // and not absurdly far
+}
+
+TEST(Teacher, FollowsABrakingLeaderWithoutTouchingIt) {
+  const sim::WorldModel m = sim::BuildWorldModel(Route("highway", "EB1a", "EBoffB"), Net("highway"));
+  Kinematic k(m, 20.0);
+  double lead_s = 35.0, lead_v = 20.0, min_gap = 1e9;
+  for (int i = 0; i < 600; ++i) {
+    if (i > 60) lead_v = std::max(0.0, lead_v - 6.0 * m.dt_s);  // it brakes hard to a stop
+    lead_s += lead_v * m.dt_s;
+    k.state.actors = {OnPath(m, lead_s, ActorKind::kVehicle, lead_v)};
+    k.Step();
+    min_gap = std::min(min_gap, lead_s - k.state.route_s_m - 0.5 * (m.vehicle.length_m + 4.6));
+  }
+  EXPECT_GT(min_gap, 1.0);
+  EXPECT_LT(k.state.ego.speed_mps, 0.05);
+}
+
+TEST(Teacher, PlansEightWaypointsAheadInTheEgoFrame) {
+  const sim::WorldModel m = sim::BuildWorldModel(Route("grid", "W1A1", "D1E1"), Net("grid"));
+  Kinematic k(m, 8.0);
+  const TeacherOutput out = k.Step();
+  ASSERT_EQ(out.waypoints.size(), 8u);
+  for (size_t i = 1; i < out.waypoints.size(); ++i) EXPECT_GT(out.waypoints[i].x, out.waypoints[i - 1].x);
+  // 4 s from 8 m/s, accelerating toward the limit at most at 2 m/s^2: 32 to 48 m
+  EXPECT_GT(out.waypoints.back().x, 8.0 * 4.0 - 0.5);
+  EXPECT_LT(out.waypoints.back().x, 8.0 * 4.0 + 0.5 * 2.0 * 16.0 + 0.5);
+  EXPECT_LT(std::abs(out.waypoints.back().y), 1.0);
+}
+
+TEST(Controllers, PurePursuitSteersTowardTheWaypointsAndTheSpeedLoopTracks) {
+  const vehicle::VehicleParams car;
+  const LateralController lateral;
+  EXPECT_GT(lateral.Steer({{5, 1}, {10, 3}}, 5.0, car), 0.0);   // left
+  EXPECT_LT(lateral.Steer({{5, -1}, {10, -3}}, 5.0, car), 0.0);  // right
+  EXPECT_NEAR(lateral.Steer({{5, 0}, {10, 0}}, 5.0, car), 0.0, 1e-9);
+  const LongitudinalController lon;
+  const auto go = lon.Accelerate(1.5, 10.0, car);
+  EXPECT_GT(go.throttle, 0.0);
+  EXPECT_EQ(go.brake, 0.0);
+  const auto stop = lon.Accelerate(-4.0, 10.0, car);
+  EXPECT_GT(stop.brake, 0.0);
+  EXPECT_EQ(stop.throttle, 0.0);
+  // on the Box2D car the feedforward gives about the acceleration asked for
+  vehicle::PhysicsWorld w(car, {0, 0, 0}, 10.0);
+  for (int i = 0; i < 20; ++i) w.Step(lon.Accelerate(1.0, w.ego().speed_mps, car), 0.05);
+  EXPECT_NEAR(w.ego().speed_mps, 11.0, 0.15);
+}
+
+}  // namespace
+}  // namespace roadschool::planner
