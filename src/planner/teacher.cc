@@ -183,6 +183,9 @@ TeacherOutput Teacher::Plan(const sim::WorldState& s) {
   const double v0 = std::max(1.0, config_.speed_fraction * model_.net->lanes()[path.SegmentAt(ego_s).lane].speed_mps);
   const double dt = model_.dt_s;
 
+  // what lies ahead and matters: at least the comfortable stopping distance
+  const double horizon = std::max(config_.horizon_m, v * v / (2.0 * config_.decel_comfort_mps2) + 30.0);
+
   // deadlock: stopped this long behind something that does not move either
   const bool creeping = creep_s_ > 0.0;
   Constraint best{kInf, Reason::kFreeRoad};
@@ -220,7 +223,7 @@ TeacherOutput Teacher::Plan(const sim::WorldState& s) {
   consider(limit_accel, limit_reason);
 
   // the route's end: stop just past it, so the route completes
-  stop_at(path.length_m() + 0.5 * car.length_m + 1.5, Reason::kRouteEnd);
+  if (path.length_m() - ego_s < horizon) stop_at(path.length_m() + 0.5 * car.length_m + 1.5, Reason::kRouteEnd);
 
   // actors in the ego's corridor now, or predicted to enter it
   const Vec2 ego = s.ego.pose.Position();
@@ -286,7 +289,7 @@ TeacherOutput Teacher::Plan(const sim::WorldState& s) {
   for (size_t i = 0; i < junctions.size(); ++i) {
     const map::JunctionEntry& j = junctions[i];
     const double to_line = j.s_m - front_s;
-    if (to_line < -0.3 || to_line > config_.horizon_m) {
+    if (to_line < -0.3 || to_line > horizon) {
       if (to_line < -0.3) waiting_s_[i] = 0.0;
       continue;
     }
@@ -397,7 +400,13 @@ TeacherOutput Teacher::Plan(const sim::WorldState& s) {
   // lateral: pure pursuit on the route ahead (or on the current lane while holding), in the ego frame
   centreline_.clear();
   for (double d = 0.0; d <= 30.0; d += 1.5) {
-    const Vec2 p = hold ? lanes[change->from_lane].PointAt(from_lane_s + d) : path.PointAt(ego_s + d);
+    Vec2 p = hold ? lanes[change->from_lane].PointAt(from_lane_s + d) : path.PointAt(ego_s + d);
+    if (!hold && ego_s + d > path.length_m()) {
+      // past the route's end: straight on along its last heading
+      double end_heading;
+      p = path.PointAt(path.length_m(), &end_heading) +
+          (ego_s + d - path.length_m()) * Vec2{std::cos(end_heading), std::sin(end_heading)};
+    }
     centreline_.push_back(s.ego.pose.ToBody(p));
   }
   out.controls = longitudinal_.Accelerate(out.target_accel_mps2, v, car);

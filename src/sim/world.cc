@@ -202,7 +202,8 @@ void Simulation::Step(Driver& driver) {
 
   // 7. criteria: progress, collisions, and the end of the episode
   s.distance_m += Norm(s.ego.pose.Position() - before);
-  s.route_s_m = model_.path.Project(s.ego.pose.Position(), s.route_s_m, &s.route_lateral_m);
+  // a short window around the last projection keeps s continuous where the route passes near itself
+  s.route_s_m = model_.path.Project(s.ego.pose.Position(), s.route_s_m, &s.route_lateral_m, 5.0, 25.0);
   s.progress_m = std::max(s.progress_m, s.route_s_m);
   s.collisions += static_cast<int>(s.contacts.size());
   s.stopped_s = std::abs(s.ego.speed_mps) < kStoppedSpeed_mps ? s.stopped_s + model_.dt_s : 0.0;
