@@ -62,14 +62,35 @@ roadschool_module(eval SOURCES src/eval/criteria.cc src/eval/results.cc src/eval
                   src/eval/runner.cc src/eval/leaderboard.cc
                   DEPS roadschool_io roadschool_agents PRIVATE_DEPS nlohmann_json::nlohmann_json)
 target_compile_definitions(roadschool_eval PRIVATE ROADSCHOOL_VERSION="${PROJECT_VERSION}")
-roadschool_module(tools SOURCES src/cli/bench.cc
+roadschool_module(tools SOURCES src/cli/bench.cc src/cli/agent_bench.cc
                   DEPS roadschool_eval PRIVATE_DEPS nlohmann_json::nlohmann_json)
+target_compile_definitions(roadschool_tools PRIVATE ROADSCHOOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(roadschool src/cli/main.cc src/cli/maps.cc src/cli/drive.cc src/cli/bench_verb.cc
   src/cli/eval_verbs.cc)
 target_link_libraries(roadschool PRIVATE roadschool_tools CLI11::CLI11 roadschool_warnings)
 target_compile_definitions(roadschool PRIVATE ROADSCHOOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            ROADSCHOOL_VERSION="${PROJECT_VERSION}")
+
+# ---- rendering and media: BEV and camera views (OSMesa), videos and images (OpenCV) ----
+# OSMesa (llvmpipe, offscreen OpenGL) is private to render/, OpenCV to the media part of io/;
+# their public headers include neither. GL entry points come from OSMesaGetProcAddress: never
+# link libGL / OpenGL::GL. See docs/rendering.md.
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+roadschool_module(render SOURCES src/render/context.cc src/render/geometry.cc src/render/scene.cc
+                  src/render/renderer.cc src/render/bev.cc src/render/camera.cc src/render/conditions.cc
+                  src/render/hud.cc
+                  DEPS roadschool_sim PRIVATE_DEPS PkgConfig::OSMESA)
+roadschool_module(media SOURCES src/io/image.cc src/io/video.cc
+                  DEPS roadschool_render PRIVATE_DEPS opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
+target_sources(roadschool_tools PRIVATE src/cli/render_bench.cc)
+target_link_libraries(roadschool_tools PUBLIC roadschool_render roadschool_media)
+target_sources(roadschool PRIVATE src/cli/snapshot.cc)
+# libsumocpp pulls in libGL.so.1: OSMesa goes first on the link line of a binary with both
+get_target_property(roadschool_exe_libs roadschool LINK_LIBRARIES)
+set_property(TARGET roadschool PROPERTY LINK_LIBRARIES PkgConfig::OSMESA ${roadschool_exe_libs})
+# ---- end of rendering and media ----
 
 # maps: SUMO plain-XML sources compiled by netconvert (a warning fails the build)
 file(GLOB ROADSCHOOL_MAP_CONFIGS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/maps/*/*.netccfg)

@@ -10,7 +10,9 @@
 #include <cstdio>
 #include <ostream>
 
+#include "agent_bench.h"
 #include "roadschool/agents/builtin.h"
+#include "render_bench.h"
 #include "roadschool/core/timer.h"
 
 extern char** environ;
@@ -133,6 +135,9 @@ std::string RunBench(const BenchOptions& options, std::ostream& log) {
   log << line;
   out["cosim"]["peak_rss_mb"] = rss;
   out["cosim"]["peak_rss_map"] = largest->map;
+  out["teacher"] = MeasureTeacher(suite, log);   // teacher.* (src/cli/agent_bench.cc)
+  out["eval"] = MeasureEval(options.exe, log);   // eval.*
+  out["render"] = MeasureRender(suite, *grid, log);  // render.* (src/cli/render_bench.cc)
   return out.dump(2);
 }
 

@@ -1,4 +1,5 @@
-// roadschool drive: one route, one agent, a one-line summary.
+// roadschool drive: one route, one agent, a one-line summary; optionally a
+// video of the run (front camera, BEV and HUD).
 
 #include <algorithm>
 #include <cstdio>
@@ -7,6 +8,9 @@
 #include "roadschool/agents/builtin.h"
 #include "roadschool/core/timer.h"
 #include "roadschool/io/suite.h"
+#include "roadschool/io/video.h"
+#include "roadschool/render/hud.h"
+#include "roadschool/render/renderer.h"
 #include "roadschool/sim/world.h"
 #include "verbs.h"
 
@@ -18,7 +22,31 @@ struct DriveOptions {
   std::string suite_file, route_id, agent = "idle";
   int64_t max_steps = 0;
   bool quiet = false;
+  std::string video;  // an .mp4 (H.264) or .avi path; empty: no video
 };
+
+// steps the run to its end, writing a frame after every step
+void RunWithVideo(sim::Simulation& sim, agents::AgentDriver& driver, const sim::WorldModel& model,
+                  const DriveOptions& o, io::RolloutVideo& video) {
+  render::Renderer renderer(model);
+  render::BevImage bev;
+  render::Image bev_rgb, camera;
+  for (int64_t i = 0; !sim.done() && (o.max_steps <= 0 || i < o.max_steps); ++i) {
+    sim.Step(driver);
+    renderer.RenderCamera(sim.state(), 0, &camera);
+    renderer.RenderBev(sim.state(), &bev);
+    render::BevToRgb(bev, &bev_rgb);
+    render::HudInfo hud = render::HudFromState(model, sim.state());
+    hud.title = model.route.id + "  " + o.agent + "  " + renderer.condition().name;
+    hud.lines.push_back(std::string("command ") + agents::CommandName(driver.last_measurements().command));
+    char line[96];
+    std::snprintf(line, sizeof line, "drove %.0f m, %d collision%s", sim.state().distance_m,
+                  sim.state().collisions, sim.state().collisions == 1 ? "" : "s");
+    hud.lines.push_back(line);
+    video.Add(camera, bev_rgb, hud);
+  }
+  video.Close();
+}
 
 int Drive(const DriveOptions& o) {
   const io::Suite suite = io::LoadSuite(DataFile(o.suite_file));
@@ -31,9 +59,16 @@ int Drive(const DriveOptions& o) {
   auto agent = agents::MakeAgent(o.agent);
   const sim::WorldModel model = sim::BuildWorldModel(*route, suite.NetworkOf(*route));
   agents::AgentDriver driver(agent.get(), model);
+  // the video's path is checked before SUMO starts
+  std::unique_ptr<io::RolloutVideo> video;
+  if (!o.video.empty()) video = std::make_unique<io::RolloutVideo>(o.video, 1.0 / model.dt_s);
   sim::Simulation sim(model);
   Timer timer;
-  sim.Run(driver, o.max_steps);
+  if (video) {
+    RunWithVideo(sim, driver, model, o, *video);
+  } else {
+    sim.Run(driver, o.max_steps);
+  }
   const double wall_s = timer.Seconds();
   const sim::WorldState& s = sim.state();
   if (o.quiet) return 0;
@@ -43,6 +78,9 @@ int Drive(const DriveOptions& o) {
               route->id.c_str(), why, s.distance_m, s.time_s, s.collisions, s.collisions == 1 ? "" : "s",
               model.path.length_m(), 100.0 * std::min(1.0, s.progress_m / model.path.length_m()),
               static_cast<long long>(s.step), wall_s, s.step / std::max(wall_s, 1e-9));
+  if (video) {
+    std::printf("video: %s (%d frames at %.0f fps)\n", o.video.c_str(), video->frames(), 1.0 / model.dt_s);
+  }
   return 0;
 }
 
@@ -58,6 +96,9 @@ Verb AddDrive(CLI::App& app) {
       ->capture_default_str();
   v.command->add_option("--max-steps", o->max_steps, "stop after this many steps (0: run to the end)");
   v.command->add_flag("--quiet", o->quiet, "print nothing");
+  v.command->add_option(
+      "--video", o->video,
+      "write a video of the run: front camera, BEV and HUD (.mp4: H.264, .avi: Motion JPEG)");
   v.run = [o] { return Drive(*o); };
   return v;
 }

@@ -14,7 +14,8 @@ int main(int argc, char** argv) {
   const std::vector<cli::Verb> verbs = {cli::AddMaps(app),       cli::AddSuites(app),
                                         cli::AddDrive(app),      cli::AddEval(app),
                                         cli::AddMerge(app),      cli::AddLeaderboard(app),
-                                        cli::AddBench(app),      cli::AddEvalWorker(app)};
+                                        cli::AddBench(app),      cli::AddEvalWorker(app),
+                                        cli::AddSnapshot(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -21,6 +21,7 @@ Verb AddMaps(CLI::App& app);     // maps.cc
 Verb AddSuites(CLI::App& app);   // maps.cc
 Verb AddDrive(CLI::App& app);    // drive.cc
 Verb AddBench(CLI::App& app);    // bench_verb.cc
+Verb AddSnapshot(CLI::App& app); // snapshot.cc
 Verb AddEval(CLI::App& app);         // eval_verbs.cc
 Verb AddEvalWorker(CLI::App& app);   // eval_verbs.cc
 Verb AddMerge(CLI::App& app);        // eval_verbs.cc
