@@ -86,7 +86,7 @@ roadschool_module(media SOURCES src/io/image.cc src/io/video.cc
                   DEPS roadschool_render PRIVATE_DEPS opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
 target_sources(roadschool_tools PRIVATE src/cli/render_bench.cc)
 target_link_libraries(roadschool_tools PUBLIC roadschool_render roadschool_media)
-target_sources(roadschool PRIVATE src/cli/snapshot.cc)
+target_sources(roadschool PRIVATE src/cli/snapshot.cc src/cli/run_video.cc src/cli/render_log.cc)
 # libsumocpp pulls in libGL.so.1: OSMesa goes first on the link line of a binary with both
 get_target_property(roadschool_exe_libs roadschool LINK_LIBRARIES)
 set_property(TARGET roadschool PROPERTY LINK_LIBRARIES PkgConfig::OSMESA ${roadschool_exe_libs})

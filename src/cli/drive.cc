@@ -8,9 +8,7 @@
 #include "roadschool/agents/builtin.h"
 #include "roadschool/core/timer.h"
 #include "roadschool/io/suite.h"
-#include "roadschool/io/video.h"
-#include "roadschool/render/hud.h"
-#include "roadschool/render/renderer.h"
+#include "run_video.h"
 #include "roadschool/sim/world.h"
 #include "verbs.h"
 
@@ -26,24 +24,11 @@ struct DriveOptions {
 };
 
 // steps the run to its end, writing a frame after every step
-void RunWithVideo(sim::Simulation& sim, agents::AgentDriver& driver, const sim::WorldModel& model,
-                  const DriveOptions& o, io::RolloutVideo& video) {
-  render::Renderer renderer(model);
-  render::BevImage bev;
-  render::Image bev_rgb, camera;
+void RunWithVideo(sim::Simulation& sim, agents::AgentDriver& driver, const agents::Agent& agent,
+                  const DriveOptions& o, RunVideo& video) {
   for (int64_t i = 0; !sim.done() && (o.max_steps <= 0 || i < o.max_steps); ++i) {
     sim.Step(driver);
-    renderer.RenderCamera(sim.state(), 0, &camera);
-    renderer.RenderBev(sim.state(), &bev);
-    render::BevToRgb(bev, &bev_rgb);
-    render::HudInfo hud = render::HudFromState(model, sim.state());
-    hud.title = model.route.id + "  " + o.agent + "  " + renderer.condition().name;
-    hud.lines.push_back(std::string("command ") + agents::CommandName(driver.last_measurements().command));
-    char line[96];
-    std::snprintf(line, sizeof line, "drove %.0f m, %d collision%s", sim.state().distance_m,
-                  sim.state().collisions, sim.state().collisions == 1 ? "" : "s");
-    hud.lines.push_back(line);
-    video.Add(camera, bev_rgb, hud);
+    video.Add(sim.state(), HudLines(sim.state(), agent, driver), {});
   }
   video.Close();
 }
@@ -60,12 +45,12 @@ int Drive(const DriveOptions& o) {
   const sim::WorldModel model = sim::BuildWorldModel(*route, suite.NetworkOf(*route));
   agents::AgentDriver driver(agent.get(), model);
   // the video's path is checked before SUMO starts
-  std::unique_ptr<io::RolloutVideo> video;
-  if (!o.video.empty()) video = std::make_unique<io::RolloutVideo>(o.video, 1.0 / model.dt_s);
+  std::unique_ptr<RunVideo> video;
+  if (!o.video.empty()) video = std::make_unique<RunVideo>(model, o.video, model.route.id + "  " + o.agent);
   sim::Simulation sim(model);
   Timer timer;
   if (video) {
-    RunWithVideo(sim, driver, model, o, *video);
+    RunWithVideo(sim, driver, *agent, o, *video);
   } else {
     sim.Run(driver, o.max_steps);
   }

@@ -7,6 +7,7 @@
 
 #include "roadschool/eval/leaderboard.h"
 #include "roadschool/eval/runner.h"
+#include "run_video.h"
 #include "verbs.h"
 
 namespace roadschool::cli {
@@ -51,8 +52,10 @@ Verb AddEval(CLI::App& app) {
   v.command->add_option("--route-timeout", a->o.route_wall_limit_s,
                         "wall-clock seconds a route may take (0: 60 + 2 x its time limit)");
   v.command->add_flag("--quiet", a->o.quiet, "no progress lines");
+  v.command->add_option("--videos", a->o.videos_dir, "write a video of every route into this folder");
   v.run = [a] {
     a->o.suite_file = DataFile(a->o.suite_file);
+    if (!a->o.videos_dir.empty()) std::filesystem::create_directories(a->o.videos_dir);
     a->o.track = ParseTrack(a->track);
     ParseShard(a->shard, &a->o.shard_index, &a->o.shard_count);
     a->o.exe = std::filesystem::canonical("/proc/self/exe").string();
@@ -63,7 +66,7 @@ Verb AddEval(CLI::App& app) {
 
 Verb AddEvalWorker(CLI::App& app) {
   struct Args {
-    std::string suite, agent, track = "sensors", record, log;
+    std::string suite, agent, track = "sensors", record, log, video;
     int route_index = 0, repetition = 0, index = 0;
   };
   auto a = std::make_shared<Args>();
@@ -77,6 +80,7 @@ Verb AddEvalWorker(CLI::App& app) {
   v.command->add_option("--track", a->track);
   v.command->add_option("--record", a->record)->required();
   v.command->add_option("--log", a->log);
+  v.command->add_option("--video", a->video);
   v.run = [a] {
     const io::Suite suite = io::LoadSuite(a->suite);
     if (a->route_index < 0 || a->route_index >= static_cast<int>(suite.routes.size())) {
@@ -89,7 +93,27 @@ Verb AddEvalWorker(CLI::App& app) {
     run.agent = a->agent;
     run.track = ParseTrack(a->track);
     run.run_log = a->log;
-    const eval::RouteRecord r = eval::RunRoute(suite, run);
+    run.video = a->video;
+    std::unique_ptr<RunVideo> video;
+    eval::StepHook hook;
+    if (!a->video.empty()) {
+      hook = [&](const sim::WorldModel& model, const sim::WorldState& s, const eval::Criteria& criteria,
+                 const agents::Agent& agent, const agents::AgentDriver& driver) {
+        if (!video) video = std::make_unique<RunVideo>(model, a->video, model.route.id + "  " + a->agent);
+        // the infractions of this step (collisions the HUD shows itself)
+        std::vector<std::string> events;
+        for (size_t i = criteria.new_events_begin(); i < criteria.events().size(); ++i) {
+          const eval::EventType t = criteria.events()[i].type;
+          if (t != eval::EventType::kCollisionVehicle && t != eval::EventType::kCollisionPedestrian &&
+              t != eval::EventType::kCollisionStatic) {
+            events.push_back(eval::EventName(t));
+          }
+        }
+        video->Add(s, HudLines(s, agent, driver), std::move(events));
+      };
+    }
+    const eval::RouteRecord r = eval::RunRoute(suite, run, hook);
+    if (video) video->Close();
     eval::WriteFileAtomic(a->record, eval::RecordToJson(r));
     return 0;
   };

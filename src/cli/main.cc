@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
                                         cli::AddDrive(app),      cli::AddEval(app),
                                         cli::AddMerge(app),      cli::AddLeaderboard(app),
                                         cli::AddBench(app),      cli::AddEvalWorker(app),
-                                        cli::AddSnapshot(app)};
+                                        cli::AddSnapshot(app),   cli::AddRender(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

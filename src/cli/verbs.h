@@ -26,5 +26,6 @@ Verb AddEval(CLI::App& app);         // eval_verbs.cc
 Verb AddEvalWorker(CLI::App& app);   // eval_verbs.cc
 Verb AddMerge(CLI::App& app);        // eval_verbs.cc
 Verb AddLeaderboard(CLI::App& app);  // eval_verbs.cc
+Verb AddRender(CLI::App& app);       // render_log.cc
 
 }  // namespace roadschool::cli

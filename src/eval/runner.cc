@@ -46,6 +46,7 @@ RouteRecord RunRoute(const io::Suite& suite, const RouteRun& run, const StepHook
   r.route_length_m = model.path.length_m();
   r.seed = spec.seed;
   r.run_log = run.run_log;
+  r.video = run.video;
 
   std::unique_ptr<agents::Agent> agent;
   try {
@@ -84,7 +85,7 @@ RouteRecord RunRoute(const io::Suite& suite, const RouteRun& run, const StepHook
       if (sim.done()) criteria.Finish(sim.state());
       const auto& ev = criteria.events();
       if (log) log->Write(sim.state(), ev.data() + criteria.new_events_begin(), ev.size() - criteria.new_events_begin());
-      if (hook) hook(model, sim.state(), criteria, driver);
+      if (hook) hook(model, sim.state(), criteria, *agent, driver);
     }
   } catch (const agents::AgentError& e) {
     failure = "Agent crashed";
@@ -204,8 +205,9 @@ int RunEval(const EvalOptions& o, std::ostream& log) {
     if (done) continue;
     run.agent = o.agent;
     run.track = o.track;
-    run.run_log = logs_dir + "/" + suite.routes[run.route_index].id + "_rep" + std::to_string(run.repetition) +
-                  ".rslog";
+    const std::string name = suite.routes[run.route_index].id + "_rep" + std::to_string(run.repetition);
+    run.run_log = logs_dir + "/" + name + ".rslog";
+    if (!o.videos_dir.empty()) run.video = (fs::path(o.videos_dir) / (name + ".mp4")).string();
     todo.push_back(run);
   }
   WriteResults(o.out, results);
@@ -268,6 +270,10 @@ int RunEval(const EvalOptions& o, std::ostream& log) {
                                        "--index", std::to_string(w.run.index),
                                        "--agent", o.agent, "--track", agents::TrackName(o.track),
                                        "--record", w.record_file, "--log", w.run.run_log};
+      if (!w.run.video.empty()) {
+        args.push_back("--video");
+        args.push_back(w.run.video);
+      }
       std::vector<char*> argv;
       for (auto& a : args) argv.push_back(a.data());
       argv.push_back(nullptr);

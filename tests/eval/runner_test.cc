@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "roadschool/eval/runlog.h"
+#include "roadschool/io/video.h"
 #include "test_util.h"
 
 extern char** environ;
@@ -222,6 +223,48 @@ TEST(Eval, CrashingAndHangingAgentsAreRecordedAndTheRunGoesOn) {
     for (const json& r : j.at("_checkpoint").at("records")) EXPECT_EQ(r.at("status"), status) << agent;
     EXPECT_EQ(j.at("entry_status"), status.find("Simulation") != std::string::npos ? "Crashed" : "Finished");
   }
+}
+
+TEST(Eval, WritesAVideoOfEveryRouteAndRendersRunLogsAgain) {
+  const fs::path dir = Fresh("videos");
+  // three routes of 2 s each: 40 frames a video
+  std::ifstream in(Smoke());
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  text.replace(text.find("defaults:"), 9, "defaults:\n  time_limit: {policy: fixed, seconds: 2}");
+  const std::string suite = (dir / "tiny.yaml").string();
+  std::ofstream(suite) << text;
+  const std::string out = (dir / "r.json").string();
+  ASSERT_EQ(Roadschool({"eval", "--suite", suite, "--agent", "teacher", "--track", "privileged", "--out", out,
+                        "--jobs", "2", "--videos", (dir / "videos").string()}),
+            0);
+  const json j = Load(out);
+  for (const json& r : j.at("_checkpoint").at("records")) {
+    const std::string video = r.at("roadschool").at("video").get<std::string>();
+    ASSERT_TRUE(fs::exists(video)) << video;
+    const io::VideoInfo info = io::ProbeVideo(video);
+    EXPECT_EQ(info.frames, 40);
+    EXPECT_TRUE(info.fourcc == "avc1" || info.fourcc == "h264") << info.fourcc;
+    // the run log re-renders into the same number of frames, without the agent
+    const std::string again = (dir / (r.at("save_name").get<std::string>() + "_replay.mp4")).string();
+    ASSERT_EQ(Roadschool({"render", r.at("roadschool").at("run_log").get<std::string>(), "--out", again}), 0);
+    const io::VideoInfo replay = io::ProbeVideo(again);
+    EXPECT_EQ(replay.frames, 40);
+    EXPECT_EQ(replay.width, info.width);
+    EXPECT_EQ(replay.height, info.height);
+  }
+  // a run log that is not one is refused
+  std::ofstream(dir / "bad.rslog") << "hello";
+  EXPECT_EQ(Roadschool({"render", (dir / "bad.rslog").string(), "--out", (dir / "x.mp4").string()}), 2);
+  EXPECT_FALSE(fs::exists(dir / "x.mp4"));
+}
+
+TEST(Eval, RefusesPrivilegedAgentsOnTheSensorsTrack) {
+  const fs::path dir = Fresh("track");
+  EXPECT_EQ(Roadschool({"eval", "--suite", ShortSuite(dir), "--agent", "teacher", "--out", (dir / "t.json").string()}),
+            2);
+  EXPECT_FALSE(fs::exists(dir / "t.json"));
 }
 
 TEST(Eval, RefusesBadInputWithExitTwo) {

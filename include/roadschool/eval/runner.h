@@ -24,11 +24,12 @@ struct RouteRun {
   std::string agent;
   agents::Track track = agents::Track::kSensors;
   std::string run_log;      // where to write the run log ("" = none)
+  std::string video;        // the route's video, written by the caller's StepHook ("" = none)
 };
 
 /// Called after every step of RunRoute (for videos and live views).
 using StepHook = std::function<void(const sim::WorldModel&, const sim::WorldState&, const Criteria&,
-                                    const agents::AgentDriver&)>;
+                                    const agents::Agent&, const agents::AgentDriver&)>;
 
 /// Runs one route in this process and scores it.
 RouteRecord RunRoute(const io::Suite& suite, const RouteRun& run, const StepHook& hook = {});
@@ -48,6 +49,7 @@ struct EvalOptions {
   std::string exe;                 // this program (workers run `exe eval-worker ...`)
   double route_wall_limit_s = 0.0; // per route; 0: 60 s + 2 x its simulated time limit
   bool quiet = false;
+  std::string videos_dir;          // a video of every route here ("" = none)
 };
 
 /// The routes of a run in this shard: (index, route index, repetition).
