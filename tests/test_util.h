@@ -3,6 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -39,6 +44,23 @@ inline sim::RouteSpec Route(const std::string& map_name, const std::string& from
   r.seed = seed;
   r.source = "test";
   return r;
+}
+
+/// What the roadschool binary printed (stdout and stderr) and its exit code.
+struct CliResult {
+  int code;
+  std::string out;
+};
+
+/// Runs the roadschool binary with `args` (a shell command line).
+inline CliResult RunCli(const std::string& args) {
+  const std::string cmd = std::string(ROADSCHOOL_BINARY) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  while (size_t n = fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
+  const int status = pclose(pipe);
+  return {WEXITSTATUS(status), out};
 }
 
 /// A path from the shipped source tree.

@@ -8,22 +8,12 @@
 #include <fstream>
 #include <string>
 
+#include "test_util.h"
+
 namespace {
 
-struct Result {
-  int code;
-  std::string out;  // stdout and stderr
-};
-
-Result RunCli(const std::string& args) {
-  const std::string cmd = std::string(ROADSCHOOL_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (size_t n = fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), out};
-}
+using roadschool::testing::RunCli;
+using Result = roadschool::testing::CliResult;
 
 std::string Smoke() { return std::string(ROADSCHOOL_SOURCE_DIR) + "/scenarios/smoke.yaml"; }
 

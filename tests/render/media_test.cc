@@ -13,24 +13,14 @@
 #include "roadschool/io/image.h"
 #include "roadschool/io/video.h"
 
+#include "test_util.h"
+
 namespace roadschool::io {
 namespace {
 namespace fs = std::filesystem;
 
-struct Result {
-  int code;
-  std::string out;
-};
-
-Result RunCli(const std::string& args) {
-  const std::string cmd = std::string(ROADSCHOOL_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (size_t n = fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), out};
-}
+using roadschool::testing::RunCli;
+using Result = roadschool::testing::CliResult;
 
 fs::path TempDir(const std::string& name) {
   const fs::path dir =
