@@ -272,10 +272,6 @@ TEST(Criteria, MinimumSpeedIsRecordedNotScored) {
 
 TEST(Criteria, ComfortAndTimeToCollision) {
   Follower f;
-  const Outcome o = RunEpisode(Route("grid", "A0B0", "B0C0"), f, 400, [](sim::Simulation& sim, const sim::WorldModel& m) {
-    sim.traffic().AddStoppedVehicle("A0B0", m.net->lanes()[m.path.segments().front().lane].index, 80.0, 1e4);
-  });
-  (void)o;
   const sim::WorldModel model = sim::BuildWorldModel(Route("grid", "A0B0", "B0C0"), Net("grid"));
   sim::Simulation sim(model);
   sim.traffic().AddStoppedVehicle("A0B0", model.net->lanes()[model.path.segments().front().lane].index, 80.0, 1e4);
