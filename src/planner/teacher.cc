@@ -170,6 +170,8 @@ bool Teacher::FoesComing(size_t i, const sim::WorldState& s) const {
     }
     const double to_line = lane.length_m - lane.Project(a.pose.Position()) - 0.5 * a.length_m;
     if (a.speed_mps > 1.0 && to_line / a.speed_mps < horizon_s) return true;
+    // one pulling away from its own stop line is on its way in
+    if (a.speed_mps > 0.3 && to_line < 6.0) return true;
   }
   return false;
 }
@@ -334,6 +336,10 @@ TeacherOutput Teacher::Plan(const sim::WorldState& s) {
       crossing.Project(a.pose.Position(), &d);
       const bool on_crossing = a.lane == c.crossing_lane || d < 0.5 * crossing.width_m;
       const bool stepping_on = d < 0.5 * crossing.width_m + 1.5 && a.speed_mps > 0.3;
+      // one still far along the crossing is let be if we are over it well before it reaches us
+      const double to_us_s = std::max(0.0, Norm(a.pose.Position() - meet) - 2.5) / std::max(a.speed_mps, 0.3);
+      const double clear_s = (c.s_m + 0.5 * crossing.width_m + car.length_m - front_s) / std::max(v, 0.5);
+      if (v > 2.0 && clear_s + 1.5 < to_us_s) continue;
       if (on_crossing || stepping_on) {
         // stop with the bumper a metre before the crossing's near edge, wider where it is oblique
         double heading, crossing_heading;
