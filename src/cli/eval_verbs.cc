@@ -53,6 +53,7 @@ Verb AddEval(CLI::App& app) {
                         "wall-clock seconds a route may take (0: 60 + 2 x its time limit)");
   v.command->add_flag("--quiet", a->o.quiet, "no progress lines");
   v.command->add_option("--videos", a->o.videos_dir, "write a video of every route into this folder");
+  v.command->add_option("--traffic", a->o.traffic, "run every route at this density: empty, regular, dense");
   v.run = [a] {
     a->o.suite_file = DataFile(a->o.suite_file);
     if (!a->o.videos_dir.empty()) std::filesystem::create_directories(a->o.videos_dir);
@@ -66,7 +67,7 @@ Verb AddEval(CLI::App& app) {
 
 Verb AddEvalWorker(CLI::App& app) {
   struct Args {
-    std::string suite, agent, track = "sensors", record, log, video;
+    std::string suite, agent, track = "sensors", record, log, video, traffic;
     int route_index = 0, repetition = 0, index = 0;
   };
   auto a = std::make_shared<Args>();
@@ -81,6 +82,7 @@ Verb AddEvalWorker(CLI::App& app) {
   v.command->add_option("--record", a->record)->required();
   v.command->add_option("--log", a->log);
   v.command->add_option("--video", a->video);
+  v.command->add_option("--traffic", a->traffic);
   v.run = [a] {
     const io::Suite suite = io::LoadSuite(a->suite);
     if (a->route_index < 0 || a->route_index >= static_cast<int>(suite.routes.size())) {
@@ -94,6 +96,7 @@ Verb AddEvalWorker(CLI::App& app) {
     run.track = ParseTrack(a->track);
     run.run_log = a->log;
     run.video = a->video;
+    run.traffic = a->traffic;
     std::unique_ptr<RunVideo> video;
     eval::StepHook hook;
     if (!a->video.empty()) {

@@ -34,6 +34,10 @@ RouteRecord RunRoute(const io::Suite& suite, const RouteRun& run, const StepHook
   const sim::RouteSpec& spec0 = suite.routes.at(run.route_index);
   sim::RouteSpec spec = spec0;
   spec.seed = spec0.seed + static_cast<uint64_t>(run.repetition);
+  if (!run.traffic.empty()) {
+    spec.traffic = run.traffic;
+    spec.vehicles = -1;
+  }
   const sim::WorldModel model = sim::BuildWorldModel(spec, suite.NetworkOf(spec0));
 
   RouteRecord r;
@@ -155,6 +159,9 @@ struct Worker {
 int RunEval(const EvalOptions& o, std::ostream& log) {
   const io::Suite suite = io::LoadSuite(o.suite_file);
   if (o.jobs < 1 || o.jobs > 256) throw InputError("--jobs must be in [1, 256]");
+  if (!o.traffic.empty() && o.traffic != "empty" && o.traffic != "regular" && o.traffic != "dense") {
+    throw InputError("--traffic: unknown density '" + o.traffic + "' (empty, regular or dense)");
+  }
   if (o.repetitions < 1) throw InputError("--repetitions must be >= 1");
   if (o.shard_count < 1 || o.shard_index < 0 || o.shard_index >= o.shard_count) {
     throw InputError("--shard i/N needs 0 <= i < N");
@@ -182,6 +189,7 @@ int RunEval(const EvalOptions& o, std::ostream& log) {
                                        {"track", results.track},
                                        {"repetitions", o.repetitions},
                                        {"shard", std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count)},
+                                       {"traffic", o.traffic.empty() ? "per route" : o.traffic},
                                        {"dt_s", sim::kDefaultDt_s}}
                             .dump();
   std::error_code ec;
@@ -205,6 +213,7 @@ int RunEval(const EvalOptions& o, std::ostream& log) {
     if (done) continue;
     run.agent = o.agent;
     run.track = o.track;
+    run.traffic = o.traffic;
     const std::string name = suite.routes[run.route_index].id + "_rep" + std::to_string(run.repetition);
     run.run_log = logs_dir + "/" + name + ".rslog";
     if (!o.videos_dir.empty()) run.video = (fs::path(o.videos_dir) / (name + ".mp4")).string();
@@ -270,6 +279,10 @@ int RunEval(const EvalOptions& o, std::ostream& log) {
                                        "--index", std::to_string(w.run.index),
                                        "--agent", o.agent, "--track", agents::TrackName(o.track),
                                        "--record", w.record_file, "--log", w.run.run_log};
+      if (!w.run.traffic.empty()) {
+        args.push_back("--traffic");
+        args.push_back(w.run.traffic);
+      }
       if (!w.run.video.empty()) {
         args.push_back("--video");
         args.push_back(w.run.video);

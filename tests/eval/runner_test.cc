@@ -278,6 +278,21 @@ TEST(Eval, RefusesBadInputWithExitTwo) {
                         "godmode"}),
             2);
   EXPECT_FALSE(fs::exists(dir / "a.json"));
+  EXPECT_EQ(Roadschool({"eval", "--suite", suite, "--agent", "idle", "--out", (dir / "d.json").string(), "--traffic",
+                        "jammed"}),
+            2);
+}
+
+TEST(Eval, RunsEveryRouteAtAChosenDensity) {
+  const fs::path dir = Fresh("density");
+  const std::string out = (dir / "e.json").string();
+  ASSERT_EQ(Roadschool({"eval", "--suite", ShortSuite(dir), "--agent", kAgent, "--out", out, "--traffic", "empty"}), 0);
+  const json j = Load(out);
+  EXPECT_EQ(j.at("roadschool").at("config").at("traffic"), "empty");
+  // with no traffic there is nobody to compare speeds with: no minimum-speed events
+  for (const json& r : j.at("_checkpoint").at("records")) {
+    EXPECT_TRUE(r.at("infractions").at("min_speed_infractions").empty());
+  }
 }
 
 }  // namespace

@@ -25,6 +25,7 @@ struct RouteRun {
   agents::Track track = agents::Track::kSensors;
   std::string run_log;      // where to write the run log ("" = none)
   std::string video;        // the route's video, written by the caller's StepHook ("" = none)
+  std::string traffic;      // overrides the route's density (empty | regular | dense; "" = the suite's)
 };
 
 /// Called after every step of RunRoute (for videos and live views).
@@ -50,6 +51,7 @@ struct EvalOptions {
   double route_wall_limit_s = 0.0; // per route; 0: 60 s + 2 x its simulated time limit
   bool quiet = false;
   std::string videos_dir;          // a video of every route here ("" = none)
+  std::string traffic;             // every route at this density ("" = each route's own)
 };
 
 /// The routes of a run in this shard: (index, route index, repetition).
