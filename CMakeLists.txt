@@ -87,6 +87,12 @@ roadschool_module(media SOURCES src/io/image.cc src/io/video.cc
 target_sources(roadschool_tools PRIVATE src/cli/render_bench.cc)
 target_link_libraries(roadschool_tools PUBLIC roadschool_render roadschool_media)
 target_sources(roadschool PRIVATE src/cli/snapshot.cc src/cli/run_video.cc src/cli/render_log.cc)
+
+# learn: teacher datasets (HDF5 is private to it)
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
+roadschool_module(learn SOURCES src/learn/dataset.cc DEPS roadschool_core PRIVATE_DEPS PkgConfig::HDF5)
+target_sources(roadschool PRIVATE src/cli/collect.cc)
+target_link_libraries(roadschool PRIVATE roadschool_learn)
 # libsumocpp pulls in libGL.so.1: OSMesa goes first on the link line of a binary with both
 get_target_property(roadschool_exe_libs roadschool LINK_LIBRARIES)
 set_property(TARGET roadschool PROPERTY LINK_LIBRARIES PkgConfig::OSMESA ${roadschool_exe_libs})

@@ -61,6 +61,7 @@ vehicle::Controls TeacherAgent::RunStep(const Observation& obs, double time_s) {
 }
 
 const char* TeacherAgent::reason() const { return planner::ReasonName(impl_->last.reason); }
+int TeacherAgent::reason_code() const { return static_cast<int>(impl_->last.reason); }
 const std::vector<Vec2>& TeacherAgent::waypoints() const { return impl_->last.waypoints; }
 
 }  // namespace roadschool::agents

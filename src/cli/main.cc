@@ -15,7 +15,8 @@ int main(int argc, char** argv) {
                                         cli::AddDrive(app),      cli::AddEval(app),
                                         cli::AddMerge(app),      cli::AddLeaderboard(app),
                                         cli::AddBench(app),      cli::AddEvalWorker(app),
-                                        cli::AddSnapshot(app),   cli::AddRender(app)};
+                                        cli::AddSnapshot(app),   cli::AddRender(app),
+                                        cli::AddCollect(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -27,5 +27,6 @@ Verb AddEvalWorker(CLI::App& app);   // eval_verbs.cc
 Verb AddMerge(CLI::App& app);        // eval_verbs.cc
 Verb AddLeaderboard(CLI::App& app);  // eval_verbs.cc
 Verb AddRender(CLI::App& app);       // render_log.cc
+Verb AddCollect(CLI::App& app);      // collect.cc
 
 }  // namespace roadschool::cli

@@ -49,8 +49,9 @@ class TeacherAgent : public Agent {
   Track track() const override { return Track::kPrivileged; }
   SensorSpec sensors() const override { return {true, false, 0}; }
   vehicle::Controls RunStep(const Observation& obs, double time_s) override;
-  /// The last plan's reason and waypoints (labels for students, HUD).
+  /// The last plan's reason (name and planner::Reason value) and waypoints (labels for students, HUD).
   const char* reason() const;
+  int reason_code() const;
   const std::vector<Vec2>& waypoints() const;
 
  private:

@@ -1,0 +1,55 @@
+#pragma once
+// Teacher demonstrations: one HDF5 file per episode, readable with h5py and no
+// roadschool code (schema: docs/datasets.md). Written step by step into
+// chunked, extendible datasets, to a temporary file renamed on Close.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+namespace roadschool::learn {
+
+/// What an episode file says of itself (HDF5 attributes of the root group).
+struct EpisodeMeta {
+  std::string suite, route, map, condition, agent;
+  uint64_t seed = 0;
+  double dt_s = 0.05;
+  int camera_width = 0, camera_height = 0;           // [px]
+  int bev_channels = 0, bev_height = 0, bev_width = 0;
+  int waypoints = 8;                                  // planned points per step
+  std::string config_json;                           // the resolved collect config
+};
+
+/// One step's sample. Pointers must hold the sizes the meta declares.
+struct Sample {
+  const uint8_t* camera = nullptr;  // [H, W, 3] RGB
+  const uint8_t* bev = nullptr;     // [C, H, W]
+  float speed_mps = 0.0f;
+  int8_t command = 0;               // agents::Command
+  float target_point[2] = {0, 0};   // [m] ego frame
+  int8_t light_ahead = 0;           // 0 none, 1 red, 2 amber, 3 green (the next light of the route within 50 m)
+  float controls[3] = {0, 0, 0};    // the teacher's steer, throttle, brake
+  const float* waypoints = nullptr; // [waypoints, 2] ego frame
+  int8_t reason = 0;                // planner::Reason
+};
+
+class EpisodeWriter {
+ public:
+  /// Creates `path` (as a temporary beside it until Close); InputError if it cannot.
+  EpisodeWriter(const std::string& path, const EpisodeMeta& meta);
+  ~EpisodeWriter();
+  EpisodeWriter(const EpisodeWriter&) = delete;
+  EpisodeWriter& operator=(const EpisodeWriter&) = delete;
+  void Append(const Sample& sample);
+  /// Flushes and moves the file into place.
+  void Close();
+  int64_t steps() const { return steps_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::string path_, tmp_;
+  int64_t steps_ = 0;
+};
+
+}  // namespace roadschool::learn

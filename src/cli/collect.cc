@@ -1,0 +1,171 @@
+// roadschool collect: teacher demonstrations, one HDF5 file per episode plus a
+// manifest (docs/datasets.md).
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+#include "roadschool/agents/builtin.h"
+#include "roadschool/core/timer.h"
+#include "roadschool/io/suite.h"
+#include "roadschool/learn/dataset.h"
+#include "roadschool/render/bev.h"
+#include "roadschool/render/renderer.h"
+#include "verbs.h"
+
+namespace roadschool::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Quote(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+// the state of the next light of the route within 50 m: 0 none, 1 red, 2 amber, 3 green
+int8_t LightAhead(const sim::WorldModel& m, const sim::WorldState& s) {
+  const double front = s.route_s_m + 0.5 * m.vehicle.length_m;
+  for (const map::JunctionEntry& j : m.path.junctions()) {
+    if (j.control != map::Control::kTrafficLight || j.s_m < front - 0.5) continue;
+    if (j.s_m - front > 50.0) return 0;
+    for (const LightState& l : s.lights) {
+      if (l.id != j.tl || j.link_index >= static_cast<int>(l.state.size())) continue;
+      const char c = l.state[j.link_index];
+      return c == 'r' || c == 'u' ? 1 : (c == 'y' || c == 'Y') ? 2 : (c == 'g' || c == 'G') ? 3 : 0;
+    }
+    return 0;
+  }
+  return 0;
+}
+
+// renders what the teacher sees, lets it act, and records the pair
+class Recorder : public sim::Driver {
+ public:
+  Recorder(const sim::WorldModel& model, learn::EpisodeWriter* writer)
+      : model_(model), renderer_(model), driver_(&teacher_, model), writer_(writer) {}
+  vehicle::Controls Act(const sim::WorldModel& model, const sim::WorldState& s) override {
+    renderer_.RenderCamera(s, 0, &camera_);
+    renderer_.RenderBev(s, &bev_);
+    const vehicle::Controls c = driver_.Act(model, s);
+    const agents::Measurements& m = driver_.last_measurements();
+    learn::Sample x;
+    x.camera = camera_.rgb.data();
+    x.bev = bev_.data.data();
+    x.speed_mps = static_cast<float>(m.speed_mps);
+    x.command = static_cast<int8_t>(m.command);
+    x.target_point[0] = static_cast<float>(m.target_point.x);
+    x.target_point[1] = static_cast<float>(m.target_point.y);
+    x.light_ahead = LightAhead(model_, s);
+    x.controls[0] = static_cast<float>(c.steer);
+    x.controls[1] = static_cast<float>(c.throttle);
+    x.controls[2] = static_cast<float>(c.brake);
+    waypoints_.clear();
+    for (const Vec2& w : teacher_.waypoints()) waypoints_.push_back(static_cast<float>(w.x)), waypoints_.push_back(static_cast<float>(w.y));
+    waypoints_.resize(16, 0.0f);
+    x.waypoints = waypoints_.data();
+    x.reason = static_cast<int8_t>(teacher_.reason_code());
+    writer_->Append(x);
+    return c;
+  }
+  const render::Image& camera() const { return camera_; }
+  const render::BevImage& bev() const { return bev_; }
+  render::Renderer& renderer() { return renderer_; }
+
+ private:
+  const sim::WorldModel& model_;
+  render::Renderer renderer_;
+  agents::TeacherAgent teacher_;
+  agents::AgentDriver driver_;
+  learn::EpisodeWriter* writer_;
+  render::Image camera_;
+  render::BevImage bev_;
+  std::vector<float> waypoints_;
+};
+
+}  // namespace
+
+Verb AddCollect(CLI::App& app) {
+  struct Args {
+    std::string suite, agent = "teacher", out;
+    int64_t max_steps = 0;
+  };
+  auto a = std::make_shared<Args>();
+  Verb v;
+  v.command = app.add_subcommand("collect", "record teacher demonstrations: HDF5 episodes and a manifest");
+  v.command->add_option("--suite", a->suite, "suite file, e.g. scenarios/train.yaml")->required();
+  v.command->add_option("--agent", a->agent, "the demonstrator (teacher)")->capture_default_str();
+  v.command->add_option("--out", a->out, "dataset folder, e.g. data/train")->required();
+  v.command->add_option("--max-steps", a->max_steps, "at most this many steps a route (0: to its end)");
+  v.run = [a] {
+    if (a->agent != "teacher") throw InputError("collect: --agent must be teacher (the only agent that gives labels)");
+    const io::Suite suite = io::LoadSuite(DataFile(a->suite));
+    if (fs::exists(fs::path(a->out) / "manifest.json")) {
+      throw InputError(a->out + ": holds a dataset already; choose another --out");
+    }
+    fs::create_directories(a->out);
+    std::ostringstream episodes;
+    int64_t frames = 0;
+    Timer clock;
+    for (size_t i = 0; i < suite.routes.size(); ++i) {
+      const sim::RouteSpec& route = suite.routes[i];
+      const sim::WorldModel model = sim::BuildWorldModel(route, suite.NetworkOf(route));
+      learn::EpisodeMeta meta;
+      meta.suite = suite.name;
+      meta.route = route.id;
+      meta.map = route.map;
+      meta.condition = route.condition;
+      meta.agent = a->agent;
+      meta.seed = route.seed;
+      meta.dt_s = model.dt_s;
+      const std::string file = route.id + "_rep0.h5";
+      std::unique_ptr<Recorder> recorder;
+      {
+        // the sizes come from the renderer's defaults
+        render::Renderer probe(model);
+        sim::WorldState empty;
+        render::Image cam;
+        render::BevImage bev;
+        probe.RenderCamera(empty, 0, &cam);
+        probe.RenderBev(empty, &bev);
+        meta.camera_width = cam.width, meta.camera_height = cam.height;
+        meta.bev_channels = bev.channels, meta.bev_height = bev.height, meta.bev_width = bev.width;
+      }
+      meta.config_json = "{\"suite_file\": " + Quote(suite.file) + ", \"agent\": " + Quote(a->agent) +
+                         ", \"max_steps\": " + std::to_string(a->max_steps) + "}";
+      learn::EpisodeWriter writer((fs::path(a->out) / file).string(), meta);
+      Recorder rec(model, &writer);
+      sim::Simulation sim(model);
+      sim.Run(rec, a->max_steps);
+      writer.Close();
+      frames += writer.steps();
+      episodes << (i ? ",\n    " : "") << "{\"file\": " << Quote(file) << ", \"route\": " << Quote(route.id)
+               << ", \"frames\": " << writer.steps() << ", \"end\": " << Quote(sim::EndReasonName(sim.state().end))
+               << "}";
+      const double per = clock.Seconds() / (i + 1);
+      std::fprintf(stderr, "[%zu/%zu] %-28s %6lld frames  %s  ETA %.0f s\n", i + 1, suite.routes.size(),
+                   route.id.c_str(), static_cast<long long>(writer.steps()), sim::EndReasonName(sim.state().end),
+                   per * static_cast<double>(suite.routes.size() - i - 1));
+    }
+    const std::string manifest = "{\n  \"format\": \"roadschool dataset 1\",\n  \"suite\": " + Quote(suite.name) +
+                                 ",\n  \"suite_file\": " + Quote(suite.file) + ",\n  \"agent\": " + Quote(a->agent) +
+                                 ",\n  \"episodes_count\": " + std::to_string(suite.routes.size()) +
+                                 ",\n  \"frames\": " + std::to_string(frames) + ",\n  \"episodes\": [\n    " +
+                                 episodes.str() + "\n  ]\n}\n";
+    const std::string tmp = (fs::path(a->out) / "manifest.json.tmp").string();
+    std::ofstream(tmp) << manifest;
+    fs::rename(tmp, fs::path(a->out) / "manifest.json");
+    std::printf("collect: %s: %zu episodes, %lld frames (%.1f s)\n", a->out.c_str(), suite.routes.size(),
+                static_cast<long long>(frames), clock.Seconds());
+    return 0;
+  };
+  return v;
+}
+
+}  // namespace roadschool::cli

@@ -1,0 +1,157 @@
+#include "roadschool/learn/dataset.h"
+
+#include <hdf5.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <vector>
+
+#include "roadschool/core/types.h"
+
+namespace roadschool::learn {
+namespace {
+
+// an extendible dataset of `type` with rows of shape `row`, one chunk a row
+struct Column {
+  hid_t set = -1;
+  hid_t type = -1;
+  std::vector<hsize_t> row;
+
+  void Create(hid_t file, const char* name, hid_t t, std::vector<hsize_t> shape, bool compress) {
+    type = t;
+    row = std::move(shape);
+    std::vector<hsize_t> dims = {0}, max = {H5S_UNLIMITED}, chunk = {1};
+    for (hsize_t d : row) dims.push_back(d), max.push_back(d), chunk.push_back(d);
+    const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), max.data());
+    const hid_t props = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(props, static_cast<int>(chunk.size()), chunk.data());
+    if (compress) {
+      H5Pset_shuffle(props);
+      H5Pset_deflate(props, 1);
+    }
+    const hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
+    H5Pset_create_intermediate_group(lcpl, 1);
+    set = H5Dcreate2(file, name, type, space, lcpl, props, H5P_DEFAULT);
+    H5Pclose(lcpl);
+    H5Pclose(props);
+    H5Sclose(space);
+  }
+
+  bool Append(hsize_t n, const void* data) {
+    std::vector<hsize_t> size = {n + 1}, start = {n}, count = {1};
+    for (hsize_t d : row) size.push_back(d), start.push_back(0), count.push_back(d);
+    if (H5Dset_extent(set, size.data()) < 0) return false;
+    const hid_t file_space = H5Dget_space(set);
+    H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+    const hid_t mem_space = H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr);
+    const herr_t err = H5Dwrite(set, type, mem_space, file_space, H5P_DEFAULT, data);
+    H5Sclose(mem_space);
+    H5Sclose(file_space);
+    return err >= 0;
+  }
+
+  void Close() {
+    if (set >= 0) H5Dclose(set);
+    set = -1;
+  }
+};
+
+void Attr(hid_t obj, const char* name, const std::string& value) {
+  const hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, value.empty() ? 1 : value.size());
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t a = H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(a, type, value.empty() ? "" : value.c_str());
+  H5Aclose(a);
+  H5Sclose(space);
+  H5Tclose(type);
+}
+
+void Attr(hid_t obj, const char* name, double value) {
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t a = H5Acreate2(obj, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(a, H5T_NATIVE_DOUBLE, &value);
+  H5Aclose(a);
+  H5Sclose(space);
+}
+
+}  // namespace
+
+struct EpisodeWriter::Impl {
+  hid_t file = -1;
+  Column camera, bev, speed, command, target, light, controls, waypoints, reason;
+};
+
+EpisodeWriter::EpisodeWriter(const std::string& path, const EpisodeMeta& m)
+    : impl_(std::make_unique<Impl>()), path_(path) {
+  const std::filesystem::path p(path);
+  if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
+  tmp_ = path + ".tmp." + std::to_string(::getpid());
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors come back as codes, reported by us
+  Impl& d = *impl_;
+  d.file = H5Fcreate(tmp_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (d.file < 0) throw InputError(path + ": cannot create the episode file (is the folder writable?)");
+  const hsize_t ch = m.camera_height, cw = m.camera_width;
+  d.camera.Create(d.file, "camera/front", H5T_NATIVE_UINT8, {ch, cw, 3}, true);
+  d.bev.Create(d.file, "bev", H5T_NATIVE_UINT8,
+               {static_cast<hsize_t>(m.bev_channels), static_cast<hsize_t>(m.bev_height),
+                static_cast<hsize_t>(m.bev_width)},
+               true);
+  d.speed.Create(d.file, "measurements/speed", H5T_NATIVE_FLOAT, {}, false);
+  d.command.Create(d.file, "measurements/command", H5T_NATIVE_INT8, {}, false);
+  d.target.Create(d.file, "measurements/target_point", H5T_NATIVE_FLOAT, {2}, false);
+  d.light.Create(d.file, "measurements/light_ahead", H5T_NATIVE_INT8, {}, false);
+  d.controls.Create(d.file, "teacher/controls", H5T_NATIVE_FLOAT, {3}, false);
+  d.waypoints.Create(d.file, "teacher/waypoints", H5T_NATIVE_FLOAT, {static_cast<hsize_t>(m.waypoints), 2}, false);
+  d.reason.Create(d.file, "teacher/reason", H5T_NATIVE_INT8, {}, false);
+  const hid_t root = H5Gopen2(d.file, "/", H5P_DEFAULT);
+  Attr(root, "format", "roadschool episode 1");
+  Attr(root, "suite", m.suite);
+  Attr(root, "route", m.route);
+  Attr(root, "map", m.map);
+  Attr(root, "condition", m.condition);
+  Attr(root, "agent", m.agent);
+  Attr(root, "seed", static_cast<double>(m.seed));
+  Attr(root, "dt_s", m.dt_s);
+  Attr(root, "config", m.config_json);
+  H5Gclose(root);
+}
+
+EpisodeWriter::~EpisodeWriter() {
+  Impl& d = *impl_;
+  if (d.file >= 0) {  // never closed: the temporary goes, nothing half-written is left
+    for (Column* c : {&d.camera, &d.bev, &d.speed, &d.command, &d.target, &d.light, &d.controls, &d.waypoints,
+                      &d.reason}) {
+      c->Close();
+    }
+    H5Fclose(d.file);
+    std::error_code ec;
+    std::filesystem::remove(tmp_, ec);
+  }
+}
+
+void EpisodeWriter::Append(const Sample& s) {
+  Impl& d = *impl_;
+  const hsize_t n = static_cast<hsize_t>(steps_);
+  const bool ok = d.camera.Append(n, s.camera) && d.bev.Append(n, s.bev) && d.speed.Append(n, &s.speed_mps) &&
+                  d.command.Append(n, &s.command) && d.target.Append(n, s.target_point) &&
+                  d.light.Append(n, &s.light_ahead) && d.controls.Append(n, s.controls) &&
+                  d.waypoints.Append(n, s.waypoints) && d.reason.Append(n, &s.reason);
+  if (!ok) throw InputError(path_ + ": writing the episode failed (disk full?)");
+  ++steps_;
+}
+
+void EpisodeWriter::Close() {
+  Impl& d = *impl_;
+  if (d.file < 0) return;
+  for (Column* c : {&d.camera, &d.bev, &d.speed, &d.command, &d.target, &d.light, &d.controls, &d.waypoints,
+                    &d.reason}) {
+    c->Close();
+  }
+  const herr_t err = H5Fclose(d.file);
+  d.file = -1;
+  if (err < 0) throw InputError(path_ + ": closing the episode file failed");
+  std::filesystem::rename(tmp_, path_);
+}
+
+}  // namespace roadschool::learn
