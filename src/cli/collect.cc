@@ -1,6 +1,10 @@
 // roadschool collect: teacher demonstrations, one HDF5 file per episode plus a
 // manifest (docs/datasets.md).
 
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +18,8 @@
 #include "roadschool/render/bev.h"
 #include "roadschool/render/renderer.h"
 #include "verbs.h"
+
+extern char** environ;
 
 namespace roadschool::cli {
 namespace {
@@ -89,12 +95,51 @@ class Recorder : public sim::Driver {
   std::vector<float> waypoints_;
 };
 
+struct EpisodeResult {
+  int64_t frames = 0;
+  std::string end;
+};
+
+// one route's episode into DIR/ROUTE_rep0.h5
+EpisodeResult CollectEpisode(const io::Suite& suite, const sim::RouteSpec& route, const std::string& out,
+                             const std::string& agent, int64_t max_steps) {
+  const sim::WorldModel model = sim::BuildWorldModel(route, suite.NetworkOf(route));
+  learn::EpisodeMeta meta;
+  meta.suite = suite.name;
+  meta.route = route.id;
+  meta.map = route.map;
+  meta.condition = route.condition;
+  meta.agent = agent;
+  meta.seed = route.seed;
+  meta.dt_s = model.dt_s;
+  {
+    // the sizes come from the renderer's defaults
+    render::Renderer probe(model);
+    sim::WorldState empty;
+    render::Image cam;
+    render::BevImage bev;
+    probe.RenderCamera(empty, 0, &cam);
+    probe.RenderBev(empty, &bev);
+    meta.camera_width = cam.width, meta.camera_height = cam.height;
+    meta.bev_channels = bev.channels, meta.bev_height = bev.height, meta.bev_width = bev.width;
+  }
+  meta.config_json = "{\"suite_file\": " + Quote(suite.file) + ", \"agent\": " + Quote(agent) +
+                     ", \"max_steps\": " + std::to_string(max_steps) + "}";
+  learn::EpisodeWriter writer((fs::path(out) / (route.id + "_rep0.h5")).string(), meta);
+  Recorder rec(model, &writer);
+  sim::Simulation sim(model);
+  sim.Run(rec, max_steps);
+  writer.Close();
+  return {writer.steps(), sim::EndReasonName(sim.state().end)};
+}
+
 }  // namespace
 
 Verb AddCollect(CLI::App& app) {
   struct Args {
-    std::string suite, agent = "teacher", out;
+    std::string suite, agent = "teacher", out, route;
     int64_t max_steps = 0;
+    int jobs = 1;
   };
   auto a = std::make_shared<Args>();
   Verb v;
@@ -103,55 +148,76 @@ Verb AddCollect(CLI::App& app) {
   v.command->add_option("--agent", a->agent, "the demonstrator (teacher)")->capture_default_str();
   v.command->add_option("--out", a->out, "dataset folder, e.g. data/train")->required();
   v.command->add_option("--max-steps", a->max_steps, "at most this many steps a route (0: to its end)");
+  v.command->add_option("--jobs", a->jobs, "worker processes at once (one route each)")->capture_default_str();
+  v.command->add_option("--route", a->route, "")->group("");  // a worker's one route (collect runs it)
   v.run = [a] {
     if (a->agent != "teacher") throw InputError("collect: --agent must be teacher (the only agent that gives labels)");
+    if (a->jobs < 1 || a->jobs > 256) throw InputError("collect: --jobs must be in [1, 256]");
     const io::Suite suite = io::LoadSuite(DataFile(a->suite));
+    if (!a->route.empty()) {
+      // worker: one episode, and a note of it for the manifest
+      const sim::RouteSpec* route = suite.FindRoute(a->route);
+      if (!route) throw InputError(suite.file + ": no route '" + a->route + "'");
+      const EpisodeResult r = CollectEpisode(suite, *route, a->out, a->agent, a->max_steps);
+      const fs::path note = fs::path(a->out) / (a->route + "_rep0.done");
+      std::ofstream(note.string() + ".tmp") << r.frames << " " << r.end << "\n";
+      fs::rename(note.string() + ".tmp", note);
+      return 0;
+    }
     if (fs::exists(fs::path(a->out) / "manifest.json")) {
       throw InputError(a->out + ": holds a dataset already; choose another --out");
     }
     fs::create_directories(a->out);
+    // workers: one process a route (libsumo holds one simulation per process)
+    const std::string exe = fs::canonical("/proc/self/exe").string();
+    setenv("OPENBLAS_NUM_THREADS", "1", 1);
+    setenv("LP_NUM_THREADS", "0", 1);
+    Timer clock;
+    size_t next = 0, done = 0;
+    std::vector<std::pair<pid_t, size_t>> running;
+    while (next < suite.routes.size() || !running.empty()) {
+      while (next < suite.routes.size() && static_cast<int>(running.size()) < a->jobs) {
+        std::vector<std::string> args = {exe, "collect", "--suite", suite.file, "--out", a->out, "--agent", a->agent,
+                                         "--max-steps", std::to_string(a->max_steps), "--route",
+                                         suite.routes[next].id};
+        std::vector<char*> argv;
+        for (auto& s : args) argv.push_back(s.data());
+        argv.push_back(nullptr);
+        pid_t pid;
+        if (posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv.data(), environ) != 0) {
+          throw InputError(exe + ": cannot start a collect worker");
+        }
+        running.push_back({pid, next++});
+      }
+      int status = 0;
+      const pid_t pid = wait(&status);
+      auto it = std::find_if(running.begin(), running.end(), [&](const auto& r) { return r.first == pid; });
+      if (it == running.end()) continue;
+      const std::string& id = suite.routes[it->second].id;
+      if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        throw InputError("collect: the worker for route '" + id + "' failed (status " + std::to_string(status) + ")");
+      }
+      running.erase(it);
+      ++done;
+      const double per = clock.Seconds() / done;
+      std::fprintf(stderr, "[%zu/%zu] %-28s ETA %.0f s\n", done, suite.routes.size(), id.c_str(),
+                   per * static_cast<double>(suite.routes.size() - done) / a->jobs);
+    }
+    // the manifest, from the workers' notes, in suite order
     std::ostringstream episodes;
     int64_t frames = 0;
-    Timer clock;
     for (size_t i = 0; i < suite.routes.size(); ++i) {
-      const sim::RouteSpec& route = suite.routes[i];
-      const sim::WorldModel model = sim::BuildWorldModel(route, suite.NetworkOf(route));
-      learn::EpisodeMeta meta;
-      meta.suite = suite.name;
-      meta.route = route.id;
-      meta.map = route.map;
-      meta.condition = route.condition;
-      meta.agent = a->agent;
-      meta.seed = route.seed;
-      meta.dt_s = model.dt_s;
-      const std::string file = route.id + "_rep0.h5";
-      std::unique_ptr<Recorder> recorder;
-      {
-        // the sizes come from the renderer's defaults
-        render::Renderer probe(model);
-        sim::WorldState empty;
-        render::Image cam;
-        render::BevImage bev;
-        probe.RenderCamera(empty, 0, &cam);
-        probe.RenderBev(empty, &bev);
-        meta.camera_width = cam.width, meta.camera_height = cam.height;
-        meta.bev_channels = bev.channels, meta.bev_height = bev.height, meta.bev_width = bev.width;
-      }
-      meta.config_json = "{\"suite_file\": " + Quote(suite.file) + ", \"agent\": " + Quote(a->agent) +
-                         ", \"max_steps\": " + std::to_string(a->max_steps) + "}";
-      learn::EpisodeWriter writer((fs::path(a->out) / file).string(), meta);
-      Recorder rec(model, &writer);
-      sim::Simulation sim(model);
-      sim.Run(rec, a->max_steps);
-      writer.Close();
-      frames += writer.steps();
-      episodes << (i ? ",\n    " : "") << "{\"file\": " << Quote(file) << ", \"route\": " << Quote(route.id)
-               << ", \"frames\": " << writer.steps() << ", \"end\": " << Quote(sim::EndReasonName(sim.state().end))
-               << "}";
-      const double per = clock.Seconds() / (i + 1);
-      std::fprintf(stderr, "[%zu/%zu] %-28s %6lld frames  %s  ETA %.0f s\n", i + 1, suite.routes.size(),
-                   route.id.c_str(), static_cast<long long>(writer.steps()), sim::EndReasonName(sim.state().end),
-                   per * static_cast<double>(suite.routes.size() - i - 1));
+      const std::string& id = suite.routes[i].id;
+      const fs::path note = fs::path(a->out) / (id + "_rep0.done");
+      std::ifstream in(note);
+      int64_t n = 0;
+      std::string end;
+      in >> n;
+      std::getline(in >> std::ws, end);
+      fs::remove(note);
+      frames += n;
+      episodes << (i ? ",\n    " : "") << "{\"file\": " << Quote(id + "_rep0.h5") << ", \"route\": " << Quote(id)
+               << ", \"frames\": " << n << ", \"end\": " << Quote(end) << "}";
     }
     const std::string manifest = "{\n  \"format\": \"roadschool dataset 1\",\n  \"suite\": " + Quote(suite.name) +
                                  ",\n  \"suite_file\": " + Quote(suite.file) + ",\n  \"agent\": " + Quote(a->agent) +
@@ -161,8 +227,9 @@ Verb AddCollect(CLI::App& app) {
     const std::string tmp = (fs::path(a->out) / "manifest.json.tmp").string();
     std::ofstream(tmp) << manifest;
     fs::rename(tmp, fs::path(a->out) / "manifest.json");
-    std::printf("collect: %s: %zu episodes, %lld frames (%.1f s)\n", a->out.c_str(), suite.routes.size(),
-                static_cast<long long>(frames), clock.Seconds());
+    std::printf("collect: %s: %zu episodes, %lld frames (%.1f s, %d worker%s)\n", a->out.c_str(),
+                suite.routes.size(), static_cast<long long>(frames), clock.Seconds(), a->jobs,
+                a->jobs == 1 ? "" : "s");
     return 0;
   };
   return v;

@@ -19,8 +19,14 @@ TEST(Collect, WritesEpisodesThatH5pyReads) {
   const fs::path dir = fs::temp_directory_path() / ("roadschool_collect_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   const auto r = RunCli("collect --suite " + Source("scenarios/smoke.yaml") + " --out " + dir.string() +
-                        " --max-steps 60");
+                        " --max-steps 60 --jobs 2");
   ASSERT_EQ(r.code, 0) << r.out;
+  // the same data, bit for bit, from one worker
+  const fs::path one = dir.string() + "_one";
+  fs::remove_all(one);
+  const auto r1 = RunCli("collect --suite " + Source("scenarios/smoke.yaml") + " --out " + one.string() +
+                         " --max-steps 60 --jobs 1");
+  ASSERT_EQ(r1.code, 0) << r1.out;
   ASSERT_TRUE(fs::exists(dir / "manifest.json"));
   // a Python user's view of the data
   const fs::path script = dir / "check.py";
@@ -40,9 +46,12 @@ for e in m['episodes']:
     assert f['camera/front'][T - 1].std() > 5, 'a blank picture'
     assert f.attrs['route'].decode() == e['route']
     assert f['measurements/command'].dtype == np.int8
+    g = h5py.File(sys.argv[2] + '/' + e['file'], 'r')
+    for k in ['camera/front', 'bev', 'teacher/controls', 'teacher/waypoints', 'measurements/target_point']:
+        assert np.array_equal(f[k][:], g[k][:]), k + ' differs between 2 workers and 1'
 print('ok')
 )";
-  const std::string cmd = "/usr/bin/python3 " + script.string() + " " + dir.string() + " 2>&1";
+  const std::string cmd = "/usr/bin/python3 " + script.string() + " " + dir.string() + " " + one.string() + " 2>&1";
   FILE* pipe = popen(cmd.c_str(), "r");
   char buf[512];
   std::string out;
