@@ -248,6 +248,12 @@ TeacherOutput Teacher::Plan(const sim::WorldState& s) {
     if (sa > ego_s && std::abs(lat) < half) {
       const double along = a.speed_mps * std::cos(rel);
       const double gap = sa - ego_s - 0.5 * car.length_m - lengthwise;
+      // a pedestrian walking across leaves the corridor before we get there: let it
+      const double across_speed = a.speed_mps * std::sin(rel);
+      if (a.kind == ActorKind::kPedestrian && std::abs(across_speed) > 0.5 && gap > 3.0) {
+        const double to_leave_s = (half + (across_speed > 0 ? -lat : lat)) / std::abs(across_speed);
+        if (gap / std::max(v, 0.5) > to_leave_s + 1.5) continue;
+      }
       const double s0 = a.kind == ActorKind::kPedestrian ? 2.0 : config_.gap_min_m;
       if (along < 0.5) {
         stop_at(front_s + gap - s0 + config_.stop_gap_m, why);  // standing: a stop line before it
@@ -335,12 +341,25 @@ TeacherOutput Teacher::Plan(const sim::WorldState& s) {
       double d;
       crossing.Project(a.pose.Position(), &d);
       const bool on_crossing = a.lane == c.crossing_lane || d < 0.5 * crossing.width_m;
+      // before entering the junction whose exit the crossing guards, look wider: do not enter
+      // to stop inside it for someone about to step on
+      bool before_junction = false;
+      for (const map::JunctionEntry& j : path.junctions()) {
+        before_junction |= front_s < j.s_m && c.s_m >= j.s_m && c.s_m <= j.exit_s_m + 6.0;
+      }
+      // (when pulling away, e.g. from a stop line; at speed, a late stop would leave us on the crossing)
       const bool stepping_on = d < 0.5 * crossing.width_m + 1.5 && a.speed_mps > 0.3;
+      // ... and only for someone walking towards the crossing
+      bool approaching = false;
+      if (before_junction && v < 2.0 && d < 0.5 * crossing.width_m + 4.0 && d > 1e-3) {
+        const Vec2 q = crossing.PointAt(crossing.Project(a.pose.Position()));
+        approaching = Dot(a.speed_mps * a.pose.Heading(), (1.0 / d) * (q - a.pose.Position())) > 0.3;
+      }
       // one still far along the crossing is let be if we are over it well before it reaches us
       const double to_us_s = std::max(0.0, Norm(a.pose.Position() - meet) - 2.5) / std::max(a.speed_mps, 0.3);
       const double clear_s = (c.s_m + 0.5 * crossing.width_m + car.length_m - front_s) / std::max(v, 0.5);
       if (v > 2.0 && clear_s + 1.5 < to_us_s) continue;
-      if (on_crossing || stepping_on) {
+      if (on_crossing || stepping_on || approaching) {
         // stop with the bumper a metre before the crossing's near edge, wider where it is oblique
         double heading, crossing_heading;
         path.PointAt(c.s_m, &heading);
