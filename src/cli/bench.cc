@@ -1,6 +1,5 @@
 #include "bench.h"
 
-#include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 
@@ -13,9 +12,9 @@
 #include "agent_bench.h"
 #include "roadschool/agents/builtin.h"
 #include "render_bench.h"
+#include "roadschool/core/process.h"
 #include "roadschool/core/timer.h"
 
-extern char** environ;
 
 namespace roadschool::tools {
 
@@ -70,11 +69,8 @@ double MeasureDrivePeakRssMb(const std::string& exe, const std::string& suite_fi
   const std::string steps = std::to_string(max_steps);
   std::vector<std::string> args = {exe,     "drive", "--suite", suite_file, "--route", route_id,
                                    "--agent", "idle", "--max-steps", steps, "--quiet"};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid;
-  if (posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv.data(), environ) != 0) return -1.0;
+  const pid_t pid = SpawnProcess(args);
+  if (pid < 0) return -1.0;
   int status = 0;
   struct rusage usage {};
   if (wait4(pid, &status, 0, &usage) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1.0;

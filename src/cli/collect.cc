@@ -1,7 +1,6 @@
 // roadschool collect: teacher demonstrations, one HDF5 file per episode plus a
 // manifest (docs/datasets.md).
 
-#include <spawn.h>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -12,14 +11,13 @@
 #include <sstream>
 
 #include "roadschool/agents/builtin.h"
+#include "roadschool/core/process.h"
 #include "roadschool/core/timer.h"
 #include "roadschool/io/suite.h"
 #include "roadschool/learn/dataset.h"
 #include "roadschool/render/bev.h"
 #include "roadschool/render/renderer.h"
 #include "verbs.h"
-
-extern char** environ;
 
 namespace roadschool::cli {
 namespace {
@@ -41,12 +39,8 @@ int8_t LightAhead(const sim::WorldModel& m, const sim::WorldState& s) {
   for (const map::JunctionEntry& j : m.path.junctions()) {
     if (j.control != map::Control::kTrafficLight || j.s_m < front - 0.5) continue;
     if (j.s_m - front > 50.0) return 0;
-    for (const LightState& l : s.lights) {
-      if (l.id != j.tl || j.link_index >= static_cast<int>(l.state.size())) continue;
-      const char c = l.state[j.link_index];
-      return c == 'r' || c == 'u' ? 1 : (c == 'y' || c == 'Y') ? 2 : (c == 'g' || c == 'G') ? 3 : 0;
-    }
-    return 0;
+    const char c = sim::LinkState(s.lights, j.tl, j.link_index);
+    return c == 'r' || c == 'u' ? 1 : (c == 'y' || c == 'Y') ? 2 : (c == 'g' || c == 'G') ? 3 : 0;
   }
   return 0;
 }
@@ -112,17 +106,11 @@ EpisodeResult CollectEpisode(const io::Suite& suite, const sim::RouteSpec& route
   meta.agent = agent;
   meta.seed = route.seed;
   meta.dt_s = model.dt_s;
-  {
-    // the sizes come from the renderer's defaults
-    render::Renderer probe(model);
-    sim::WorldState empty;
-    render::Image cam;
-    render::BevImage bev;
-    probe.RenderCamera(empty, 0, &cam);
-    probe.RenderBev(empty, &bev);
-    meta.camera_width = cam.width, meta.camera_height = cam.height;
-    meta.bev_channels = bev.channels, meta.bev_height = bev.height, meta.bev_width = bev.width;
-  }
+  // the sizes are the renderer's defaults (the Recorder renders with them)
+  const render::RenderConfig views;
+  meta.camera_width = views.cameras.front().width_px, meta.camera_height = views.cameras.front().height_px;
+  meta.bev_channels = render::kBevChannelCount;
+  meta.bev_height = views.bev.height_px, meta.bev_width = views.bev.width_px;
   meta.config_json = "{\"suite_file\": " + Quote(suite.file) + ", \"agent\": " + Quote(agent) +
                      ", \"max_steps\": " + std::to_string(max_steps) + "}";
   learn::EpisodeWriter writer((fs::path(out) / (route.id + "_rep0.h5")).string(), meta);
@@ -180,13 +168,8 @@ Verb AddCollect(CLI::App& app) {
         std::vector<std::string> args = {exe, "collect", "--suite", suite.file, "--out", a->out, "--agent", a->agent,
                                          "--max-steps", std::to_string(a->max_steps), "--route",
                                          suite.routes[next].id};
-        std::vector<char*> argv;
-        for (auto& s : args) argv.push_back(s.data());
-        argv.push_back(nullptr);
-        pid_t pid;
-        if (posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv.data(), environ) != 0) {
-          throw InputError(exe + ": cannot start a collect worker");
-        }
+        const pid_t pid = SpawnProcess(args);
+        if (pid < 0) throw InputError(exe + ": cannot start a collect worker");
         running.push_back({pid, next++});
       }
       int status = 0;

@@ -137,12 +137,7 @@ char Criteria::LightAt(const map::JunctionEntry& j, const sim::WorldState& s) co
     if (net.lanes()[conn.to_lane].edge == to_edge) break;
   }
   if (!link) link = &planned;
-  for (const LightState& l : s.lights) {
-    if (l.id == link->tl && link->link_index >= 0 && link->link_index < static_cast<int>(l.state.size())) {
-      return l.state[link->link_index];
-    }
-  }
-  return 'o';
+  return sim::LinkState(s.lights, link->tl, link->link_index);
 }
 
 void Criteria::Emit(EventType type, const sim::WorldState& s, ActorHandle actor, double value,

@@ -1,7 +1,6 @@
 #include "roadschool/eval/runner.h"
 
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -17,10 +16,9 @@
 #include <sstream>
 #include <thread>
 
+#include "roadschool/core/process.h"
 #include "roadschool/core/timer.h"
 #include "roadschool/eval/runlog.h"
-
-extern char** environ;
 
 namespace roadschool::eval {
 namespace fs = std::filesystem;
@@ -287,12 +285,8 @@ int RunEval(const EvalOptions& o, std::ostream& log) {
         args.push_back("--video");
         args.push_back(w.run.video);
       }
-      std::vector<char*> argv;
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      if (posix_spawn(&w.pid, o.exe.c_str(), nullptr, nullptr, argv.data(), environ) != 0) {
-        throw InputError(o.exe + ": cannot start a worker process");
-      }
+      w.pid = SpawnProcess(args);
+      if (w.pid < 0) throw InputError(o.exe + ": cannot start a worker process");
       w.started.Reset();
       running.push_back(std::move(w));
     }

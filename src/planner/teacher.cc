@@ -123,15 +123,6 @@ double Teacher::SpeedLimitAhead(double ego_s, double v, Reason* reason) const {
   return accel;
 }
 
-char Teacher::LightOf(const map::JunctionEntry& j, const sim::WorldState& s) const {
-  for (const LightState& l : s.lights) {
-    if (l.id == j.tl && j.link_index >= 0 && j.link_index < static_cast<int>(l.state.size())) {
-      return l.state[j.link_index];
-    }
-  }
-  return 'O';
-}
-
 bool Teacher::GapOnLane(int lane, const sim::WorldState& s) const {
   const double v = s.ego.speed_mps, len = model_.vehicle.length_m;
   for (const Actor& a : s.actors) {
@@ -303,7 +294,7 @@ TeacherOutput Teacher::Plan(const sim::WorldState& s) {
     }
     bool must_yield = j.control == Control::kYield;
     if (j.control == Control::kTrafficLight) {
-      const char light = LightOf(j, s);
+      const char light = sim::LinkState(s.lights, j.tl, j.link_index);
       if (light == 'r' || light == 'u') {
         stop_at(j.s_m, Reason::kRedLight);
         continue;

@@ -67,6 +67,14 @@ double PedestriansPerSidewalkKm(const std::string& density) {
   return 2.0;  // low
 }
 
+char LinkState(const std::vector<LightState>& lights, const std::string& tl, int link_index) {
+  for (const LightState& l : lights) {
+    if (l.id != tl) continue;
+    return link_index >= 0 && link_index < static_cast<int>(l.state.size()) ? l.state[link_index] : 'O';
+  }
+  return 'O';
+}
+
 const char* EndReasonName(EndReason r) {
   switch (r) {
     case EndReason::kRunning: return "running";

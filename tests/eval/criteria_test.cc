@@ -70,10 +70,7 @@ class Follower : public sim::Driver {
   }
 
   static char Light(const sim::WorldState& s, const map::JunctionEntry& j) {
-    for (const LightState& l : s.lights) {
-      if (l.id == j.tl && j.link_index < static_cast<int>(l.state.size())) return l.state[j.link_index];
-    }
-    return 'o';
+    return sim::LinkState(s.lights, j.tl, j.link_index);
   }
 
  private:

@@ -39,10 +39,7 @@ Drive RunTeacher(const sim::RouteSpec& r, int max_steps = 8000) {
     for (const map::JunctionEntry& j : model.path.junctions()) {
       const double to_line = j.s_m - front;
       if (j.control == map::Control::kTrafficLight && to_line > -0.5 && to_line < 4.0) {
-        char light = 'O';
-        for (const LightState& l : s.lights) {
-          if (l.id == j.tl) light = l.state[j.link_index];
-        }
+        const char light = sim::LinkState(s.lights, j.tl, j.link_index);
         if (light == 'r' && std::abs(s.ego.speed_mps) < 0.1) d.stopped_at_red = true;
         if ((light == 'G' || light == 'g') && s.ego.speed_mps > 1.0 && to_line < 0.5) d.went_on_green = true;
       }

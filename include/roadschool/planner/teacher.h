@@ -56,7 +56,6 @@ class Teacher {
   };
   double Idm(double v, double v0, double gap, double lead_speed, double s0) const;
   double SpeedLimitAhead(double ego_s, double v, Reason* reason) const;
-  char LightOf(const map::JunctionEntry& j, const sim::WorldState& s) const;
   bool FoesComing(size_t junction, const sim::WorldState& s) const;
   bool GapOnLane(int lane, const sim::WorldState& s) const;
 

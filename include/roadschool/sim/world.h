@@ -37,6 +37,10 @@ struct WorldModel {
   double blocked_limit_s = 180.0;      // [s] below 0.1 m/s this long ends it
 };
 
+/// The state character of link `link_index` of light `tl` (SUMO's rRyYgGuoOs),
+/// or 'O' (off) when there is no such light or link.
+char LinkState(const std::vector<LightState>& lights, const std::string& tl, int link_index);
+
 /// Builds the model of one route: resolves places to edges, routes between
 /// them and builds the lane path. Throws InputError naming route.source.
 WorldModel BuildWorldModel(const RouteSpec& route, std::shared_ptr<const map::RoadNetwork> net);
