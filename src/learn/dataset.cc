@@ -25,6 +25,7 @@ struct Column {
     const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), max.data());
     const hid_t props = H5Pcreate(H5P_DATASET_CREATE);
     H5Pset_chunk(props, static_cast<int>(chunk.size()), chunk.data());
+    H5Pset_obj_track_times(props, 0);  // no timestamps: the same episode gives the same bytes
     if (compress) {
       H5Pset_shuffle(props);
       H5Pset_deflate(props, 1);
@@ -67,6 +68,14 @@ void Attr(hid_t obj, const char* name, const std::string& value) {
   H5Tclose(type);
 }
 
+void Attr(hid_t obj, const char* name, int64_t value) {
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t a = H5Acreate2(obj, name, H5T_NATIVE_INT64, space, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(a, H5T_NATIVE_INT64, &value);
+  H5Aclose(a);
+  H5Sclose(space);
+}
+
 void Attr(hid_t obj, const char* name, double value) {
   const hid_t space = H5Screate(H5S_SCALAR);
   const hid_t a = H5Acreate2(obj, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT);
@@ -79,7 +88,7 @@ void Attr(hid_t obj, const char* name, double value) {
 
 struct EpisodeWriter::Impl {
   hid_t file = -1;
-  Column camera, bev, speed, command, target, light, controls, waypoints, reason;
+  Column camera, bev, speed, command, target, light, controls, waypoints, reason, noise;
 };
 
 EpisodeWriter::EpisodeWriter(const std::string& path, const EpisodeMeta& m)
@@ -104,6 +113,7 @@ EpisodeWriter::EpisodeWriter(const std::string& path, const EpisodeMeta& m)
   d.controls.Create(d.file, "teacher/controls", H5T_NATIVE_FLOAT, {3}, false);
   d.waypoints.Create(d.file, "teacher/waypoints", H5T_NATIVE_FLOAT, {static_cast<hsize_t>(m.waypoints), 2}, false);
   d.reason.Create(d.file, "teacher/reason", H5T_NATIVE_INT8, {}, false);
+  d.noise.Create(d.file, "noise", H5T_NATIVE_INT8, {}, false);
   const hid_t root = H5Gopen2(d.file, "/", H5P_DEFAULT);
   Attr(root, "format", "roadschool episode 1");
   Attr(root, "suite", m.suite);
@@ -112,6 +122,7 @@ EpisodeWriter::EpisodeWriter(const std::string& path, const EpisodeMeta& m)
   Attr(root, "condition", m.condition);
   Attr(root, "agent", m.agent);
   Attr(root, "seed", static_cast<double>(m.seed));
+  Attr(root, "repetition", static_cast<int64_t>(m.repetition));
   Attr(root, "dt_s", m.dt_s);
   Attr(root, "config", m.config_json);
   H5Gclose(root);
@@ -121,7 +132,7 @@ EpisodeWriter::~EpisodeWriter() {
   Impl& d = *impl_;
   if (d.file >= 0) {  // never closed: the temporary goes, nothing half-written is left
     for (Column* c : {&d.camera, &d.bev, &d.speed, &d.command, &d.target, &d.light, &d.controls, &d.waypoints,
-                      &d.reason}) {
+                      &d.reason, &d.noise}) {
       c->Close();
     }
     H5Fclose(d.file);
@@ -136,7 +147,8 @@ void EpisodeWriter::Append(const Sample& s) {
   const bool ok = d.camera.Append(n, s.camera) && d.bev.Append(n, s.bev) && d.speed.Append(n, &s.speed_mps) &&
                   d.command.Append(n, &s.command) && d.target.Append(n, s.target_point) &&
                   d.light.Append(n, &s.light_ahead) && d.controls.Append(n, s.controls) &&
-                  d.waypoints.Append(n, s.waypoints) && d.reason.Append(n, &s.reason);
+                  d.waypoints.Append(n, s.waypoints) && d.reason.Append(n, &s.reason) &&
+                  d.noise.Append(n, &s.noise);
   if (!ok) throw InputError(path_ + ": writing the episode failed (disk full?)");
   ++steps_;
 }
@@ -145,7 +157,7 @@ void EpisodeWriter::Close() {
   Impl& d = *impl_;
   if (d.file < 0) return;
   for (Column* c : {&d.camera, &d.bev, &d.speed, &d.command, &d.target, &d.light, &d.controls, &d.waypoints,
-                    &d.reason}) {
+                    &d.reason, &d.noise}) {
     c->Close();
   }
   const herr_t err = H5Fclose(d.file);

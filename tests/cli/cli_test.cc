@@ -8,6 +8,8 @@
 #include <fstream>
 #include <string>
 
+#include <unistd.h>
+
 #include "test_util.h"
 
 namespace {
@@ -62,6 +64,26 @@ TEST(Cli, BadInputExitsTwoWithOneLine) {
       EXPECT_EQ(r.out.rfind("roadschool: ", 0), 0u) << r.out;
     }
   }
+}
+
+TEST(Cli, CollectRefusesBadAugmentationOptionsWithOneLine) {
+  const auto out = std::filesystem::temp_directory_path() / ("roadschool_cli_collect_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(out);
+  const std::string base = "collect --suite " + Smoke() + " --out " + out.string();
+  const Result bad = RunCli(base + " --conditions night,sunny_noon");
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_EQ(bad.out.find('\n'), bad.out.size() - 1) << "one line: " << bad.out;
+  EXPECT_EQ(bad.out.rfind("roadschool: ", 0), 0u) << bad.out;
+  for (const char* word : {"--conditions", "'sunny_noon'", "clear_noon", "night", "rain"}) {
+    EXPECT_NE(bad.out.find(word), std::string::npos) << word << ": " << bad.out;
+  }
+  for (const std::string& args : {base + " --conditions night,", base + " --noise 1.5", base + " --noise -0.1",
+                                  base + " --repetitions 0"}) {
+    const Result r = RunCli(args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.out;
+    EXPECT_EQ(r.out.find('\n'), r.out.size() - 1) << "one line: " << r.out;
+  }
+  EXPECT_FALSE(std::filesystem::exists(out)) << "refused before any work";
 }
 
 }  // namespace

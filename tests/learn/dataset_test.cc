@@ -4,6 +4,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
 
 #include "roadschool/learn/dataset.h"
 #include "test_util.h"
@@ -14,6 +16,31 @@ namespace {
 namespace fs = std::filesystem;
 using roadschool::testing::RunCli;
 using roadschool::testing::Source;
+
+// runs `script` with Debian's python3 (h5py, numpy) and `args`; what it printed, and whether it exited 0
+std::pair<bool, std::string> Python(const fs::path& dir, const std::string& script, const std::string& args) {
+  const fs::path file = dir / "check.py";
+  std::ofstream(file) << script;
+  const std::string cmd = "/usr/bin/python3 " + file.string() + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  char buf[512];
+  std::string out;
+  while (fgets(buf, sizeof buf, pipe)) out += buf;
+  return {pclose(pipe) == 0, out};
+}
+
+std::string Bytes(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// a fresh folder for a test's datasets
+fs::path Scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("roadschool_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
 
 TEST(Collect, WritesEpisodesThatH5pyReads) {
   const fs::path dir = fs::temp_directory_path() / ("roadschool_collect_" + std::to_string(::getpid()));
@@ -61,6 +88,104 @@ print('ok')
   // an existing dataset is never overwritten
   const auto again = RunCli("collect --suite " + Source("scenarios/smoke.yaml") + " --out " + dir.string());
   EXPECT_EQ(again.code, 2) << again.out;
+}
+
+// --repetitions: ROUTE_rep{k}.h5 with eval's seeds (route seed + k); --conditions cycled in episode order
+TEST(Collect, RepetitionsAndConditionsAreEpisodesOfTheirOwn) {
+  const fs::path dir = Scratch("collect_reps");
+  const std::string smoke = Source("scenarios/smoke.yaml");
+  const auto one = RunCli("collect --suite " + smoke + " --out " + (dir / "one").string() + " --max-steps 60 --jobs 2");
+  ASSERT_EQ(one.code, 0) << one.out;
+  const auto reps = RunCli("collect --suite " + smoke + " --out " + (dir / "reps").string() +
+                           " --max-steps 60 --jobs 2 --repetitions 2 --conditions clear_noon,night");
+  ASSERT_EQ(reps.code, 0) << reps.out;
+  // a progress line an episode: done/total, frames, elapsed, ETA
+  EXPECT_NE(reps.out.find("[6/6] "), std::string::npos) << reps.out;
+  EXPECT_NE(reps.out.find("elapsed, ETA "), std::string::npos) << reps.out;
+  const auto [ok, out] = Python(dir, R"(import json, sys, h5py, numpy as np
+d = sys.argv[1]
+m = json.load(open(d + '/reps/manifest.json'))
+assert m['episodes_count'] == 6 and m['frames'] == 360, m
+assert m['config']['repetitions'] == 2 and m['config']['conditions'] == ['clear_noon', 'night'], m['config']
+assert m['config']['noise'] == 0 and m['config']['max_steps'] == 60, m['config']
+seeds = {'grid_left': 1, 'suburb_left_priority': 2, 'highway_merge': 3}
+other_traffic = 0
+assert [(e['route'], e['repetition']) for e in m['episodes']] == [(r, k) for r in seeds for k in (0, 1)], m
+for i, e in enumerate(m['episodes']):
+    r, k = e['route'], e['repetition']
+    assert e['file'] == '%s_rep%d.h5' % (r, k), e
+    assert e['seed'] == seeds[r] + k, e
+    assert e['condition'] == ['clear_noon', 'night'][i % 2], e
+    f = h5py.File(d + '/reps/' + e['file'], 'r')
+    assert f.attrs['seed'] == seeds[r] + k and f.attrs['repetition'] == k
+    assert f.attrs['condition'].decode() == e['condition']
+    assert json.loads(f.attrs['config'].decode()) == m['config']
+    assert f['noise'].dtype == np.int8 and f['noise'].shape == (60,) and not f['noise'][:].any()
+    one = h5py.File(d + '/one/%s_rep0.h5' % r, 'r')
+    keys = ['camera/front', 'bev', 'teacher/controls', 'measurements/speed']
+    same = [np.array_equal(f[k2][:], one[k2][:]) for k2 in keys]
+    if k == 0:
+        assert all(same), (r, 'rep0 is the one-repetition episode')
+    else:
+        assert not same[0], (r, 'night on the camera')
+        other_traffic += not same[1]  # another seed: other traffic, where the BEV sees it within 3 s
+assert other_traffic > 0, 'every repetition drove in the same traffic'
+print('ok')
+)",
+                                dir.string());
+  EXPECT_TRUE(ok) << out;
+  EXPECT_EQ(out, "ok\n");
+  fs::remove_all(dir);
+}
+
+// --noise: perturbed execution, the teacher's labels; the same arguments give the same bytes
+TEST(Collect, NoiseInjectionPerturbsTheCarNotTheLabels) {
+  const fs::path dir = Scratch("collect_noise");
+  const std::string base = "collect --suite " + Source("scenarios/smoke.yaml") + " --max-steps 100 --jobs 2 --out ";
+  for (const auto& [name, args] : std::vector<std::pair<std::string, std::string>>{
+           {"plain", ""}, {"zero", " --noise 0"}, {"noisy", " --noise 1"}, {"again", " --noise 1"}}) {
+    const auto r = RunCli(base + (dir / name).string() + args);
+    ASSERT_EQ(r.code, 0) << name << "\n" << r.out;
+  }
+  for (const char* episode : {"grid_left_rep0.h5", "suburb_left_priority_rep0.h5", "highway_merge_rep0.h5"}) {
+    // determinism: bit for bit; --noise 0 is no noise at all
+    EXPECT_EQ(Bytes(dir / "noisy" / episode), Bytes(dir / "again" / episode)) << episode;
+    EXPECT_EQ(Bytes(dir / "plain" / episode), Bytes(dir / "zero" / episode)) << episode;
+  }
+  EXPECT_EQ(Bytes(dir / "noisy" / "manifest.json"), Bytes(dir / "again" / "manifest.json"));
+  const auto [ok, out] = Python(dir, R"(import json, sys, h5py, numpy as np
+d = sys.argv[1]
+m = json.load(open(d + '/noisy/manifest.json'))
+assert m['config']['noise'] == 1 and m['noise_frames'] > 0, m
+labels = ['teacher/controls', 'teacher/waypoints', 'teacher/reason']
+seen = 0
+for e in m['episodes']:
+    clean, noisy = h5py.File(d + '/plain/' + e['file'], 'r'), h5py.File(d + '/noisy/' + e['file'], 'r')
+    assert not clean['noise'][:].any()
+    z = noisy['noise'][:]
+    assert z.dtype == np.int8 and set(np.unique(z)) <= {0, 1} and int(z.sum()) == e['noise_frames'], e
+    speed = noisy['measurements/speed'][:]
+    assert (speed[z == 1] > 2.0).all(), 'perturbed only above 2 m/s'
+    if not z.any():
+        continue
+    seen += 1
+    f = int(np.argmax(z))
+    # up to and including the first perturbed step the state is the clean run's, so are the labels:
+    # they are the teacher's from that state, not the executed (perturbed) controls
+    for k in labels + ['measurements/speed', 'measurements/target_point', 'camera/front']:
+        assert np.array_equal(clean[k][:f + 1], noisy[k][:f + 1]), (e['file'], k, f)
+    # after it the car went elsewhere: what it sees differs
+    later = slice(f + 1, None)
+    assert not np.array_equal(clean['measurements/target_point'][later], noisy['measurements/target_point'][later]), e
+    c = noisy['teacher/controls'][:]
+    assert (c[:, 0] >= -1).all() and (c[:, 0] <= 1).all() and (c[:, 1:] >= 0).all() and (c[:, 1:] <= 1).all()
+assert seen > 0, 'no episode was perturbed'
+print('ok')
+)",
+                                dir.string());
+  EXPECT_TRUE(ok) << out;
+  EXPECT_EQ(out, "ok\n");
+  fs::remove_all(dir);
 }
 
 TEST(EpisodeWriter, LeavesNothingWhenNotClosed) {

@@ -12,7 +12,8 @@ namespace roadschool::learn {
 /// What an episode file says of itself (HDF5 attributes of the root group).
 struct EpisodeMeta {
   std::string suite, route, map, condition, agent;
-  uint64_t seed = 0;
+  uint64_t seed = 0;                                  // the episode's seed: the route's + repetition
+  int repetition = 0;                                 // which run of the route (collect --repetitions)
   double dt_s = 0.05;
   int camera_width = 0, camera_height = 0;           // [px]
   int bev_channels = 0, bev_height = 0, bev_width = 0;
@@ -31,6 +32,7 @@ struct Sample {
   float controls[3] = {0, 0, 0};    // the teacher's steer, throttle, brake
   const float* waypoints = nullptr; // [waypoints, 2] ego frame
   int8_t reason = 0;                // planner::Reason
+  int8_t noise = 0;                 // 1: the executed controls were perturbed this step (collect --noise)
 };
 
 class EpisodeWriter {
