@@ -53,7 +53,7 @@ roadschool_module(vehicle SOURCES src/vehicle/physics.cc
 roadschool_module(sim SOURCES src/sim/world.cc
                   DEPS roadschool_map roadschool_traffic roadschool_vehicle)
 roadschool_module(planner SOURCES src/planner/control.cc src/planner/teacher.cc DEPS roadschool_sim)
-roadschool_module(agents SOURCES src/agents/agent.cc src/agents/builtin.cc DEPS roadschool_planner)
+roadschool_module(agents SOURCES src/agents/agent.cc src/agents/builtin.cc DEPS roadschool_planner roadschool_render)
 roadschool_module(io SOURCES src/io/suite.cc DEPS roadschool_sim PRIVATE_DEPS yaml-cpp)
 target_compile_definitions(roadschool_io PRIVATE
   ROADSCHOOL_DEFAULT_MAPS_DIR="${ROADSCHOOL_MAPS_DIR}"
@@ -88,10 +88,16 @@ target_sources(roadschool_tools PRIVATE src/cli/render_bench.cc)
 target_link_libraries(roadschool_tools PUBLIC roadschool_render roadschool_media)
 target_sources(roadschool PRIVATE src/cli/snapshot.cc src/cli/run_video.cc src/cli/render_log.cc)
 
-# learn: teacher datasets (HDF5 is private to it)
+# learn: teacher datasets and students (HDF5 and libtorch are private to it; torch/torch.h is
+# included by model.cc and train.cc only, ~15 s of compile each)
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
-roadschool_module(learn SOURCES src/learn/dataset.cc DEPS roadschool_core PRIVATE_DEPS PkgConfig::HDF5)
-target_sources(roadschool PRIVATE src/cli/collect.cc)
+find_package(Torch REQUIRED CONFIG)
+roadschool_module(learn SOURCES src/learn/dataset.cc src/learn/frames.cc src/learn/model.cc src/learn/train.cc
+                  src/learn/student_agent.cc
+                  DEPS roadschool_agents PRIVATE_DEPS PkgConfig::HDF5 ${TORCH_LIBRARIES})
+target_sources(roadschool PRIVATE src/cli/collect.cc src/cli/train.cc src/cli/dagger.cc)
+target_sources(roadschool_tools PRIVATE src/cli/learn_bench.cc)
+target_link_libraries(roadschool_tools PUBLIC roadschool_learn)
 target_link_libraries(roadschool PRIVATE roadschool_learn)
 # libsumocpp pulls in libGL.so.1: OSMesa goes first on the link line of a binary with both
 get_target_property(roadschool_exe_libs roadschool LINK_LIBRARIES)

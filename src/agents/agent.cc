@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "roadschool/agents/builtin.h"
+#include "roadschool/render/renderer.h"
 
 namespace roadschool::agents {
 namespace {
@@ -27,7 +28,26 @@ Command JunctionCommand(char dir) {
   }
 }
 
+struct Kind {
+  std::string prefix, usage;
+  AgentFactory make;
+};
+std::vector<Kind>& Kinds() {
+  static std::vector<Kind> kinds;
+  return kinds;
+}
+
 }  // namespace
+
+void RegisterAgentKind(const std::string& prefix, AgentFactory factory, const std::string& usage) {
+  for (Kind& k : Kinds()) {
+    if (k.prefix == prefix) {
+      k = {prefix, usage, std::move(factory)};
+      return;
+    }
+  }
+  Kinds().push_back({prefix, usage, std::move(factory)});
+}
 
 const char* TrackName(Track t) { return t == Track::kPrivileged ? "privileged" : "sensors"; }
 
@@ -118,7 +138,12 @@ std::unique_ptr<Agent> MakeAgent(const std::string& name) {
   if (name.rfind("scripted:", 0) == 0) {
     return std::make_unique<ScriptedAgent>(ScriptedAgent::Parse(name.substr(9)));
   }
-  throw InputError("unknown agent '" + name + "' (known: teacher, idle, scripted:STEER,THROTTLE,BRAKE@SECONDS;...)");
+  std::string known = "teacher, idle, scripted:STEER,THROTTLE,BRAKE@SECONDS;...";
+  for (const Kind& k : Kinds()) {
+    if (name.rfind(k.prefix + ":", 0) == 0) return k.make(name.substr(k.prefix.size() + 1));
+    known += ", " + k.usage;
+  }
+  throw InputError("unknown agent '" + name + "' (known: " + known + ")");
 }
 
 void CheckTrack(const Agent& agent, Track run_track, const std::string& agent_name) {
@@ -130,10 +155,39 @@ void CheckTrack(const Agent& agent, Track run_track, const std::string& agent_na
   }
 }
 
-AgentDriver::AgentDriver(Agent* agent, const sim::WorldModel& model)
+struct AgentDriver::Views {
+  render::Renderer renderer;
+  std::vector<render::Image> cameras;
+  Views(const sim::WorldModel& model, int count) : renderer(model, Rig(count)), cameras(count) {}
+  static render::RenderConfig Rig(int count) {
+    // the standard rig in order: front, left, right, rear, front_wide
+    const std::vector<std::string> names = render::CameraNames();
+    if (count > static_cast<int>(names.size())) {
+      throw InputError("the agent asks for " + std::to_string(count) + " cameras; the rig has " +
+                       std::to_string(names.size()));
+    }
+    render::RenderConfig c;
+    c.cameras.clear();
+    for (int i = 0; i < count; ++i) c.cameras.push_back(render::NamedCamera(names[static_cast<size_t>(i)]));
+    return c;
+  }
+};
+
+AgentDriver::AgentDriver(Agent* agent, const sim::WorldModel& model, const std::vector<render::Image>* given)
     : agent_(agent), plan_(MakeRoutePlan(model)), privileged_(agent->sensors().privileged) {
   obs_.plan = &plan_;
+  obs_.vehicle = &model.vehicle;
+  const int cameras = agent->sensors().cameras;
+  if (given) {
+    if (static_cast<int>(given->size()) < cameras) throw InputError("the agent asks for more cameras than given");
+    obs_.cameras = given;
+  } else if (cameras > 0) {
+    views_ = std::make_unique<Views>(model, cameras);
+    obs_.cameras = &views_->cameras;
+  }
 }
+
+AgentDriver::~AgentDriver() = default;
 
 vehicle::Controls AgentDriver::Act(const sim::WorldModel& model, const sim::WorldState& state) {
   // the next plan point ahead of the ego, and the command that holds now
@@ -152,6 +206,9 @@ vehicle::Controls AgentDriver::Act(const sim::WorldModel& model, const sim::Worl
   obs_.time_s = state.time_s;
   obs_.model = privileged_ ? &model : nullptr;
   obs_.world = privileged_ ? &state : nullptr;
+  if (views_) {
+    for (size_t i = 0; i < views_->cameras.size(); ++i) views_->renderer.RenderCamera(state, i, &views_->cameras[i]);
+  }
   try {
     return agent_->RunStep(obs_, state.time_s);
   } catch (const std::exception& e) {

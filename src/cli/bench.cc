@@ -11,6 +11,7 @@
 
 #include "agent_bench.h"
 #include "roadschool/agents/builtin.h"
+#include "learn_bench.h"
 #include "render_bench.h"
 #include "roadschool/core/process.h"
 #include "roadschool/core/timer.h"
@@ -134,6 +135,7 @@ std::string RunBench(const BenchOptions& options, std::ostream& log) {
   out["teacher"] = MeasureTeacher(suite, log);   // teacher.* (src/cli/agent_bench.cc)
   out["eval"] = MeasureEval(options.exe, log);   // eval.*
   out["render"] = MeasureRender(suite, *grid, log);  // render.* (src/cli/render_bench.cc)
+  out["learn"] = MeasureLearn(suite, log);            // learn.* (src/cli/learn_bench.cc)
   return out.dump(2);
 }
 

@@ -68,13 +68,18 @@ struct CollectConfig {
   int repetitions = 1;
   double noise = 0.0;                   // perturbations started a second (a probability, [0, 1])
   std::vector<std::string> conditions;  // visual conditions cycled over the episodes; empty: the route's
+  std::string driver;                   // DAgger: the agent whose controls are executed (empty: the teacher)
+  double beta = 0.0;                    // DAgger: the teacher's share of the driving, drawn a second at a time
+  int beta_seed = 0;                    // DAgger: the round, for the draws
 
   std::string Json() const {
     std::string list;
     for (const std::string& c : conditions) list += (list.empty() ? "" : ", ") + Quote(c);
     return "{\"suite_file\": " + Quote(suite_file) + ", \"agent\": " + Quote(agent) +
            ", \"max_steps\": " + std::to_string(max_steps) + ", \"repetitions\": " + std::to_string(repetitions) +
-           ", \"noise\": " + Number(noise) + ", \"conditions\": [" + list + "]}";
+           ", \"noise\": " + Number(noise) + ", \"conditions\": [" + list + "]" +
+           (driver.empty() ? "" : ", \"driver\": " + Quote(driver) + ", \"beta\": " + Number(beta) +
+                                      ", \"beta_seed\": " + std::to_string(beta_seed)) + "}";
   }
 };
 
@@ -189,14 +194,29 @@ int8_t LightAhead(const sim::WorldModel& m, const sim::WorldState& s) {
 // renders what the teacher sees, lets it act, and records the pair
 class Recorder : public sim::Driver {
  public:
+  /// `student`: DAgger's other driver (null: the teacher alone); it drives
+  /// a second at a time unless a draw with probability beta gives the teacher that second.
   Recorder(const sim::WorldModel& model, const render::RenderConfig& views, Perturber perturber,
-           learn::EpisodeWriter* writer)
-      : model_(model), renderer_(model, views), driver_(&teacher_, model), perturber_(perturber), writer_(writer) {}
+           learn::EpisodeWriter* writer, std::unique_ptr<agents::Agent> student = nullptr, double beta = 1.0,
+           uint64_t mix_seed = 0)
+      : model_(model), renderer_(model, views), driver_(&teacher_, model), perturber_(perturber),
+        writer_(writer), cameras_(1), student_(std::move(student)), beta_(beta), mix_(mix_seed) {
+    if (student_) student_driver_ = std::make_unique<agents::AgentDriver>(student_.get(), model, &cameras_);
+  }
   vehicle::Controls Act(const sim::WorldModel& model, const sim::WorldState& s) override {
+    render::Image& camera_ = cameras_.front();
     renderer_.RenderCamera(s, 0, &camera_);
     renderer_.RenderBev(s, &bev_);
     const vehicle::Controls c = driver_.Act(model, s);  // the label: the teacher's, from this state
-    const vehicle::Controls executed = perturber_.Apply(c, s.ego.speed_mps);
+    vehicle::Controls executed = perturber_.Apply(c, s.ego.speed_mps);
+    int8_t driver = 0;
+    if (student_driver_) {
+      // the student sees every frame (its history stays whole) and drives when the second is its
+      const vehicle::Controls sc = student_driver_->Act(model, s);
+      if (step_ % segment_steps_ == 0) student_turn_ = mix_.Uniform() >= beta_;
+      if (student_turn_) executed = sc, driver = 1;
+      ++step_;
+    }
     const agents::Measurements& m = driver_.last_measurements();
     learn::Sample x;
     x.camera = camera_.rgb.data();
@@ -214,13 +234,16 @@ class Recorder : public sim::Driver {
     waypoints_.resize(16, 0.0f);
     x.waypoints = waypoints_.data();
     x.reason = static_cast<int8_t>(teacher_.reason_code());
-    x.noise = perturber_.active() ? 1 : 0;
+    x.noise = perturber_.active() && driver == 0 ? 1 : 0;
+    x.driver = driver;
     noise_steps_ += x.noise;
+    student_steps_ += driver;
     writer_->Append(x);
     return executed;
   }
   int64_t noise_steps() const { return noise_steps_; }
-  const render::Image& camera() const { return camera_; }
+  int64_t student_steps() const { return student_steps_; }
+  const render::Image& camera() const { return cameras_.front(); }
   const render::BevImage& bev() const { return bev_; }
   render::Renderer& renderer() { return renderer_; }
 
@@ -231,14 +254,20 @@ class Recorder : public sim::Driver {
   agents::AgentDriver driver_;
   Perturber perturber_;
   learn::EpisodeWriter* writer_;
-  int64_t noise_steps_ = 0;
-  render::Image camera_;
+  int64_t noise_steps_ = 0, student_steps_ = 0;
+  std::vector<render::Image> cameras_;
   render::BevImage bev_;
+  std::unique_ptr<agents::Agent> student_;
+  std::unique_ptr<agents::AgentDriver> student_driver_;
+  double beta_;
+  Rng mix_;
+  int64_t step_ = 0, segment_steps_ = 20;  // a second at 20 Hz
+  bool student_turn_ = false;
   std::vector<float> waypoints_;
 };
 
 struct EpisodeResult {
-  int64_t frames = 0, noise_frames = 0;
+  int64_t frames = 0, noise_frames = 0, student_frames = 0;
   std::string end;
 };
 
@@ -272,11 +301,24 @@ EpisodeResult CollectEpisode(const io::Suite& suite, size_t route_index, int rep
   h.Add(static_cast<int64_t>(route0.seed));
   h.Add(static_cast<int64_t>(rep));
   learn::EpisodeWriter writer((fs::path(out) / (EpisodeName(route.id, rep) + ".h5")).string(), meta);
-  Recorder rec(model, views, Perturber(config.noise, h.value(), model.dt_s), &writer);
+  std::unique_ptr<agents::Agent> student;
+  Hasher mix;
+  if (!config.driver.empty()) {
+    student = agents::MakeAgent(config.driver);
+    agents::CheckTrack(*student, agents::Track::kSensors, config.driver);
+    agents::AgentConfig ac;
+    ac.name = config.driver, ac.route_id = route.id, ac.seed = route.seed;
+    student->Setup(ac);
+    mix.Add(std::string_view("collect mix"));
+    mix.Add(static_cast<int64_t>(route.seed));
+    mix.Add(static_cast<int64_t>(config.beta_seed));
+  }
+  Recorder rec(model, views, Perturber(config.noise, h.value(), model.dt_s), &writer, std::move(student),
+               config.beta, mix.value());
   sim::Simulation sim(model);
   sim.Run(rec, config.max_steps);
   writer.Close();
-  return {writer.steps(), rec.noise_steps(), sim::EndReasonName(sim.state().end)};
+  return {writer.steps(), rec.noise_steps(), rec.student_steps(), sim::EndReasonName(sim.state().end)};
 }
 
 }  // namespace
@@ -285,8 +327,9 @@ Verb AddCollect(CLI::App& app) {
   struct Args {
     std::string suite, agent = "teacher", out, route, conditions;
     int64_t max_steps = 0;
-    int jobs = 1, repetitions = 1, repetition = 0;
-    double noise = 0.0;
+    int jobs = 1, repetitions = 1, repetition = 0, beta_seed = 0;
+    double noise = 0.0, beta = 0.0;
+    std::string driver;
   };
   auto a = std::make_shared<Args>();
   Verb v;
@@ -305,6 +348,11 @@ Verb AddCollect(CLI::App& app) {
   v.command->add_option("--conditions", a->conditions,
                         "visual conditions, e.g. clear_noon,night,rain, cycled over the episodes "
                         "(default: each route's own)");
+  v.command->add_option("--driver", a->driver,
+                        "DAgger: this agent drives (e.g. student:models/bc.pt) while the teacher labels every step");
+  v.command->add_option("--beta", a->beta, "DAgger: the teacher's share of the driving (drawn a second at a time)")
+      ->capture_default_str();
+  v.command->add_option("--beta-seed", a->beta_seed, "DAgger: seed of those draws (the round)")->capture_default_str();
   v.command->add_option("--route", a->route, "")->group("");            // a worker's route (collect runs it)
   v.command->add_option("--repetition", a->repetition, "")->group("");  // and its repetition
   v.run = [a] {
@@ -325,6 +373,15 @@ Verb AddCollect(CLI::App& app) {
     config.repetitions = a->repetitions;
     config.noise = a->noise;
     config.conditions = ParseConditions(a->conditions);
+    if (!(a->beta >= 0.0 && a->beta <= 1.0)) throw InputError("collect: --beta must be in [0, 1]");
+    config.driver = a->driver;
+    config.beta = a->beta;
+    config.beta_seed = a->beta_seed;
+    if (!a->driver.empty() && a->route.empty()) {
+      // refused here, before any worker starts: an unknown agent, a missing model, a privileged agent
+      const std::unique_ptr<agents::Agent> probe = agents::MakeAgent(a->driver);
+      agents::CheckTrack(*probe, agents::Track::kSensors, a->driver);
+    }
     const io::Suite suite = io::LoadSuite(DataFile(a->suite));
     config.suite_file = suite.file;
     if (!a->route.empty()) {
@@ -334,7 +391,8 @@ Verb AddCollect(CLI::App& app) {
       const size_t index = static_cast<size_t>(route - suite.routes.data());
       const EpisodeResult r = CollectEpisode(suite, index, a->repetition, a->out, config);
       const fs::path note = fs::path(a->out) / (EpisodeName(a->route, a->repetition) + ".done");
-      std::ofstream(note.string() + ".tmp") << r.frames << " " << r.noise_frames << " " << r.end << "\n";
+      std::ofstream(note.string() + ".tmp") << r.frames << " " << r.noise_frames << " " << r.student_frames << " "
+                                            << r.end << "\n";
       fs::rename(note.string() + ".tmp", note);
       return 0;
     }
@@ -375,6 +433,10 @@ Verb AddCollect(CLI::App& app) {
                                          "--route", suite.routes[e.route].id,
                                          "--repetition", std::to_string(e.rep)};
         if (!a->conditions.empty()) args.insert(args.end(), {"--conditions", a->conditions});
+        if (!a->driver.empty()) {
+          args.insert(args.end(), {"--driver", a->driver, "--beta", Number(a->beta), "--beta-seed",
+                                   std::to_string(a->beta_seed)});
+        }
         const pid_t pid = SpawnProcess(args);
         if (pid < 0) throw InputError(exe + ": cannot start a collect worker");
         running.push_back({pid, next++});
@@ -390,11 +452,11 @@ Verb AddCollect(CLI::App& app) {
       }
       running.erase(it);
       ++done;
-      int64_t n = 0, noisy = 0;
+      int64_t n = 0, noisy = 0, student = 0;
       std::string end;
       {
         std::ifstream in(note_of(e));
-        in >> n >> noisy;
+        in >> n >> noisy >> student;
         std::getline(in >> std::ws, end);
       }
       frames_done += n;
@@ -407,24 +469,26 @@ Verb AddCollect(CLI::App& app) {
     }
     // the manifest, from the workers' notes, in plan order
     std::ostringstream episodes;
-    int64_t frames = 0, noise_frames = 0;
+    int64_t frames = 0, noise_frames = 0, student_frames = 0;
     for (size_t i = 0; i < plan.size(); ++i) {
       const Episode& e = plan[i];
       const sim::RouteSpec& route = suite.routes[e.route];
       const fs::path note = note_of(e);
       std::ifstream in(note);
-      int64_t n = 0, noisy = 0;
+      int64_t n = 0, noisy = 0, student = 0;
       std::string end;
-      in >> n >> noisy;
+      in >> n >> noisy >> student;
       std::getline(in >> std::ws, end);
       fs::remove(note);
       frames += n;
       noise_frames += noisy;
+      student_frames += student;
       episodes << (i ? ",\n    " : "") << "{\"file\": " << Quote(EpisodeName(route.id, e.rep) + ".h5")
                << ", \"route\": " << Quote(route.id) << ", \"repetition\": " << e.rep
                << ", \"seed\": " << route.seed + static_cast<uint64_t>(e.rep)
                << ", \"condition\": " << Quote(ConditionOf(config, route, e.route, e.rep)) << ", \"frames\": " << n
-               << ", \"noise_frames\": " << noisy << ", \"end\": " << Quote(end) << "}";
+               << ", \"noise_frames\": " << noisy << ", \"student_frames\": " << student
+               << ", \"end\": " << Quote(end) << "}";
     }
     const std::string manifest = "{\n  \"format\": \"roadschool dataset 1\",\n  \"suite\": " + Quote(suite.name) +
                                  ",\n  \"suite_file\": " + Quote(suite.file) + ",\n  \"agent\": " + Quote(a->agent) +
@@ -432,6 +496,7 @@ Verb AddCollect(CLI::App& app) {
                                  ",\n  \"episodes_count\": " + std::to_string(plan.size()) +
                                  ",\n  \"frames\": " + std::to_string(frames) +
                                  ",\n  \"noise_frames\": " + std::to_string(noise_frames) +
+                                 ",\n  \"student_frames\": " + std::to_string(student_frames) +
                                  ",\n  \"episodes\": [\n    " +
                                  episodes.str() + "\n  ]\n}\n";
     const std::string tmp = (fs::path(a->out) / "manifest.json.tmp").string();
@@ -439,6 +504,7 @@ Verb AddCollect(CLI::App& app) {
     fs::rename(tmp, fs::path(a->out) / "manifest.json");
     std::printf("collect: %s: %zu episodes, %lld frames", a->out.c_str(), plan.size(), static_cast<long long>(frames));
     if (a->noise > 0) std::printf(", %lld perturbed", static_cast<long long>(noise_frames));
+    if (!a->driver.empty()) std::printf(", %lld driven by %s", static_cast<long long>(student_frames), a->driver.c_str());
     std::printf(" (%.1f s, %d worker%s)\n", clock.Seconds(), a->jobs, a->jobs == 1 ? "" : "s");
     return 0;
   };

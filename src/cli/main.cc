@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "roadschool/core/types.h"
+#include "roadschool/learn/student.h"
 #include "verbs.h"
 
 int main(int argc, char** argv) {
@@ -11,12 +12,14 @@ int main(int argc, char** argv) {
   CLI::App app{"roadschool: a closed-loop driving benchmark for imitation learning (SUMO x Box2D)"};
   app.set_version_flag("--version", ROADSCHOOL_VERSION);
   app.require_subcommand(1);
+  learn::RegisterStudentAgents();  // student:MODEL.pt, torchscript:MODEL.pt
   const std::vector<cli::Verb> verbs = {cli::AddMaps(app),       cli::AddSuites(app),
                                         cli::AddDrive(app),      cli::AddEval(app),
                                         cli::AddMerge(app),      cli::AddLeaderboard(app),
                                         cli::AddBench(app),      cli::AddEvalWorker(app),
                                         cli::AddSnapshot(app),   cli::AddRender(app),
-                                        cli::AddCollect(app)};
+                                        cli::AddCollect(app),
+                                        cli::AddTrain(app),      cli::AddDagger(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -30,7 +33,8 @@ int main(int argc, char** argv) {
     std::cerr << "roadschool: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "roadschool: internal error: " << e.what() << "\n";
+    const std::string what = e.what();  // torch's errors carry a backtrace after the first line
+    std::cerr << "roadschool: internal error: " << what.substr(0, what.find('\n')) << "\n";
     return 1;
   }
   return 0;

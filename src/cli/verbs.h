@@ -7,6 +7,8 @@
 #include <functional>
 #include <string>
 
+#include "roadschool/learn/student.h"
+
 namespace roadschool::cli {
 
 struct Verb {
@@ -28,5 +30,12 @@ Verb AddMerge(CLI::App& app);        // eval_verbs.cc
 Verb AddLeaderboard(CLI::App& app);  // eval_verbs.cc
 Verb AddRender(CLI::App& app);       // render_log.cc
 Verb AddCollect(CLI::App& app);      // collect.cc
+Verb AddTrain(CLI::App& app);        // train.cc
+Verb AddDagger(CLI::App& app);       // dagger.cc
+
+// train.cc: the training options every training verb shares, and a training
+// run that prints progress with an ETA and writes OUT, its CSV log and loss curve
+void AddTrainOptions(CLI::App* command, learn::TrainOptions* options);
+learn::TrainResult TrainWithReport(const learn::TrainOptions& options);
 
 }  // namespace roadschool::cli

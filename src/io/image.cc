@@ -4,6 +4,8 @@
 
 #include <unistd.h>
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -155,6 +157,65 @@ void WriteNpy(const std::string& path, const std::vector<uint8_t>& data, const s
   std::error_code ec;
   fs::rename(temp, path, ec);
   if (ec) throw InputError(path + ": cannot move the file into place");
+}
+
+}  // namespace roadschool::io
+
+namespace roadschool::io {
+
+void WriteLineChart(const std::string& path, const std::string& title, const std::string& x_label,
+                    const std::vector<Series>& series) {
+  const int W = 800, H = 480, left = 70, right = 20, top = 40, bottom = 50;
+  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  for (const Series& s : series) {
+    for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      if (!std::isfinite(s.y[i]) || !std::isfinite(s.x[i])) continue;
+      x0 = std::min(x0, s.x[i]), x1 = std::max(x1, s.x[i]);
+      y0 = std::min(y0, s.y[i]), y1 = std::max(y1, s.y[i]);
+    }
+  }
+  if (x0 > x1) x0 = 0, x1 = 1, y0 = 0, y1 = 1;
+  if (x1 - x0 < 1e-9) x1 = x0 + 1;
+  y0 = std::min(y0, 0.0);
+  if (y1 - y0 < 1e-9) y1 = y0 + 1;
+  y1 += 0.05 * (y1 - y0);
+  const auto px = [&](double x) { return left + (x - x0) / (x1 - x0) * (W - left - right); };
+  const auto py = [&](double y) { return H - bottom - (y - y0) / (y1 - y0) * (H - top - bottom); };
+  const cv::Scalar grid(225, 225, 225), ink(40, 40, 40);
+  for (int k = 0; k <= 5; ++k) {
+    const double y = y0 + k * (y1 - y0) / 5, x = x0 + k * (x1 - x0) / 5;
+    cv::line(img, {left, static_cast<int>(py(y))}, {W - right, static_cast<int>(py(y))}, grid, 1);
+    cv::line(img, {static_cast<int>(px(x)), top}, {static_cast<int>(px(x)), H - bottom}, grid, 1);
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3g", y);
+    cv::putText(img, buf, {5, static_cast<int>(py(y)) + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4, ink, 1, cv::LINE_AA);
+    std::snprintf(buf, sizeof buf, "%.3g", x);
+    cv::putText(img, buf, {static_cast<int>(px(x)) - 10, H - bottom + 18}, cv::FONT_HERSHEY_SIMPLEX, 0.4, ink, 1,
+                cv::LINE_AA);
+  }
+  cv::rectangle(img, {left, top}, {W - right, H - bottom}, ink, 1);
+  cv::putText(img, title, {left, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.6, ink, 1, cv::LINE_AA);
+  cv::putText(img, x_label, {W / 2 - 20, H - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.5, ink, 1, cv::LINE_AA);
+  const cv::Scalar colours[] = {{180, 119, 31}, {14, 127, 255}, {44, 160, 44}, {40, 39, 214}, {189, 103, 148}};
+  for (size_t k = 0; k < series.size(); ++k) {
+    const Series& s = series[k];
+    const cv::Scalar c = colours[k % 5];
+    std::vector<cv::Point> pts;
+    for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      if (std::isfinite(s.y[i])) pts.emplace_back(static_cast<int>(px(s.x[i])), static_cast<int>(py(s.y[i])));
+    }
+    if (pts.size() > 1) cv::polylines(img, pts, false, c, 2, cv::LINE_AA);
+    for (const cv::Point& p : pts) cv::circle(img, p, 3, c, cv::FILLED, cv::LINE_AA);
+    const int ly = top + 20 + 20 * static_cast<int>(k);
+    cv::line(img, {W - right - 170, ly - 4}, {W - right - 145, ly - 4}, c, 2);
+    cv::putText(img, s.name, {W - right - 140, ly}, cv::FONT_HERSHEY_SIMPLEX, 0.45, ink, 1, cv::LINE_AA);
+  }
+  render::Image out;
+  out.Resize(W, H);
+  cv::Mat rgb(H, W, CV_8UC3, out.rgb.data());
+  cv::cvtColor(img, rgb, cv::COLOR_BGR2RGB);
+  WritePng(path, out);
 }
 
 }  // namespace roadschool::io

@@ -88,7 +88,7 @@ void Attr(hid_t obj, const char* name, double value) {
 
 struct EpisodeWriter::Impl {
   hid_t file = -1;
-  Column camera, bev, speed, command, target, light, controls, waypoints, reason, noise;
+  Column camera, bev, speed, command, target, light, controls, waypoints, reason, noise, driver;
 };
 
 EpisodeWriter::EpisodeWriter(const std::string& path, const EpisodeMeta& m)
@@ -114,6 +114,7 @@ EpisodeWriter::EpisodeWriter(const std::string& path, const EpisodeMeta& m)
   d.waypoints.Create(d.file, "teacher/waypoints", H5T_NATIVE_FLOAT, {static_cast<hsize_t>(m.waypoints), 2}, false);
   d.reason.Create(d.file, "teacher/reason", H5T_NATIVE_INT8, {}, false);
   d.noise.Create(d.file, "noise", H5T_NATIVE_INT8, {}, false);
+  d.driver.Create(d.file, "driver", H5T_NATIVE_INT8, {}, false);
   const hid_t root = H5Gopen2(d.file, "/", H5P_DEFAULT);
   Attr(root, "format", "roadschool episode 1");
   Attr(root, "suite", m.suite);
@@ -132,7 +133,7 @@ EpisodeWriter::~EpisodeWriter() {
   Impl& d = *impl_;
   if (d.file >= 0) {  // never closed: the temporary goes, nothing half-written is left
     for (Column* c : {&d.camera, &d.bev, &d.speed, &d.command, &d.target, &d.light, &d.controls, &d.waypoints,
-                      &d.reason, &d.noise}) {
+                      &d.reason, &d.noise, &d.driver}) {
       c->Close();
     }
     H5Fclose(d.file);
@@ -148,7 +149,7 @@ void EpisodeWriter::Append(const Sample& s) {
                   d.command.Append(n, &s.command) && d.target.Append(n, s.target_point) &&
                   d.light.Append(n, &s.light_ahead) && d.controls.Append(n, s.controls) &&
                   d.waypoints.Append(n, s.waypoints) && d.reason.Append(n, &s.reason) &&
-                  d.noise.Append(n, &s.noise);
+                  d.noise.Append(n, &s.noise) && d.driver.Append(n, &s.driver);
   if (!ok) throw InputError(path_ + ": writing the episode failed (disk full?)");
   ++steps_;
 }
@@ -157,7 +158,7 @@ void EpisodeWriter::Close() {
   Impl& d = *impl_;
   if (d.file < 0) return;
   for (Column* c : {&d.camera, &d.bev, &d.speed, &d.command, &d.target, &d.light, &d.controls, &d.waypoints,
-                    &d.reason, &d.noise}) {
+                    &d.reason, &d.noise, &d.driver}) {
     c->Close();
   }
   const herr_t err = H5Fclose(d.file);

@@ -55,4 +55,19 @@ double LongitudinalController::TowardSpeed(double target, double speed, double a
   return std::clamp(speed_gain * (target - speed), -decel_max, accel_max);
 }
 
+vehicle::Controls WaypointFollower::Follow(const std::vector<Vec2>& wp, double dt_s, double speed,
+                                           const vehicle::VehicleParams& v) const {
+  if (wp.size() < 2) return {0.0, 0.0, 1.0};
+  const double target = Norm(wp[1]) / (2.0 * dt_s);
+  vehicle::Controls c;
+  if (target < stop_mps) {
+    c = longitudinal.Accelerate(speed > 0.3 ? -4.0 : -1.0, speed, v);
+    c.brake = std::max(c.brake, speed > 0.3 ? 0.3 : 0.5);
+  } else {
+    c = longitudinal.Accelerate(longitudinal.TowardSpeed(target, speed), speed, v);
+  }
+  if (Norm(wp.back()) > stop_m) c.steer = lateral.Steer(wp, speed, v);
+  return c;
+}
+
 }  // namespace roadschool::planner

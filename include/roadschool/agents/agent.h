@@ -4,11 +4,13 @@
 // destroy(). An agent declares its track; the evaluator refuses an agent that
 // asks for privileged state on the sensors track, at setup.
 
+#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "roadschool/render/image.h"
 #include "roadschool/sim/world.h"
 
 namespace roadschool::agents {
@@ -44,7 +46,7 @@ std::vector<PlanPoint> MakeRoutePlan(const sim::WorldModel& model, double spacin
 struct SensorSpec {
   bool privileged = false;  // the full WorldModel and WorldState (teacher only)
   bool bev = false;         // bird's-eye semantic view (renderer)
-  int cameras = 0;          // front camera rig (renderer)
+  int cameras = 0;          // cameras of the renderer's rig, the front one first
 };
 
 /// A real car's measurements.
@@ -61,6 +63,10 @@ struct Observation {
   double time_s = 0.0;
   Measurements measurements;
   const std::vector<PlanPoint>* plan = nullptr;  // the route plan (every agent has it)
+  const vehicle::VehicleParams* vehicle = nullptr;  // the ego car's own specification (every agent)
+  /// The first SensorSpec::cameras cameras of the rig (front 256 x 144 first),
+  /// rendered from the state the agent acts on; null if it asked for none.
+  const std::vector<render::Image>* cameras = nullptr;
   const sim::WorldModel* model = nullptr;        // privileged
   const sim::WorldState* world = nullptr;        // privileged
 };
@@ -87,14 +93,23 @@ class Agent {
 /// returns). Throws InputError for an unknown name.
 std::unique_ptr<Agent> MakeAgent(const std::string& name);
 
+/// Lets a module above agents/ add agents named "PREFIX:ARGUMENT" (learn/
+/// adds student: and torchscript:). `usage` is shown in the unknown-agent error.
+using AgentFactory = std::function<std::unique_ptr<Agent>(const std::string& argument)>;
+void RegisterAgentKind(const std::string& prefix, AgentFactory factory, const std::string& usage);
+
 /// Checks an agent against the run's track; throws InputError (agent refused)
 /// if it asks for privileged state on the sensors track.
 void CheckTrack(const Agent& agent, Track run_track, const std::string& agent_name);
 
-/// Runs an Agent as the simulation's driver: builds its observation each step.
+/// Runs an Agent as the simulation's driver: builds its observation each step
+/// (rendering the cameras it asks for).
 class AgentDriver : public sim::Driver {
  public:
-  AgentDriver(Agent* agent, const sim::WorldModel& model);
+  /// `cameras`: images the caller renders each step before Act (the rig's
+  /// first cameras); null: the driver renders what the agent asks for.
+  AgentDriver(Agent* agent, const sim::WorldModel& model, const std::vector<render::Image>* cameras = nullptr);
+  ~AgentDriver() override;
   vehicle::Controls Act(const sim::WorldModel& model, const sim::WorldState& state) override;
   const std::vector<PlanPoint>& plan() const { return plan_; }
   const Measurements& last_measurements() const { return obs_.measurements; }
@@ -105,6 +120,8 @@ class AgentDriver : public sim::Driver {
   Observation obs_;
   bool privileged_;
   size_t next_ = 0;  // index of the next plan point ahead
+  struct Views;      // the renderer, when the agent asks for cameras
+  std::unique_ptr<Views> views_;
 };
 
 }  // namespace roadschool::agents

@@ -34,3 +34,16 @@ render::Image SideBySide(const std::vector<render::Image>& images, int height);
 void WriteNpy(const std::string& path, const std::vector<uint8_t>& data, const std::vector<int>& shape);
 
 }  // namespace roadschool::io
+
+namespace roadschool::io {
+
+/// One line of a chart.
+struct Series {
+  std::string name;
+  std::vector<double> x, y;  // same length; NaN values are skipped
+};
+/// Writes a line chart PNG (axes from the data, a legend): loss curves.
+void WriteLineChart(const std::string& path, const std::string& title, const std::string& x_label,
+                    const std::vector<Series>& series);
+
+}  // namespace roadschool::io

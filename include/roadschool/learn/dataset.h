@@ -33,6 +33,7 @@ struct Sample {
   const float* waypoints = nullptr; // [waypoints, 2] ego frame
   int8_t reason = 0;                // planner::Reason
   int8_t noise = 0;                 // 1: the executed controls were perturbed this step (collect --noise)
+  int8_t driver = 0;                // whose controls were executed: 0 the teacher, 1 the student (DAgger)
 };
 
 class EpisodeWriter {

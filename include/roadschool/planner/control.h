@@ -29,4 +29,17 @@ struct LongitudinalController {
   double TowardSpeed(double target_mps, double speed_mps, double accel_max = 2.0, double decel_max = 4.0) const;
 };
 
+/// Predicted waypoints (ego frame, `dt_s` apart, the first at dt_s) to
+/// controls, as students drive: the target speed is the mean speed to the
+/// second waypoint, held at a stop when it is below stop_mps; pure pursuit on
+/// the waypoints steers (straight when they lie within stop_m of the car).
+struct WaypointFollower {
+  LateralController lateral;
+  LongitudinalController longitudinal;
+  double stop_mps = 0.4;  // [m/s] target speeds below this mean "stop"
+  double stop_m = 1.0;    // [m] waypoints all this near: no steering information
+  vehicle::Controls Follow(const std::vector<Vec2>& waypoints, double dt_s, double speed_mps,
+                           const vehicle::VehicleParams& vehicle) const;
+};
+
 }  // namespace roadschool::planner

@@ -1,0 +1,125 @@
+#pragma once
+// Students: image-conditioned policies that learn from the teacher's
+// demonstrations (behaviour cloning, history, DAgger), and the TorchScript
+// models users export from Python. libtorch is private to learn/: this header
+// does not include it. Contracts and figures: docs/students.md.
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "roadschool/core/types.h"
+
+namespace roadschool::learn {
+
+/// The student's camera input: the front camera (256 x 144) averaged 2 x 2.
+inline constexpr int kInputWidth = 128, kInputHeight = 72;
+/// Waypoints a student predicts, 0.5 s apart (the teacher's labels).
+inline constexpr int kWaypoints = 8;
+inline constexpr double kWaypointDt_s = 0.5;
+inline constexpr int kCommands = 6;  // agents::Command
+
+/// 2 x 2 box average of an RGB image (H, W even) into out (H/2, W/2, 3).
+void Downsample2x(const uint8_t* rgb, int width, int height, uint8_t* out);
+
+/// What a student is: stored whole in its checkpoint.
+struct StudentConfig {
+  std::string method = "bc";  // bc | dagger
+  int history = 0;            // past frames besides the current one (p(a_t | o_{t-K..t}))
+  int history_gap = 5;        // [steps] between those frames (0.25 s)
+  int width = kInputWidth, height = kInputHeight;
+  int channels = 32;          // width of the first convolution (the others scale with it)
+  /// The rest of the training record (data, epochs, losses, time), as text.
+  std::map<std::string, std::string> info;
+  int frames() const { return history + 1; }
+};
+
+/// One step's input of a student: frames oldest first, each kInputHeight x
+/// kInputWidth x 3 RGB (config.frames() of them).
+struct StudentInput {
+  std::vector<const uint8_t*> frames;
+  float speed_mps = 0.0f;
+  int command = 0;
+  float target_point[2] = {0, 0};  // [m] ego frame
+};
+
+/// A loaded policy; Predict gives kWaypoints points [m] in the ego frame.
+class Policy {
+ public:
+  virtual ~Policy() = default;
+  virtual const StudentConfig& config() const = 0;
+  /// The camera images it takes: downsampled student frames, or the full front
+  /// camera for a TorchScript model (which resizes itself).
+  virtual bool full_camera() const = 0;
+  /// For full_camera(): frames holds one 144 x 256 x 3 image.
+  virtual std::vector<Vec2> Predict(const StudentInput& input) = 0;
+};
+
+/// A student trained here (roadschool train / dagger). InputError naming the
+/// file if it cannot be read or is not a roadschool student.
+std::unique_ptr<Policy> LoadStudent(const std::string& path);
+/// A TorchScript module exported from Python (contract: docs/students.md).
+std::unique_ptr<Policy> LoadTorchScript(const std::string& path);
+
+/// Threads of torch's intra-op pool and of OpenBLAS (1 BLAS thread under
+/// torch's threads: two of each oversubscribe two cores).
+void SetThreads(int n);
+
+/// Options of roadschool train.
+struct TrainOptions {
+  std::vector<std::string> data;  // dataset folders (each with *.h5 episodes)
+  std::string out;                // the checkpoint to write
+  StudentConfig student;
+  int epochs = 8;
+  int batch = 64;
+  double lr = 1e-3;
+  uint64_t seed = 1;
+  int frame_stride = 2;           // train on every n-th frame of an episode
+  double val_fraction = 0.1;      // episodes held out for validation
+  int threads = 2;
+  int64_t max_frames = 0;         // 0: all frames
+  std::string init;               // start from this checkpoint (DAgger rounds)
+};
+
+/// One epoch of the training log.
+struct EpochLog {
+  int epoch = 0;
+  double train_loss = 0, val_loss = 0;  // mean L1 of waypoints [m]
+  double images_per_s = 0;              // training images (forward + backward) per wall second
+  double elapsed_s = 0;
+};
+
+struct TrainResult {
+  std::vector<EpochLog> epochs;
+  int64_t train_samples = 0, val_samples = 0, episodes = 0;
+  double load_s = 0, train_s = 0;
+  double dataset_mb = 0;              // in memory
+};
+
+using TrainProgress = std::function<void(int epoch, int64_t done, int64_t total, double loss)>;
+
+/// Loads the data, trains, writes the checkpoint (temp + rename). InputError
+/// for a bad option or unreadable data.
+TrainResult Train(const TrainOptions& options, const TrainProgress& progress = {});
+
+}  // namespace roadschool::learn
+
+namespace roadschool::learn {
+
+/// For benchmarks: training images per second of the student network on
+/// random frames (forward, backward and an optimiser step) with `threads`.
+double MeasureTrainImagesPerSecond(const StudentConfig& config, int batch, int steps, int threads);
+/// Writes a student with random (seeded) parameters: benchmarks and tests of
+/// the plumbing, never a result.
+void WriteUntrainedStudent(const StudentConfig& config, uint64_t seed, const std::string& path);
+
+/// Adds the agents "student:PATH.pt" (LoadStudent) and "torchscript:PATH.pt"
+/// (LoadTorchScript) to agents::MakeAgent. Both are sensors-track agents: the
+/// front camera, speed, the navigation command and target point, nothing more.
+/// Each uses one torch thread (an evaluation worker a core).
+void RegisterStudentAgents();
+
+}  // namespace roadschool::learn

@@ -1,0 +1,138 @@
+#include "frames.h"
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <filesystem>
+
+#include "roadschool/core/types.h"
+#include "roadschool/learn/student.h"
+
+namespace roadschool::learn {
+namespace fs = std::filesystem;
+
+void Downsample2x(const uint8_t* rgb, int width, int height, uint8_t* out) {
+  const int w2 = width / 2, h2 = height / 2;
+  for (int r = 0; r < h2; ++r) {
+    const uint8_t* a = rgb + static_cast<size_t>(2 * r) * width * 3;
+    const uint8_t* b = a + static_cast<size_t>(width) * 3;
+    uint8_t* o = out + static_cast<size_t>(r) * w2 * 3;
+    for (int c = 0; c < w2; ++c) {
+      for (int k = 0; k < 3; ++k) {
+        const int i = 6 * c + k;
+        o[3 * c + k] = static_cast<uint8_t>((a[i] + a[i + 3] + b[i] + b[i + 3] + 2) / 4);
+      }
+    }
+  }
+}
+
+namespace {
+
+// one open episode file; every read checks its shape
+struct Episode {
+  hid_t file = -1;
+  std::string path;
+  explicit Episode(const std::string& p) : path(p) {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    file = H5Fopen(p.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (file < 0) throw InputError(p + ": not an HDF5 episode file (roadschool collect writes them)");
+  }
+  ~Episode() {
+    if (file >= 0) H5Fclose(file);
+  }
+  Episode(const Episode&) = delete;
+  Episode& operator=(const Episode&) = delete;
+
+  std::vector<hsize_t> Shape(const char* name) const {
+    const hid_t set = H5Dopen2(file, name, H5P_DEFAULT);
+    if (set < 0) throw InputError(path + ": no dataset '" + name + "' (see docs/datasets.md)");
+    const hid_t space = H5Dget_space(set);
+    std::vector<hsize_t> dims(static_cast<size_t>(H5Sget_simple_extent_ndims(space)));
+    H5Sget_simple_extent_dims(space, dims.data(), nullptr);
+    H5Sclose(space);
+    H5Dclose(set);
+    return dims;
+  }
+  // rows [start, start + count) of `name` into out (as `type`)
+  void Read(const char* name, hid_t type, hsize_t start, hsize_t count, void* out) const {
+    const hid_t set = H5Dopen2(file, name, H5P_DEFAULT);
+    const hid_t fspace = H5Dget_space(set);
+    std::vector<hsize_t> dims(static_cast<size_t>(H5Sget_simple_extent_ndims(fspace)));
+    H5Sget_simple_extent_dims(fspace, dims.data(), nullptr);
+    std::vector<hsize_t> off(dims.size(), 0), cnt = dims;
+    off[0] = start, cnt[0] = count;
+    H5Sselect_hyperslab(fspace, H5S_SELECT_SET, off.data(), nullptr, cnt.data(), nullptr);
+    const hid_t mspace = H5Screate_simple(static_cast<int>(cnt.size()), cnt.data(), nullptr);
+    const herr_t err = H5Dread(set, type, mspace, fspace, H5P_DEFAULT, out);
+    H5Sclose(mspace);
+    H5Sclose(fspace);
+    H5Dclose(set);
+    if (err < 0) throw InputError(path + ": reading '" + name + "' failed (truncated file?)");
+  }
+};
+
+}  // namespace
+
+FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames) {
+  std::vector<std::string> files;
+  for (const std::string& f : folders) {
+    if (!fs::is_directory(f)) throw InputError(f + ": no such dataset folder (make one with roadschool collect)");
+    std::vector<std::string> here;
+    for (const fs::directory_entry& e : fs::directory_iterator(f)) {
+      if (e.path().extension() == ".h5") here.push_back(e.path().string());
+    }
+    if (here.empty()) throw InputError(f + ": no .h5 episodes in the folder (make them with roadschool collect)");
+    std::sort(here.begin(), here.end());
+    files.insert(files.end(), here.begin(), here.end());
+  }
+  FrameSet set;
+  set.width = kInputWidth, set.height = kInputHeight;
+  const size_t frame_bytes = static_cast<size_t>(kInputWidth) * kInputHeight * 3;
+  std::vector<uint8_t> block;
+  for (const std::string& path : files) {
+    if (max_frames > 0 && set.size() >= max_frames) break;
+    const Episode ep(path);
+    const std::vector<hsize_t> cam = ep.Shape("camera/front");
+    if (cam.size() != 4 || cam[1] != 2 * kInputHeight || cam[2] != 2 * kInputWidth || cam[3] != 3) {
+      throw InputError(path + ": camera/front must be [N, " + std::to_string(2 * kInputHeight) + ", " +
+                       std::to_string(2 * kInputWidth) + ", 3]");
+    }
+    const std::vector<hsize_t> wp = ep.Shape("teacher/waypoints");
+    if (wp.size() != 3 || wp[1] != kWaypoints || wp[2] != 2) {
+      throw InputError(path + ": teacher/waypoints must be [N, " + std::to_string(kWaypoints) + ", 2]");
+    }
+    hsize_t n = cam[0];
+    if (max_frames > 0) n = std::min<hsize_t>(n, static_cast<hsize_t>(max_frames - set.size()));
+    if (n == 0) continue;
+    const size_t base = static_cast<size_t>(set.size());
+    const int32_t index = static_cast<int32_t>(set.episode_files.size());
+    set.episode_files.push_back(path);
+    set.speed.resize(base + n);
+    set.command.resize(base + n);
+    set.target.resize(2 * (base + n));
+    set.waypoints.resize(2 * kWaypoints * (base + n));
+    ep.Read("measurements/speed", H5T_NATIVE_FLOAT, 0, n, set.speed.data() + base);
+    ep.Read("measurements/command", H5T_NATIVE_INT8, 0, n, set.command.data() + base);
+    ep.Read("measurements/target_point", H5T_NATIVE_FLOAT, 0, n, set.target.data() + 2 * base);
+    ep.Read("teacher/waypoints", H5T_NATIVE_FLOAT, 0, n, set.waypoints.data() + 2 * kWaypoints * base);
+    set.images.resize((base + n) * frame_bytes);
+    const hsize_t chunk = 64;
+    const size_t full = static_cast<size_t>(cam[1] * cam[2] * cam[3]);
+    for (hsize_t s = 0; s < n; s += chunk) {
+      const hsize_t c = std::min(chunk, n - s);
+      block.resize(c * full);
+      ep.Read("camera/front", H5T_NATIVE_UINT8, s, c, block.data());
+      for (hsize_t k = 0; k < c; ++k) {
+        Downsample2x(block.data() + k * full, static_cast<int>(cam[2]), static_cast<int>(cam[1]),
+                     set.images.data() + (base + s + k) * frame_bytes);
+      }
+    }
+    for (hsize_t k = 0; k < n; ++k) {
+      set.episode.push_back(index);
+      set.first.push_back(static_cast<int64_t>(base));
+    }
+  }
+  return set;
+}
+
+}  // namespace roadschool::learn

@@ -1,0 +1,176 @@
+// Student checkpoints, inference, TorchScript models (torch).
+
+#include <dlfcn.h>
+#include <torch/script.h>
+
+#include <filesystem>
+
+#include "net.h"
+
+namespace roadschool::learn {
+
+void SetThreads(int n) {
+  torch::set_num_threads(std::max(1, n));
+  // OpenBLAS runs its own pool under torch's: one thread of it per caller
+  using SetBlas = void (*)(int);
+  if (auto f = reinterpret_cast<SetBlas>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) f(1);
+}
+
+namespace {
+
+const char* const kFormat = "roadschool student 1";
+
+std::map<std::string, std::string> ConfigStrings(const StudentConfig& c) {
+  std::map<std::string, std::string> m = c.info;
+  m["format"] = kFormat;
+  m["method"] = c.method;
+  m["history"] = std::to_string(c.history);
+  m["history_gap"] = std::to_string(c.history_gap);
+  m["width"] = std::to_string(c.width);
+  m["height"] = std::to_string(c.height);
+  m["channels"] = std::to_string(c.channels);
+  return m;
+}
+
+int IntKey(const std::map<std::string, std::string>& m, const std::string& key, const std::string& path) {
+  const auto it = m.find(key);
+  if (it == m.end()) throw InputError(path + ": the checkpoint has no '" + key + "' (not a roadschool student?)");
+  return std::stoi(it->second);
+}
+
+torch::Tensor Frames(const StudentInput& in, int width, int height) {
+  const int64_t f = static_cast<int64_t>(in.frames.size());
+  torch::Tensor t = torch::empty({1, f, height, width, 3}, torch::kUInt8);
+  const size_t bytes = static_cast<size_t>(width) * height * 3;
+  for (int64_t k = 0; k < f; ++k) std::memcpy(t.data_ptr<uint8_t>() + k * bytes, in.frames[k], bytes);
+  return t.permute({0, 1, 4, 2, 3}).reshape({1, 3 * f, height, width}).contiguous();
+}
+
+std::vector<Vec2> ToWaypoints(const torch::Tensor& out, const std::string& who) {
+  const torch::Tensor w = out.to(torch::kFloat64).contiguous().view({-1});
+  if (w.numel() < 2 || w.numel() % 2) throw InputError(who + ": the model must return waypoints [1, N, 2]");
+  std::vector<Vec2> pts(static_cast<size_t>(w.numel() / 2));
+  const double* p = w.data_ptr<double>();
+  for (size_t i = 0; i < pts.size(); ++i) pts[i] = {p[2 * i], p[2 * i + 1]};
+  return pts;
+}
+
+class StudentPolicy : public Policy {
+ public:
+  explicit StudentPolicy(const std::string& path) : net_(LoadStudentNet(path, &config_)) { net_->eval(); }
+  const StudentConfig& config() const override { return config_; }
+  bool full_camera() const override { return false; }
+  std::vector<Vec2> Predict(const StudentInput& in) override {
+    torch::NoGradGuard no_grad;
+    float row[3 + kCommands];
+    MeasurementRow(in.speed_mps, in.target_point, in.command, row);
+    const torch::Tensor m = torch::from_blob(row, {1, 3 + kCommands}, torch::kFloat32);
+    return ToWaypoints(net_->forward(Frames(in, config_.width, config_.height), m), "student");
+  }
+
+ private:
+  StudentConfig config_;
+  StudentNet net_;
+};
+
+class TorchScriptPolicy : public Policy {
+ public:
+  explicit TorchScriptPolicy(const std::string& path) : path_(path) {
+    if (!std::filesystem::is_regular_file(path)) throw InputError(path + ": no such TorchScript file");
+    try {
+      module_ = torch::jit::load(path);
+    } catch (const c10::Error& e) {
+      throw InputError(path + ": not a TorchScript module (export it with torch.jit.script(...).save)");
+    }
+    module_.eval();
+    config_.method = "torchscript";
+    config_.width = 2 * kInputWidth, config_.height = 2 * kInputHeight;
+  }
+  const StudentConfig& config() const override { return config_; }
+  bool full_camera() const override { return true; }
+  std::vector<Vec2> Predict(const StudentInput& in) override {
+    torch::NoGradGuard no_grad;
+    const torch::Tensor image = Frames(in, config_.width, config_.height).to(torch::kFloat32).div(255.0);
+    const torch::Tensor speed = torch::full({1, 1}, in.speed_mps);
+    const torch::Tensor target = torch::tensor({in.target_point[0], in.target_point[1]}).view({1, 2});
+    const torch::Tensor command = torch::full({1}, static_cast<int64_t>(in.command), torch::kInt64);
+    torch::jit::IValue out;
+    try {
+      out = module_.forward({image, speed, target, command});
+    } catch (const std::exception& e) {
+      throw InputError(path_ + ": forward(image, speed, target_point, command) failed: " +
+                       std::string(e.what()).substr(0, std::string(e.what()).find('\n')));
+    }
+    if (!out.isTensor()) throw InputError(path_ + ": forward must return a tensor of waypoints [1, N, 2]");
+    return ToWaypoints(out.toTensor(), path_);
+  }
+
+ private:
+  std::string path_;
+  StudentConfig config_;
+  torch::jit::script::Module module_;
+};
+
+}  // namespace
+
+void SaveStudent(StudentNet& net, const StudentConfig& config, const std::string& path) {
+  torch::serialize::OutputArchive archive;
+  net->save(archive);
+  for (const auto& [k, v] : ConfigStrings(config)) archive.write("config." + k, torch::IValue(v));
+  const std::filesystem::path p(path);
+  if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
+  const std::string tmp = path + ".tmp";
+  try {
+    archive.save_to(tmp);
+  } catch (const c10::Error&) {
+    throw InputError(path + ": cannot write the checkpoint (is the folder writable?)");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+StudentNet LoadStudentNet(const std::string& path, StudentConfig* config) {
+  if (!std::filesystem::is_regular_file(path)) {
+    throw InputError(path + ": no such student checkpoint (train one with roadschool train)");
+  }
+  torch::serialize::InputArchive archive;
+  try {
+    archive.load_from(path);
+  } catch (const c10::Error&) {
+    throw InputError(path + ": not a roadschool student checkpoint (a TorchScript file? use torchscript:PATH)");
+  }
+  torch::IValue format;
+  if (!archive.try_read("config.format", format) || !format.isString() || format.toStringRef() != kFormat) {
+    throw InputError(path + ": not a roadschool student checkpoint (a TorchScript file? use torchscript:PATH)");
+  }
+  std::map<std::string, std::string> m;
+  for (const std::string& key : archive.keys()) {
+    if (key.rfind("config.", 0) != 0) continue;
+    torch::IValue v;
+    archive.read(key, v);
+    if (v.isString()) m[key.substr(7)] = v.toStringRef();
+  }
+  StudentConfig c;
+  c.method = m["method"];
+  c.history = IntKey(m, "history", path);
+  c.history_gap = IntKey(m, "history_gap", path);
+  c.width = IntKey(m, "width", path);
+  c.height = IntKey(m, "height", path);
+  c.channels = IntKey(m, "channels", path);
+  for (const char* k : {"format", "method", "history", "history_gap", "width", "height", "channels"}) m.erase(k);
+  c.info = m;
+  StudentNet net(c);
+  try {
+    net->load(archive);
+  } catch (const c10::Error&) {
+    throw InputError(path + ": the checkpoint's parameters do not match its config (corrupt file?)");
+  }
+  *config = c;
+  return net;
+}
+
+std::unique_ptr<Policy> LoadStudent(const std::string& path) { return std::make_unique<StudentPolicy>(path); }
+std::unique_ptr<Policy> LoadTorchScript(const std::string& path) {
+  return std::make_unique<TorchScriptPolicy>(path);
+}
+
+}  // namespace roadschool::learn

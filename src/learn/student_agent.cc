@@ -1,0 +1,78 @@
+// The student and TorchScript agents: camera + measurements -> waypoints ->
+// controls (through the teacher's controllers, planner/control.h).
+
+#include <deque>
+
+#include "roadschool/agents/agent.h"
+#include "roadschool/learn/student.h"
+#include "roadschool/planner/control.h"
+
+namespace roadschool::learn {
+namespace {
+
+class StudentAgent : public agents::Agent {
+ public:
+  explicit StudentAgent(std::unique_ptr<Policy> policy) : policy_(std::move(policy)) {}
+  agents::Track track() const override { return agents::Track::kSensors; }
+  agents::SensorSpec sensors() const override {
+    agents::SensorSpec s;
+    s.cameras = 1;
+    return s;
+  }
+  void Setup(const agents::AgentConfig&) override {
+    SetThreads(1);
+    history_.clear();
+  }
+  vehicle::Controls RunStep(const agents::Observation& obs, double) override {
+    if (!obs.cameras || obs.cameras->empty() || !obs.vehicle) throw agents::AgentError("student: no camera image");
+    const render::Image& cam = obs.cameras->front();
+    const StudentConfig& c = policy_->config();
+    const bool full = policy_->full_camera();
+    if (full ? (cam.width != c.width || cam.height != c.height)
+             : (cam.width != 2 * c.width || cam.height != 2 * c.height)) {
+      throw agents::AgentError("student: the camera is " + std::to_string(cam.width) + "x" +
+                               std::to_string(cam.height) + ", the model wants another size");
+    }
+    // the frame history, newest last: history * gap + 1 frames (the first repeated at the start)
+    const size_t keep = static_cast<size_t>(c.history * c.history_gap + 1);
+    std::vector<uint8_t> frame(static_cast<size_t>(c.width) * c.height * 3);
+    if (full) {
+      frame = cam.rgb;
+    } else {
+      Downsample2x(cam.rgb.data(), cam.width, cam.height, frame.data());
+    }
+    if (history_.empty()) history_.assign(keep, frame);
+    history_.push_back(std::move(frame));
+    while (history_.size() > keep) history_.pop_front();
+    StudentInput in;
+    for (int j = 0; j <= c.history; ++j) in.frames.push_back(history_[static_cast<size_t>(j * c.history_gap)].data());
+    const agents::Measurements& m = obs.measurements;
+    in.speed_mps = static_cast<float>(m.speed_mps);
+    in.command = static_cast<int>(m.command);
+    in.target_point[0] = static_cast<float>(m.target_point.x);
+    in.target_point[1] = static_cast<float>(m.target_point.y);
+    waypoints_ = policy_->Predict(in);
+    return follower_.Follow(waypoints_, kWaypointDt_s, m.speed_mps, *obs.vehicle);
+  }
+  const std::vector<Vec2>& waypoints() const { return waypoints_; }
+
+ private:
+  std::unique_ptr<Policy> policy_;
+  std::deque<std::vector<uint8_t>> history_;
+  planner::WaypointFollower follower_;
+  std::vector<Vec2> waypoints_;
+};
+
+}  // namespace
+
+void RegisterStudentAgents() {
+  agents::RegisterAgentKind(
+      "student", [](const std::string& path) { return std::make_unique<StudentAgent>(LoadStudent(path)); },
+      "student:MODEL.pt");
+  agents::RegisterAgentKind(
+      "torchscript",
+      [](const std::string& path) { return std::make_unique<StudentAgent>(LoadTorchScript(path)); },
+      "torchscript:MODEL.pt");
+}
+
+}  // namespace roadschool::learn

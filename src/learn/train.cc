@@ -1,0 +1,188 @@
+// roadschool train: behaviour cloning of the teacher's waypoints (torch).
+
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <random>
+
+#include "frames.h"
+#include "net.h"
+
+namespace roadschool::learn {
+namespace {
+
+double Now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// a batch of samples as tensors: images uint8 [B, 3F, H, W], measurements, waypoints
+struct Batch {
+  torch::Tensor images, measurements, waypoints;
+};
+
+Batch MakeBatch(const FrameSet& d, const StudentConfig& c, const std::vector<int64_t>& idx, size_t begin,
+                size_t end) {
+  const int64_t b = static_cast<int64_t>(end - begin), f = c.frames();
+  const size_t bytes = static_cast<size_t>(d.width) * d.height * 3;
+  Batch out;
+  torch::Tensor raw = torch::empty({b, f, d.height, d.width, 3}, torch::kUInt8);
+  out.measurements = torch::empty({b, 3 + kCommands});
+  out.waypoints = torch::empty({b, kWaypoints, 2});
+  uint8_t* img = raw.data_ptr<uint8_t>();
+  float* m = out.measurements.data_ptr<float>();
+  float* w = out.waypoints.data_ptr<float>();
+  for (int64_t k = 0; k < b; ++k) {
+    const int64_t i = idx[begin + k];
+    // frames oldest first: t - H*gap, ..., t (clamped to the episode's first frame)
+    for (int64_t j = 0; j < f; ++j) {
+      const int64_t src = std::max(d.first[i], i - (f - 1 - j) * c.history_gap);
+      std::memcpy(img + (k * f + j) * bytes, d.image(src), bytes);
+    }
+    MeasurementRow(d.speed[i], &d.target[2 * i], d.command[i], m + k * (3 + kCommands));
+    std::memcpy(w + k * 2 * kWaypoints, &d.waypoints[2 * kWaypoints * i], sizeof(float) * 2 * kWaypoints);
+  }
+  out.images = raw.permute({0, 1, 4, 2, 3}).reshape({b, 3 * f, d.height, d.width}).contiguous();
+  return out;
+}
+
+}  // namespace
+
+TrainResult Train(const TrainOptions& o, const TrainProgress& progress) {
+  if (o.data.empty()) throw InputError("train: give at least one --data folder");
+  if (o.out.empty()) throw InputError("train: --out is required (e.g. models/bc.pt)");
+  if (o.epochs < 1 || o.batch < 1 || !(o.lr > 0) || o.frame_stride < 1 || o.student.history < 0 ||
+      o.student.history_gap < 1 || o.val_fraction < 0 || o.val_fraction >= 1) {
+    throw InputError("train: --epochs, --batch, --frame-stride, --history-gap must be >= 1, --lr > 0, "
+                     "--history >= 0, --val-fraction in [0, 1)");
+  }
+  SetThreads(o.threads);
+  torch::manual_seed(o.seed);
+  TrainResult r;
+  const double t0 = Now();
+  const FrameSet d = LoadFrames(o.data, o.max_frames);
+  r.load_s = Now() - t0;
+  r.episodes = static_cast<int64_t>(d.episode_files.size());
+  r.dataset_mb = (d.images.size() + 4.0 * (d.speed.size() * 3 + d.waypoints.size())) / 1e6;
+
+  // every k-th episode is held out (k = 1 / val_fraction; at least one episode of two or more)
+  const int k = o.val_fraction > 0 ? std::max(2, std::min(static_cast<int>(std::lround(1.0 / o.val_fraction)),
+                                                          static_cast<int>(r.episodes)))
+                                   : 0;
+  std::vector<int64_t> train, val;
+  for (int64_t i = 0; i < d.size(); ++i) {
+    if ((i - d.first[i]) % o.frame_stride) continue;
+    const bool held = k > 0 && r.episodes >= k && d.episode[i] % k == k - 1;
+    (held ? val : train).push_back(i);
+  }
+  if (train.empty()) throw InputError("train: no training frames in " + o.data.front());
+  r.train_samples = static_cast<int64_t>(train.size());
+  r.val_samples = static_cast<int64_t>(val.size());
+
+  StudentConfig config = o.student;
+  StudentNet net(config);
+  if (!o.init.empty()) {
+    StudentConfig init;
+    net = LoadStudentNet(o.init, &init);
+    if (init.history != config.history || init.history_gap != config.history_gap ||
+        init.channels != config.channels) {
+      throw InputError(o.init + ": --init checkpoint has another architecture (history/channels) than asked");
+    }
+  }
+  torch::optim::AdamW opt(net->parameters(), torch::optim::AdamWOptions(o.lr).weight_decay(1e-4));
+  std::mt19937_64 rng(o.seed);
+  const int64_t steps_per_epoch = (r.train_samples + o.batch - 1) / o.batch;
+  const double t1 = Now();
+  for (int e = 1; e <= o.epochs; ++e) {
+    // cosine schedule over the epochs
+    const double lr = o.lr * 0.5 * (1 + std::cos(kPi * (e - 1) / o.epochs));
+    for (auto& g : opt.param_groups()) static_cast<torch::optim::AdamWOptions&>(g.options()).lr(lr);
+    std::shuffle(train.begin(), train.end(), rng);
+    net->train();
+    double sum = 0;
+    int64_t seen = 0;
+    const double te = Now();
+    for (int64_t s = 0; s < steps_per_epoch; ++s) {
+      const size_t b = static_cast<size_t>(s * o.batch), end = std::min(train.size(), b + o.batch);
+      if (end - b < 2) break;  // batch norm needs two samples
+      const Batch x = MakeBatch(d, config, train, b, end);
+      opt.zero_grad();
+      const torch::Tensor loss = torch::l1_loss(net->forward(x.images, x.measurements), x.waypoints);
+      loss.backward();
+      opt.step();
+      sum += loss.item<double>() * static_cast<double>(end - b);
+      seen += static_cast<int64_t>(end - b);
+      if (progress) progress(e, s + 1, steps_per_epoch, sum / seen);
+    }
+    EpochLog log;
+    log.epoch = e;
+    log.train_loss = sum / std::max<int64_t>(1, seen);
+    log.images_per_s = seen / std::max(1e-9, Now() - te);
+    net->eval();
+    if (!val.empty()) {
+      torch::NoGradGuard no_grad;
+      double vs = 0;
+      for (size_t b = 0; b < val.size(); b += 256) {
+        const size_t end = std::min(val.size(), b + 256);
+        const Batch x = MakeBatch(d, config, val, b, end);
+        vs += torch::l1_loss(net->forward(x.images, x.measurements), x.waypoints).item<double>() * (end - b);
+      }
+      log.val_loss = vs / static_cast<double>(val.size());
+    } else {
+      log.val_loss = std::nan("");
+    }
+    log.elapsed_s = Now() - t1;
+    r.epochs.push_back(log);
+  }
+  r.train_s = Now() - t1;
+
+  std::string data;
+  for (const std::string& f : o.data) data += (data.empty() ? "" : ",") + f;
+  config.info["data"] = data;
+  config.info["episodes"] = std::to_string(r.episodes);
+  config.info["frames"] = std::to_string(d.size());
+  config.info["train_samples"] = std::to_string(r.train_samples);
+  config.info["val_samples"] = std::to_string(r.val_samples);
+  config.info["epochs"] = std::to_string(o.epochs);
+  config.info["batch"] = std::to_string(o.batch);
+  config.info["lr"] = std::to_string(o.lr);
+  config.info["seed"] = std::to_string(o.seed);
+  config.info["frame_stride"] = std::to_string(o.frame_stride);
+  config.info["init"] = o.init;
+  config.info["train_loss"] = std::to_string(r.epochs.back().train_loss);
+  config.info["val_loss"] = std::to_string(r.epochs.back().val_loss);
+  config.info["train_s"] = std::to_string(r.train_s);
+  SaveStudent(net, config, o.out);
+  return r;
+}
+
+}  // namespace roadschool::learn
+
+namespace roadschool::learn {
+
+double MeasureTrainImagesPerSecond(const StudentConfig& c, int batch, int steps, int threads) {
+  SetThreads(threads);
+  torch::manual_seed(1);
+  StudentNet net(c);
+  net->train();
+  torch::optim::AdamW opt(net->parameters(), torch::optim::AdamWOptions(1e-3));
+  const torch::Tensor images = torch::randint(0, 256, {batch, 3 * c.frames(), c.height, c.width}).to(torch::kUInt8);
+  const torch::Tensor m = torch::rand({batch, 3 + kCommands}), w = torch::randn({batch, kWaypoints, 2});
+  double t0 = 0;
+  for (int s = -2; s < steps; ++s) {  // two warm-up steps
+    if (s == 0) t0 = Now();
+    opt.zero_grad();
+    torch::l1_loss(net->forward(images, m), w).backward();
+    opt.step();
+  }
+  return static_cast<double>(batch) * steps / (Now() - t0);
+}
+
+void WriteUntrainedStudent(const StudentConfig& c, uint64_t seed, const std::string& path) {
+  torch::manual_seed(seed);
+  StudentNet net(c);
+  StudentConfig config = c;
+  config.info["note"] = "untrained (random parameters)";
+  SaveStudent(net, config, path);
+}
+
+}  // namespace roadschool::learn

@@ -1,0 +1,214 @@
+// Students: training (determinism, the loss falls, checkpoints with their
+// config), the student and TorchScript agents closed-loop, DAgger.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "roadschool/learn/student.h"
+#include "test_util.h"
+
+namespace roadschool::learn {
+namespace {
+
+namespace fs = std::filesystem;
+using roadschool::testing::RunCli;
+using roadschool::testing::Source;
+
+class Students : public ::testing::Test {
+ protected:
+  // one small dataset for every test: the smoke suite's first 150 steps of each route
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / ("roadschool_students_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    const auto r = RunCli("collect --suite " + Source("scenarios/smoke.yaml") + " --out " + (dir_ / "data").string() +
+                          " --max-steps 150 --jobs 2");
+    ASSERT_EQ(r.code, 0) << r.out;
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+
+  static TrainOptions Small(const std::string& out) {
+    TrainOptions o;
+    o.data = {(dir_ / "data").string()};
+    o.out = (dir_ / out).string();
+    o.student.channels = 8;
+    o.epochs = 2;
+    o.batch = 16;
+    o.frame_stride = 3;
+    o.threads = 2;
+    return o;
+  }
+
+  // a fixed input: a gradient picture, 4 m/s, a target ahead-left, command LEFT
+  static std::vector<Vec2> Probe(Policy& p) {
+    const StudentConfig& c = p.config();
+    std::vector<uint8_t> img(static_cast<size_t>(c.width) * c.height * 3);
+    for (size_t i = 0; i < img.size(); ++i) img[i] = static_cast<uint8_t>((i * 7) % 256);
+    StudentInput in;
+    for (int k = 0; k < c.frames(); ++k) in.frames.push_back(img.data());
+    in.speed_mps = 4.0f, in.command = 1, in.target_point[0] = 20.0f, in.target_point[1] = 5.0f;
+    return p.Predict(in);
+  }
+
+  static fs::path dir_;
+};
+fs::path Students::dir_;
+
+TEST_F(Students, SameSeedGivesTheSameModelAnotherSeedAnother) {
+  TrainOptions a = Small("a.pt"), b = Small("b.pt"), c = Small("c.pt");
+  c.seed = 2;
+  Train(a), Train(b), Train(c);
+  const std::vector<Vec2> pa = Probe(*LoadStudent(a.out)), pb = Probe(*LoadStudent(b.out)),
+                          pc = Probe(*LoadStudent(c.out));
+  ASSERT_EQ(pa.size(), static_cast<size_t>(kWaypoints));
+  double same = 0, other = 0;
+  for (size_t i = 0; i < pa.size(); ++i) {
+    same += std::abs(pa[i].x - pb[i].x) + std::abs(pa[i].y - pb[i].y);
+    other += std::abs(pa[i].x - pc[i].x) + std::abs(pa[i].y - pc[i].y);
+  }
+  EXPECT_EQ(same, 0.0);
+  EXPECT_GT(other, 1e-4);
+}
+
+TEST_F(Students, TheLossFallsAndTheCheckpointHoldsItsConfig) {
+  TrainOptions o = Small("hist.pt");
+  o.epochs = 4;
+  o.student.history = 2;
+  o.student.history_gap = 3;
+  const TrainResult r = Train(o);
+  ASSERT_EQ(r.epochs.size(), 4u);
+  EXPECT_LT(r.epochs.back().train_loss, 0.7 * r.epochs.front().train_loss);
+  EXPECT_EQ(r.train_samples, 100);  // two episodes of 150 frames, every third
+  EXPECT_EQ(r.val_samples, 50);  // the third episode is held out
+  EXPECT_TRUE(std::isfinite(r.epochs.back().val_loss));
+  const std::unique_ptr<Policy> p = LoadStudent(o.out);
+  EXPECT_EQ(p->config().history, 2);
+  EXPECT_EQ(p->config().history_gap, 3);
+  EXPECT_EQ(p->config().channels, 8);
+  EXPECT_EQ(p->config().info.at("epochs"), "4");
+  EXPECT_EQ(p->config().info.at("data"), o.data.front());
+  EXPECT_EQ(Probe(*p).size(), static_cast<size_t>(kWaypoints));
+}
+
+TEST_F(Students, TrainVerbWritesLogCurveAndTheStudentDrives) {
+  const std::string model = (dir_ / "cli.pt").string();
+  const auto r = RunCli("train --data " + (dir_ / "data").string() + " --out " + model +
+                        " --epochs 2 --batch 16 --channels 8 --frame-stride 3 --history 1 --history-gap 2");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("ETA"), std::string::npos) << r.out;
+  std::ifstream csv(dir_ / "cli.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "epoch,train_l1_m,val_l1_m,images_per_s,elapsed_s");
+  int rows = 0;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, 2);
+  EXPECT_GT(fs::file_size(dir_ / "cli.loss.png"), 1000u);
+  // closed loop on the sensors track, with rendering (history of 1 frame 2 steps back)
+  const auto d = RunCli("drive --suite " + Source("scenarios/smoke.yaml") + " --route " +
+                        "grid_left --agent student:" + model + " --max-steps 80");
+  EXPECT_EQ(d.code, 0) << d.out;
+  const auto e = RunCli("eval --suite " + Source("scenarios/smoke.yaml") + " --agent student:" + model +
+                        " --out " + (dir_ / "eval.json").string() + " --quiet --jobs 2");
+  ASSERT_EQ(e.code, 0) << e.out;
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(dir_ / "eval.json"));
+  const auto& records = j["_checkpoint"]["records"];
+  ASSERT_EQ(records.size(), 3u);
+  for (const auto& rec : records) EXPECT_EQ(rec["status"].get<std::string>().find("crashed"), std::string::npos) << rec["status"];
+}
+
+TEST_F(Students, BadModelsAndDataAreOneLineErrors) {
+  auto r = RunCli("train --data " + (dir_ / "nothing").string() + " --out " + (dir_ / "x.pt").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("no such dataset folder"), std::string::npos) << r.out;
+  r = RunCli("drive --suite " + Source("scenarios/smoke.yaml") + " --route grid_left --agent student:" +
+             (dir_ / "missing.pt").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("no such student checkpoint"), std::string::npos) << r.out;
+  const fs::path junk = dir_ / "junk.pt";
+  std::ofstream(junk) << "not a model";
+  r = RunCli("drive --suite " + Source("scenarios/smoke.yaml") + " --route grid_left --agent torchscript:" +
+             junk.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("not a TorchScript module"), std::string::npos) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+}
+
+// runs `args` with Debian's python3 (python3-torch); whether it exited 0, and what it printed
+std::pair<bool, std::string> Python(const std::string& args) {
+  FILE* pipe = popen(("/usr/bin/python3 " + args + " 2>&1").c_str(), "r");
+  char buf[512];
+  std::string out;
+  while (fgets(buf, sizeof buf, pipe)) out += buf;
+  return {pclose(pipe) == 0, out};
+}
+
+TEST_F(Students, TorchScriptFromPythonGivesPythonsOutputAndDrives) {
+  const std::string model = (dir_ / "ts.pt").string(), check = (dir_ / "ts.json").string();
+  const auto [ok, out] = Python(Source("examples/export_torchscript.py") + " --out " + model + " --check " + check);
+  ASSERT_TRUE(ok) << out;
+  const std::unique_ptr<Policy> p = LoadTorchScript(model);
+  ASSERT_TRUE(p->full_camera());
+  // Python's input: image[c, h, w] = linspace(0, 1) -- rebuilt here in HWC, exactly as floats
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(check));
+  const int w = p->config().width, h = p->config().height;
+  ASSERT_EQ(w, 256);
+  ASSERT_EQ(h, 144);
+  // uint8 frames cannot hold a linspace: compare through a frame of the same picture rounded to 1/255
+  std::vector<uint8_t> img(static_cast<size_t>(w) * h * 3);
+  const double n = 3.0 * w * h - 1;
+  for (int c = 0; c < 3; ++c)
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        img[(static_cast<size_t>(y) * w + x) * 3 + c] =
+            static_cast<uint8_t>(std::lround(255.0 * ((c * h + y) * w + x) / n));
+  StudentInput in;
+  in.frames = {img.data()};
+  in.speed_mps = 4.0f, in.command = 1, in.target_point[0] = 20.0f, in.target_point[1] = 5.0f;
+  const std::vector<Vec2> wp = p->Predict(in);
+  ASSERT_EQ(wp.size(), j["waypoints"].size());
+  for (size_t i = 0; i < wp.size(); ++i) {
+    // the straight-line part is exact; the CNN's correction sees the rounded picture (|error| < 0.05 m)
+    EXPECT_NEAR(wp[i].x, j["waypoints"][i][0].get<double>(), 0.05);
+    EXPECT_NEAR(wp[i].y, j["waypoints"][i][1].get<double>(), 0.05);
+  }
+  EXPECT_GT(wp.back().x, 10.0);  // it goes forward toward the target
+  const auto d = RunCli("drive --suite " + Source("scenarios/smoke.yaml") + " --route grid_left --agent torchscript:" +
+                        model + " --max-steps 60");
+  EXPECT_EQ(d.code, 0) << d.out;
+}
+
+TEST_F(Students, DaggerDrivesLabelsAggregatesAndRetrains) {
+  const std::string model = (dir_ / "dagger.pt").string();
+  const auto r = RunCli("dagger --suite " + Source("scenarios/smoke.yaml") + " --data " + (dir_ / "data").string() +
+                        " --out " + model + " --rounds 1 --beta 0.5 --epochs 1 --batch 16 --channels 8"
+                        " --frame-stride 3 --max-steps 100 --jobs 2");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::unique_ptr<Policy> p = LoadStudent(model);
+  EXPECT_EQ(p->config().method, "dagger");
+  EXPECT_EQ(p->config().info.at("dagger_round"), "1");
+  // round 1's data: the student drove part of it, the teacher labelled all of it
+  const fs::path round = dir_ / "dagger_rounds" / "round1";
+  const auto [ok, out] = Python(
+      "-c \"import h5py, glob, sys; fs = sorted(glob.glob('" + round.string() +
+      "/*.h5')); d = [h5py.File(f)['driver'][:] for f in fs]; import numpy as np; d = np.concatenate(d);"
+      " print(len(fs), len(d), int((d == 0).sum()), int((d == 1).sum()))\"");
+  ASSERT_TRUE(ok) << out;
+  int files = 0, steps = 0, teacher = 0, student = 0;
+  ASSERT_EQ(std::sscanf(out.c_str(), "%d %d %d %d", &files, &steps, &teacher, &student), 4) << out;
+  EXPECT_EQ(files, 3);
+  EXPECT_EQ(steps, 300);
+  EXPECT_GT(teacher, 0);
+  EXPECT_GT(student, 0);
+  EXPECT_EQ(p->config().info.at("frames"), std::to_string(450 + 300));
+}
+
+}  // namespace
+}  // namespace roadschool::learn
