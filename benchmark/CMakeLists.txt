@@ -9,3 +9,7 @@ add_executable(render_benchmark render_benchmark.cc)
 target_link_libraries(render_benchmark PRIVATE PkgConfig::OSMESA roadschool_tools benchmark::benchmark roadschool_warnings)
 target_compile_definitions(render_benchmark PRIVATE ROADSCHOOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(render_benchmark roadschool_maps)
+
+# students: training and inference speed (libtorch)
+add_executable(learn_benchmark learn_benchmark.cc)
+target_link_libraries(learn_benchmark PRIVATE roadschool_learn benchmark::benchmark roadschool_warnings)

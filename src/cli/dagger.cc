@@ -37,6 +37,7 @@ Verb AddDagger(CLI::App& app) {
     double beta = 0.5;
     int rounds = 2, jobs = 2, round_epochs = 0;
     int64_t max_steps = 0;
+    bool warm_start = false;
   };
   auto a = std::make_shared<Args>();
   auto o = std::make_shared<learn::TrainOptions>();
@@ -53,6 +54,8 @@ Verb AddDagger(CLI::App& app) {
       ->capture_default_str();
   v.command->add_option("--init", o->init, "round 0's student (default: train one by BC on --data)");
   v.command->add_option("--round-epochs", a->round_epochs, "epochs of each retraining (default: --epochs)");
+  v.command->add_flag("--warm-start", a->warm_start,
+                      "retrain each round from the previous round's weights (default: from scratch on the aggregate)");
   v.command->add_option("--jobs", a->jobs, "collection worker processes")->capture_default_str();
   v.command->add_option("--max-steps", a->max_steps, "at most this many steps a route when collecting (0: all)");
   AddTrainOptions(v.command, o.get());
@@ -92,7 +95,7 @@ Verb AddDagger(CLI::App& app) {
       if (rc != 0) throw InputError("dagger: round " + std::to_string(r) + "'s collection failed (exit " +
                                     std::to_string(rc) + ")");
       t.data.push_back(data);
-      t.init = student;
+      t.init = a->warm_start ? student : "";
       if (a->round_epochs > 0) t.epochs = a->round_epochs;
       t.out = r == a->rounds ? o->out : (fs::path(work) / ("round" + std::to_string(r) + ".pt")).string();
       t.student.info["dagger_round"] = std::to_string(r);

@@ -37,15 +37,17 @@ void AddTrainOptions(CLI::App* c, learn::TrainOptions* o) {
 // trains, printing progress with an ETA; writes OUT, OUT.csv and OUT.loss.png
 learn::TrainResult TrainWithReport(const learn::TrainOptions& o) {
   const Timer clock;
-  double last = -1;
+  double last = -1, start = -1, start_frac = 0;  // the ETA counts from the first step (after loading)
   const auto progress = [&](int epoch, int64_t done, int64_t total, double loss) {
     const double t = clock.Seconds();
-    if (t - last < 2.0 && done < total) return;
-    last = t;
     const double frac = ((epoch - 1) + static_cast<double>(done) / total) / o.epochs;
+    if (start < 0) start = t, start_frac = frac;
+    if (t - last < 5.0 && done < total) return;
+    last = t;
+    const double rate = (frac - start_frac) / std::max(1e-9, t - start);
     std::fprintf(stderr, "train: epoch %d/%d  step %lld/%lld  loss %.3f m  %.0f s, ETA %.0f s\n", epoch, o.epochs,
                  static_cast<long long>(done), static_cast<long long>(total), loss, t,
-                 frac > 0 ? t / frac - t : 0.0);
+                 rate > 0 ? (1.0 - frac) / rate : 0.0);
   };
   std::fprintf(stderr, "train: loading %s\n", o.data.front().c_str());
   const learn::TrainResult r = learn::Train(o, progress);
@@ -53,10 +55,10 @@ learn::TrainResult TrainWithReport(const learn::TrainOptions& o) {
   const std::string csv = Replace(o.out, ".csv"), png = Replace(o.out, ".loss.png");
   {
     std::ofstream f(csv + ".tmp");
-    f << "epoch,train_l1_m,val_l1_m,images_per_s,elapsed_s\n";
+    f << "epoch,train_l1_m,val_l1_m,val_stop_accuracy,images_per_s,elapsed_s\n";
     for (const learn::EpochLog& e : r.epochs) {
-      f << e.epoch << ',' << e.train_loss << ',' << e.val_loss << ',' << e.images_per_s << ',' << e.elapsed_s
-        << '\n';
+      f << e.epoch << ',' << e.train_loss << ',' << e.val_loss << ',' << e.val_stop_accuracy << ','
+        << e.images_per_s << ',' << e.elapsed_s << '\n';
     }
     if (!f) throw InputError(csv + ": cannot write the training log");
   }
@@ -71,11 +73,13 @@ learn::TrainResult TrainWithReport(const learn::TrainOptions& o) {
   getrusage(RUSAGE_SELF, &u);
   const learn::EpochLog& e = r.epochs.back();
   std::printf("trained %s: %lld episodes, %lld train / %lld validation samples (%.0f MB in memory, loaded in %.1f s)\n"
-              "  %d epochs in %.1f s (%.0f images/s), train L1 %.3f m, validation L1 %.3f m, peak memory %.0f MB\n"
+              "  %d epochs in %.1f s (%.0f images/s; %.1f%% of it assembling batches), train L1 %.3f m, "
+              "validation L1 %.3f m, peak memory %.0f MB\n"
               "  log %s, loss curve %s\n",
               o.out.c_str(), static_cast<long long>(r.episodes), static_cast<long long>(r.train_samples),
               static_cast<long long>(r.val_samples), r.dataset_mb, r.load_s, o.epochs, r.train_s,
-              r.train_samples * o.epochs / std::max(1e-9, r.train_s), e.train_loss, e.val_loss,
+              r.train_samples * o.epochs / std::max(1e-9, r.train_s), 100.0 * r.batch_s / std::max(1e-9, r.train_s),
+              e.train_loss, e.val_loss,
               u.ru_maxrss / 1024.0, csv.c_str(), png.c_str());
   return r;
 }
@@ -86,7 +90,7 @@ Verb AddTrain(CLI::App& app) {
   Verb v;
   v.command = app.add_subcommand("train", "train a student on teacher demonstrations (behaviour cloning)");
   v.command->add_option("--method", *method, "bc (DAgger: roadschool dagger)")->capture_default_str();
-  v.command->add_option("--data", o->data, "dataset folder(s) from roadschool collect")->required();
+  v.command->add_option("--data", o->data, "dataset folder(s) from roadschool collect, or .h5 episode files")->required();
   v.command->add_option("--out", o->out, "the checkpoint, e.g. models/bc.pt")->required();
   v.command->add_option("--init", o->init, "start from this checkpoint");
   AddTrainOptions(v.command, o.get());

@@ -76,6 +76,10 @@ struct Episode {
 FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames) {
   std::vector<std::string> files;
   for (const std::string& f : folders) {
+    if (fs::is_regular_file(f) && fs::path(f).extension() == ".h5") {  // one episode file
+      files.push_back(f);
+      continue;
+    }
     if (!fs::is_directory(f)) throw InputError(f + ": no such dataset folder (make one with roadschool collect)");
     std::vector<std::string> here;
     for (const fs::directory_entry& e : fs::directory_iterator(f)) {
@@ -111,10 +115,16 @@ FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames)
     set.command.resize(base + n);
     set.target.resize(2 * (base + n));
     set.waypoints.resize(2 * kWaypoints * (base + n));
+    set.light.resize(base + n);
+    set.reason.resize(base + n);
+    set.controls.resize(3 * (base + n));
     ep.Read("measurements/speed", H5T_NATIVE_FLOAT, 0, n, set.speed.data() + base);
     ep.Read("measurements/command", H5T_NATIVE_INT8, 0, n, set.command.data() + base);
     ep.Read("measurements/target_point", H5T_NATIVE_FLOAT, 0, n, set.target.data() + 2 * base);
     ep.Read("teacher/waypoints", H5T_NATIVE_FLOAT, 0, n, set.waypoints.data() + 2 * kWaypoints * base);
+    ep.Read("measurements/light_ahead", H5T_NATIVE_INT8, 0, n, set.light.data() + base);
+    ep.Read("teacher/reason", H5T_NATIVE_INT8, 0, n, set.reason.data() + base);
+    ep.Read("teacher/controls", H5T_NATIVE_FLOAT, 0, n, set.controls.data() + 3 * base);
     set.images.resize((base + n) * frame_bytes);
     const hsize_t chunk = 64;
     const size_t full = static_cast<size_t>(cam[1] * cam[2] * cam[3]);

@@ -15,6 +15,9 @@ struct FrameSet {
   std::vector<int8_t> command;    // [N]
   std::vector<float> target;      // [N, 2]
   std::vector<float> waypoints;   // [N, kWaypoints, 2]
+  std::vector<int8_t> light;      // [N] measurements/light_ahead
+  std::vector<int8_t> reason;     // [N] teacher/reason
+  std::vector<float> controls;    // [N, 3] teacher/controls
   std::vector<int32_t> episode;   // [N] index into episode_files
   std::vector<int64_t> first;     // [N] the first frame of its episode
   std::vector<std::string> episode_files;
@@ -23,7 +26,8 @@ struct FrameSet {
 };
 
 /// Reads every *.h5 episode of the folders (sorted by name, so the order is
-/// the same on every machine). At most max_frames frames when > 0.
+/// the same on every machine); an entry may also be one .h5 file. At most
+/// max_frames frames when > 0.
 /// InputError naming the folder or file when one is missing or malformed.
 FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames);
 

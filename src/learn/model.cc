@@ -11,6 +11,8 @@ namespace roadschool::learn {
 
 void SetThreads(int n) {
   torch::set_num_threads(std::max(1, n));
+  // denormal floats (tiny gradients late in training) are slow on x86: flush them to zero
+  at::globalContext().setFlushDenormal(true);
   // OpenBLAS runs its own pool under torch's: one thread of it per caller
   using SetBlas = void (*)(int);
   if (auto f = reinterpret_cast<SetBlas>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) f(1);
@@ -29,6 +31,7 @@ std::map<std::string, std::string> ConfigStrings(const StudentConfig& c) {
   m["width"] = std::to_string(c.width);
   m["height"] = std::to_string(c.height);
   m["channels"] = std::to_string(c.channels);
+  m["aux"] = c.aux ? "1" : "0";
   return m;
 }
 
@@ -60,12 +63,16 @@ class StudentPolicy : public Policy {
   explicit StudentPolicy(const std::string& path) : net_(LoadStudentNet(path, &config_)) { net_->eval(); }
   const StudentConfig& config() const override { return config_; }
   bool full_camera() const override { return false; }
-  std::vector<Vec2> Predict(const StudentInput& in) override {
+  PolicyOutput Predict(const StudentInput& in) override {
     torch::NoGradGuard no_grad;
     float row[3 + kCommands];
     MeasurementRow(in.speed_mps, in.target_point, in.command, row);
     const torch::Tensor m = torch::from_blob(row, {1, 3 + kCommands}, torch::kFloat32);
-    return ToWaypoints(net_->forward(Frames(in, config_.width, config_.height), m), "student");
+    const StudentOutput o = net_->forward(Frames(in, config_.width, config_.height), m);
+    PolicyOutput out;
+    out.waypoints = ToWaypoints(o.waypoints, "student");
+    if (o.stop.defined()) out.stop_probability = torch::sigmoid(o.stop).item<double>();
+    return out;
   }
 
  private:
@@ -88,7 +95,7 @@ class TorchScriptPolicy : public Policy {
   }
   const StudentConfig& config() const override { return config_; }
   bool full_camera() const override { return true; }
-  std::vector<Vec2> Predict(const StudentInput& in) override {
+  PolicyOutput Predict(const StudentInput& in) override {
     torch::NoGradGuard no_grad;
     const torch::Tensor image = Frames(in, config_.width, config_.height).to(torch::kFloat32).div(255.0);
     const torch::Tensor speed = torch::full({1, 1}, in.speed_mps);
@@ -102,7 +109,9 @@ class TorchScriptPolicy : public Policy {
                        std::string(e.what()).substr(0, std::string(e.what()).find('\n')));
     }
     if (!out.isTensor()) throw InputError(path_ + ": forward must return a tensor of waypoints [1, N, 2]");
-    return ToWaypoints(out.toTensor(), path_);
+    PolicyOutput o;
+    o.waypoints = ToWaypoints(out.toTensor(), path_);
+    return o;
   }
 
  private:
@@ -156,7 +165,8 @@ StudentNet LoadStudentNet(const std::string& path, StudentConfig* config) {
   c.width = IntKey(m, "width", path);
   c.height = IntKey(m, "height", path);
   c.channels = IntKey(m, "channels", path);
-  for (const char* k : {"format", "method", "history", "history_gap", "width", "height", "channels"}) m.erase(k);
+  c.aux = IntKey(m, "aux", path) != 0;
+  for (const char* k : {"format", "method", "history", "history_gap", "width", "height", "channels", "aux"}) m.erase(k);
   c.info = m;
   StudentNet net(c);
   try {

@@ -12,36 +12,78 @@
 
 namespace roadschool::learn {
 
+/// What the network says of a batch: the waypoints and, with auxiliary heads,
+/// logits of the light ahead (4: none, red, amber, green), the teacher's reason
+/// (kReasons) and whether the teacher means to stop (1).
+struct StudentOutput {
+  torch::Tensor waypoints, light, reason, stop;
+};
+inline constexpr int kLights = 4, kReasons = 8;
+
 struct StudentNetImpl : torch::nn::Module {
   explicit StudentNetImpl(const StudentConfig& c) {
     namespace nn = torch::nn;
     const int w = c.channels;
+    // the first convolution sees one frame at a time (3 channels, shared weights); its outputs of
+    // the frames go side by side into the second ("late fusion": over more than 8 input channels,
+    // the first convolution is 4-6x slower in Debian's libtorch, docs/students.md)
     encoder = register_module(
         "encoder",
-        nn::Sequential(nn::Conv2d(nn::Conv2dOptions(3 * c.frames(), w, 8).stride(4).padding(2)),
-                       nn::BatchNorm2d(w), nn::ReLU(),
-                       nn::Conv2d(nn::Conv2dOptions(w, 2 * w, 4).stride(2).padding(1)), nn::BatchNorm2d(2 * w),
-                       nn::ReLU(), nn::Conv2d(nn::Conv2dOptions(2 * w, 4 * w, 3).stride(2).padding(1)),
-                       nn::BatchNorm2d(4 * w), nn::ReLU(), nn::Flatten()));
-    const int64_t features = encoder->forward(torch::zeros({1, 3 * c.frames(), c.height, c.width})).size(1);
+        nn::Sequential(nn::Conv2d(nn::Conv2dOptions(3, w, 8).stride(4).padding(2)), nn::BatchNorm2d(w), nn::ReLU(),
+                       nn::Conv2d(nn::Conv2dOptions(c.frames() * w, 2 * w, 4).stride(2).padding(1)),
+                       nn::BatchNorm2d(2 * w), nn::ReLU(),
+                       nn::Conv2d(nn::Conv2dOptions(2 * w, 4 * w, 3).stride(2).padding(1)), nn::BatchNorm2d(4 * w),
+                       nn::ReLU(), nn::Flatten()));
+    frames = c.frames();
+    const int64_t features = Encode(torch::zeros({1, 3 * c.frames(), c.height, c.width})).size(1);
     image_fc = register_module("image_fc", nn::Linear(features, 256));
+    register_module("dropout", dropout);
     measurement_fc = register_module("measurement_fc", nn::Linear(3 + kCommands, 64));
     head = register_module("head", nn::Sequential(nn::Linear(256 + 64, 256), nn::ReLU(),
                                                   nn::Linear(256, 2 * kWaypoints)));
+    if (c.aux) aux = register_module("aux", nn::Linear(256 + 64, kLights + kReasons + 1));
   }
+
+  /// Normalised frames [B, 3F, H, W] to image features [B, D].
+  torch::Tensor Encode(const torch::Tensor& x) {
+    const int64_t b = x.size(0);
+    torch::Tensor h = x.reshape({b * frames, 3, x.size(2), x.size(3)});
+    int i = 0;
+    for (auto& m : *encoder) {
+      if (i++ == 3) h = h.reshape({b, -1, h.size(2), h.size(3)});  // frames side by side, oldest first
+      h = m.forward(h);
+    }
+    return h;
+  }
+
+  /// uint8 images [B, 3F, H, W] to the network's input range, [-0.5, 0.5].
+  static torch::Tensor Normalise(const torch::Tensor& images) { return images.to(torch::kFloat32).div(255.0).sub(0.5); }
 
   /// images: uint8 [B, 3F, H, W]; measurements: float [B, 3 + kCommands]
   /// (speed m/s, target x, y m, command one-hot). Returns waypoints [B, K, 2] in metres.
-  torch::Tensor forward(const torch::Tensor& images, const torch::Tensor& measurements) {
-    const torch::Tensor x = images.to(torch::kFloat32).div(255.0).sub(0.5);
-    const torch::Tensor f = torch::relu(image_fc->forward(encoder->forward(x)));
+  StudentOutput forward(const torch::Tensor& images, const torch::Tensor& measurements) {
+    return FromNormalised(Normalise(images), measurements);
+  }
+  StudentOutput FromNormalised(const torch::Tensor& x, const torch::Tensor& measurements) {
+    const torch::Tensor f = dropout->forward(torch::relu(image_fc->forward(Encode(x))));
     const torch::Tensor scale = torch::tensor({0.1f, 0.05f, 0.05f, 1.f, 1.f, 1.f, 1.f, 1.f, 1.f});
     const torch::Tensor m = torch::relu(measurement_fc->forward(measurements * scale));
-    return head->forward(torch::cat({f, m}, 1)).mul(10.0).view({-1, kWaypoints, 2});
+    const torch::Tensor joint = torch::cat({f, m}, 1);
+    StudentOutput out;
+    out.waypoints = head->forward(joint).mul(10.0).view({-1, kWaypoints, 2});
+    if (aux) {
+      const torch::Tensor a = aux->forward(joint);
+      out.light = a.slice(1, 0, kLights);
+      out.reason = a.slice(1, kLights, kLights + kReasons);
+      out.stop = a.slice(1, kLights + kReasons, kLights + kReasons + 1).view({-1});
+    }
+    return out;
   }
 
   torch::nn::Sequential encoder{nullptr}, head{nullptr};
-  torch::nn::Linear image_fc{nullptr}, measurement_fc{nullptr};
+  int64_t frames = 1;
+  torch::nn::Linear image_fc{nullptr}, measurement_fc{nullptr}, aux{nullptr};
+  torch::nn::Dropout dropout{torch::nn::DropoutOptions(0.3)};  // no parameters: old checkpoints load
 };
 TORCH_MODULE(StudentNet);
 

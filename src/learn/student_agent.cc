@@ -22,6 +22,8 @@ class StudentAgent : public agents::Agent {
   void Setup(const agents::AgentConfig&) override {
     SetThreads(1);
     history_.clear();
+    stopped_s_ = creep_s_ = 0.0;
+    last_time_s_ = -1.0;
   }
   vehicle::Controls RunStep(const agents::Observation& obs, double) override {
     if (!obs.cameras || obs.cameras->empty() || !obs.vehicle) throw agents::AgentError("student: no camera image");
@@ -51,8 +53,29 @@ class StudentAgent : public agents::Agent {
     in.command = static_cast<int>(m.command);
     in.target_point[0] = static_cast<float>(m.target_point.x);
     in.target_point[1] = static_cast<float>(m.target_point.y);
-    waypoints_ = policy_->Predict(in);
-    return follower_.Follow(waypoints_, kWaypointDt_s, m.speed_mps, *obs.vehicle);
+    const PolicyOutput out = policy_->Predict(in);
+    waypoints_ = out.waypoints;
+    // the way out of a wait with no end (a student's "inertia": stopped, it predicts staying
+    // stopped), as TransFuser's agents: stopped for kStuck_s, it creeps for kCreep_s
+    const double dt = last_time_s_ < 0.0 ? 0.0 : obs.time_s - last_time_s_;
+    last_time_s_ = obs.time_s;
+    stopped_s_ = m.speed_mps < 0.1 ? stopped_s_ + dt : 0.0;
+    if (stopped_s_ > kStuck_s) creep_s_ = kCreep_s, stopped_s_ = 0.0;
+    if (creep_s_ > 0.0) {
+      creep_s_ -= dt;
+      std::vector<Vec2> ahead = waypoints_;
+      const double scale = std::max(1.0, kCreep_mps * 2.0 * kWaypointDt_s / std::max(0.1, Norm(ahead[1])));
+      for (Vec2& p : ahead) p = scale * p;
+      if (Norm(ahead.back()) < 1.0) ahead = {{1.0, 0.0}, {kCreep_mps, 0.0}};  // no direction: straight on
+      return follower_.Follow(ahead, kWaypointDt_s, m.speed_mps, *obs.vehicle);
+    }
+    vehicle::Controls controls = follower_.Follow(waypoints_, kWaypointDt_s, m.speed_mps, *obs.vehicle);
+    if (out.stop_probability > 0.5) {
+      // the stop head's decision: brake to a stop and hold, steering still along the waypoints
+      const vehicle::Controls stop = follower_.Follow({{0, 0}, {0, 0}}, kWaypointDt_s, m.speed_mps, *obs.vehicle);
+      controls.throttle = stop.throttle, controls.brake = stop.brake;
+    }
+    return controls;
   }
   const std::vector<Vec2>& waypoints() const { return waypoints_; }
 
@@ -61,6 +84,8 @@ class StudentAgent : public agents::Agent {
   std::deque<std::vector<uint8_t>> history_;
   planner::WaypointFollower follower_;
   std::vector<Vec2> waypoints_;
+  static constexpr double kStuck_s = 30.0, kCreep_s = 1.5, kCreep_mps = 2.0;
+  double stopped_s_ = 0.0, creep_s_ = 0.0, last_time_s_ = -1.0;  // [s] stopped so far; creeping still due
 };
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include "frames.h"
 #include "net.h"
+#include "roadschool/planner/control.h"
 
 namespace roadschool::learn {
 namespace {
@@ -15,10 +16,15 @@ double Now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-// a batch of samples as tensors: images uint8 [B, 3F, H, W], measurements, waypoints
+// a batch of samples as tensors: images uint8 [B, 3F, H, W], measurements, and the labels
 struct Batch {
-  torch::Tensor images, measurements, waypoints;
+  torch::Tensor images, measurements, waypoints, light, reason, stop;
 };
+
+// the teacher means to stop: its mean speed to the second waypoint is below the follower's stop speed
+bool StopLabel(const float* waypoints) {
+  return std::hypot(waypoints[2], waypoints[3]) / (2.0 * kWaypointDt_s) < planner::WaypointFollower{}.stop_mps;
+}
 
 Batch MakeBatch(const FrameSet& d, const StudentConfig& c, const std::vector<int64_t>& idx, size_t begin,
                 size_t end) {
@@ -28,6 +34,9 @@ Batch MakeBatch(const FrameSet& d, const StudentConfig& c, const std::vector<int
   torch::Tensor raw = torch::empty({b, f, d.height, d.width, 3}, torch::kUInt8);
   out.measurements = torch::empty({b, 3 + kCommands});
   out.waypoints = torch::empty({b, kWaypoints, 2});
+  out.light = torch::empty({b}, torch::kInt64);
+  out.reason = torch::empty({b}, torch::kInt64);
+  out.stop = torch::empty({b});
   uint8_t* img = raw.data_ptr<uint8_t>();
   float* m = out.measurements.data_ptr<float>();
   float* w = out.waypoints.data_ptr<float>();
@@ -40,9 +49,23 @@ Batch MakeBatch(const FrameSet& d, const StudentConfig& c, const std::vector<int
     }
     MeasurementRow(d.speed[i], &d.target[2 * i], d.command[i], m + k * (3 + kCommands));
     std::memcpy(w + k * 2 * kWaypoints, &d.waypoints[2 * kWaypoints * i], sizeof(float) * 2 * kWaypoints);
+    out.light.data_ptr<int64_t>()[k] = std::clamp<int64_t>(d.light[i], 0, kLights - 1);
+    out.reason.data_ptr<int64_t>()[k] = std::clamp<int64_t>(d.reason[i], 0, kReasons - 1);
+    out.stop.data_ptr<float>()[k] = StopLabel(&d.waypoints[2 * kWaypoints * i]) ? 1.0f : 0.0f;
   }
   out.images = raw.permute({0, 1, 4, 2, 3}).reshape({b, 3 * f, d.height, d.width}).contiguous();
   return out;
+}
+
+// L1 of the waypoints [m], plus the auxiliary heads' cross-entropies when the net has them
+torch::Tensor Loss(const StudentOutput& y, const Batch& x) {
+  torch::Tensor loss = torch::l1_loss(y.waypoints, x.waypoints);
+  if (y.stop.defined()) {
+    loss = loss + 0.2 * torch::cross_entropy_loss(y.light, x.light) +
+           0.2 * torch::cross_entropy_loss(y.reason, x.reason) +
+           0.5 * torch::binary_cross_entropy_with_logits(y.stop, x.stop);
+  }
+  return loss;
 }
 
 }  // namespace
@@ -104,12 +127,22 @@ TrainResult Train(const TrainOptions& o, const TrainProgress& progress) {
     for (int64_t s = 0; s < steps_per_epoch; ++s) {
       const size_t b = static_cast<size_t>(s * o.batch), end = std::min(train.size(), b + o.batch);
       if (end - b < 2) break;  // batch norm needs two samples
+      const double tb = Now();
       const Batch x = MakeBatch(d, config, train, b, end);
+      r.batch_s += Now() - tb;
       opt.zero_grad();
-      const torch::Tensor loss = torch::l1_loss(net->forward(x.images, x.measurements), x.waypoints);
+      // photometric augmentation, a draw a sample: contrast 0.6-1.4, brightness -0.25..0.15, a colour
+      // cast of +-0.05 a channel (the same for every frame of its history); the geometry stays
+      const int64_t n = x.images.size(0);
+      const torch::Tensor gain = torch::empty({n, 1, 1, 1}).uniform_(0.6, 1.4);
+      const torch::Tensor bias = torch::empty({n, 1, 1, 1}).uniform_(-0.25, 0.15) +
+                                 torch::empty({n, 3, 1, 1}).uniform_(-0.05, 0.05).repeat({1, config.frames(), 1, 1});
+      const torch::Tensor input = StudentNetImpl::Normalise(x.images).mul(gain).add(bias);
+      const StudentOutput y = net->FromNormalised(input, x.measurements);
+      const torch::Tensor loss = Loss(y, x);
       loss.backward();
       opt.step();
-      sum += loss.item<double>() * static_cast<double>(end - b);
+      sum += torch::l1_loss(y.waypoints, x.waypoints).item<double>() * static_cast<double>(end - b);
       seen += static_cast<int64_t>(end - b);
       if (progress) progress(e, s + 1, steps_per_epoch, sum / seen);
     }
@@ -120,13 +153,18 @@ TrainResult Train(const TrainOptions& o, const TrainProgress& progress) {
     net->eval();
     if (!val.empty()) {
       torch::NoGradGuard no_grad;
-      double vs = 0;
+      double vs = 0, stop_right = 0;
       for (size_t b = 0; b < val.size(); b += 256) {
         const size_t end = std::min(val.size(), b + 256);
         const Batch x = MakeBatch(d, config, val, b, end);
-        vs += torch::l1_loss(net->forward(x.images, x.measurements), x.waypoints).item<double>() * (end - b);
+        const StudentOutput y = net->forward(x.images, x.measurements);
+        vs += torch::l1_loss(y.waypoints, x.waypoints).item<double>() * static_cast<double>(end - b);
+        if (y.stop.defined()) {
+          stop_right += (y.stop.gt(0) == x.stop.gt(0.5)).sum().item<double>();
+        }
       }
       log.val_loss = vs / static_cast<double>(val.size());
+      log.val_stop_accuracy = config.aux ? stop_right / static_cast<double>(val.size()) : std::nan("");
     } else {
       log.val_loss = std::nan("");
     }
@@ -150,6 +188,7 @@ TrainResult Train(const TrainOptions& o, const TrainProgress& progress) {
   config.info["init"] = o.init;
   config.info["train_loss"] = std::to_string(r.epochs.back().train_loss);
   config.info["val_loss"] = std::to_string(r.epochs.back().val_loss);
+  config.info["val_stop_accuracy"] = std::to_string(r.epochs.back().val_stop_accuracy);
   config.info["train_s"] = std::to_string(r.train_s);
   SaveStudent(net, config, o.out);
   return r;
@@ -171,7 +210,7 @@ double MeasureTrainImagesPerSecond(const StudentConfig& c, int batch, int steps,
   for (int s = -2; s < steps; ++s) {  // two warm-up steps
     if (s == 0) t0 = Now();
     opt.zero_grad();
-    torch::l1_loss(net->forward(images, m), w).backward();
+    torch::l1_loss(net->forward(images, m).waypoints, w).backward();
     opt.step();
   }
   return static_cast<double>(batch) * steps / (Now() - t0);

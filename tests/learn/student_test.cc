@@ -54,7 +54,7 @@ class Students : public ::testing::Test {
     StudentInput in;
     for (int k = 0; k < c.frames(); ++k) in.frames.push_back(img.data());
     in.speed_mps = 4.0f, in.command = 1, in.target_point[0] = 20.0f, in.target_point[1] = 5.0f;
-    return p.Predict(in);
+    return p.Predict(in).waypoints;
   }
 
   static fs::path dir_;
@@ -106,7 +106,7 @@ TEST_F(Students, TrainVerbWritesLogCurveAndTheStudentDrives) {
   std::ifstream csv(dir_ / "cli.csv");
   std::string header, line;
   std::getline(csv, header);
-  EXPECT_EQ(header, "epoch,train_l1_m,val_l1_m,images_per_s,elapsed_s");
+  EXPECT_EQ(header, "epoch,train_l1_m,val_l1_m,val_stop_accuracy,images_per_s,elapsed_s");
   int rows = 0;
   while (std::getline(csv, line)) ++rows;
   EXPECT_EQ(rows, 2);
@@ -139,6 +139,16 @@ TEST_F(Students, BadModelsAndDataAreOneLineErrors) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("not a TorchScript module"), std::string::npos) << r.out;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  // DAgger's driver must be a sensors-track agent with a model that loads, refused before any work
+  r = RunCli("collect --suite " + Source("scenarios/smoke.yaml") + " --out " + (dir_ / "d1").string() +
+             " --driver teacher --beta 0.5");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("privileged"), std::string::npos) << r.out;
+  r = RunCli("collect --suite " + Source("scenarios/smoke.yaml") + " --out " + (dir_ / "d2").string() +
+             " --driver student:" + (dir_ / "missing.pt").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("no such student checkpoint"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir_ / "d2" / "manifest.json"));
 }
 
 // runs `args` with Debian's python3 (python3-torch); whether it exited 0, and what it printed
@@ -172,7 +182,7 @@ TEST_F(Students, TorchScriptFromPythonGivesPythonsOutputAndDrives) {
   StudentInput in;
   in.frames = {img.data()};
   in.speed_mps = 4.0f, in.command = 1, in.target_point[0] = 20.0f, in.target_point[1] = 5.0f;
-  const std::vector<Vec2> wp = p->Predict(in);
+  const std::vector<Vec2> wp = p->Predict(in).waypoints;
   ASSERT_EQ(wp.size(), j["waypoints"].size());
   for (size_t i = 0; i < wp.size(); ++i) {
     // the straight-line part is exact; the CNN's correction sees the rounded picture (|error| < 0.05 m)

@@ -197,3 +197,37 @@ TEST(Controllers, PurePursuitSteersTowardTheWaypointsAndTheSpeedLoopTracks) {
 
 }  // namespace
 }  // namespace roadschool::planner
+
+namespace roadschool::planner {
+namespace {
+
+// waypoints `step` m apart along a line at `angle` rad from the heading
+std::vector<Vec2> Line(double step, double angle) {
+  std::vector<Vec2> w;
+  for (int k = 1; k <= 8; ++k) w.push_back({k * step * std::cos(angle), k * step * std::sin(angle)});
+  return w;
+}
+
+TEST(WaypointFollower, TurnsWaypointsIntoControls) {
+  const WaypointFollower f;
+  const vehicle::VehicleParams car;
+  // 5 m every 0.5 s ahead (10 m/s) while at 5 m/s: throttle, no brake, straight
+  vehicle::Controls c = f.Follow(Line(5.0, 0.0), 0.5, 5.0, car);
+  EXPECT_GT(c.throttle, 0.2);
+  EXPECT_EQ(c.brake, 0.0);
+  EXPECT_NEAR(c.steer, 0.0, 1e-9);
+  // the same points bending left: steer left (positive); right: negative
+  EXPECT_GT(f.Follow(Line(5.0, 0.3), 0.5, 5.0, car).steer, 0.05);
+  EXPECT_LT(f.Follow(Line(5.0, -0.3), 0.5, 5.0, car).steer, -0.05);
+  // slower points than the car: brake; points at the car: stop and hold
+  c = f.Follow(Line(1.0, 0.0), 0.5, 10.0, car);
+  EXPECT_EQ(c.throttle, 0.0);
+  EXPECT_GT(c.brake, 0.0);
+  c = f.Follow(Line(0.05, 0.0), 0.5, 0.0, car);
+  EXPECT_EQ(c.throttle, 0.0);
+  EXPECT_GE(c.brake, 0.5);
+  EXPECT_EQ(c.steer, 0.0);  // no direction in points this near
+}
+
+}  // namespace
+}  // namespace roadschool::planner

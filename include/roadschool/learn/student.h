@@ -32,6 +32,9 @@ struct StudentConfig {
   int history_gap = 5;        // [steps] between those frames (0.25 s)
   int width = kInputWidth, height = kInputHeight;
   int channels = 32;          // width of the first convolution (the others scale with it)
+  /// Auxiliary heads (as LBC's and TCP's): the light ahead, the teacher's reason and its
+  /// intent to stop, trained alongside; the stop head's decision also brakes the car.
+  bool aux = true;
   /// The rest of the training record (data, epochs, losses, time), as text.
   std::map<std::string, std::string> info;
   int frames() const { return history + 1; }
@@ -46,7 +49,13 @@ struct StudentInput {
   float target_point[2] = {0, 0};  // [m] ego frame
 };
 
-/// A loaded policy; Predict gives kWaypoints points [m] in the ego frame.
+/// What a policy predicts for a step.
+struct PolicyOutput {
+  std::vector<Vec2> waypoints;     // [m] ego frame, kWaypointDt_s apart
+  double stop_probability = -1.0;  // the stop head's, or -1 without one
+};
+
+/// A loaded policy.
 class Policy {
  public:
   virtual ~Policy() = default;
@@ -55,7 +64,7 @@ class Policy {
   /// camera for a TorchScript model (which resizes itself).
   virtual bool full_camera() const = 0;
   /// For full_camera(): frames holds one 144 x 256 x 3 image.
-  virtual std::vector<Vec2> Predict(const StudentInput& input) = 0;
+  virtual PolicyOutput Predict(const StudentInput& input) = 0;
 };
 
 /// A student trained here (roadschool train / dagger). InputError naming the
@@ -88,6 +97,7 @@ struct TrainOptions {
 struct EpochLog {
   int epoch = 0;
   double train_loss = 0, val_loss = 0;  // mean L1 of waypoints [m]
+  double val_stop_accuracy = 0;         // the stop head's, on the validation frames (NaN without it)
   double images_per_s = 0;              // training images (forward + backward) per wall second
   double elapsed_s = 0;
 };
@@ -96,6 +106,7 @@ struct TrainResult {
   std::vector<EpochLog> epochs;
   int64_t train_samples = 0, val_samples = 0, episodes = 0;
   double load_s = 0, train_s = 0;
+  double batch_s = 0;                 // of train_s: assembling batches from memory (the loader's share)
   double dataset_mb = 0;              // in memory
 };
 
