@@ -89,12 +89,19 @@ target_link_libraries(roadschool_tools PUBLIC roadschool_render roadschool_media
 target_sources(roadschool PRIVATE src/cli/snapshot.cc src/cli/run_video.cc src/cli/render_log.cc)
 
 # learn: teacher datasets and students (HDF5 and libtorch are private to it; torch/torch.h is
-# included by model.cc and train.cc only, ~15 s of compile each)
+# included by model.cc and train.cc only, ~15 s of compile each). The torch part is a plugin
+# opened on first use (src/learn/torch_plugin.h): linked in, libtorch cost every process 0.6 s.
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
 find_package(Torch REQUIRED CONFIG)
-roadschool_module(learn SOURCES src/learn/dataset.cc src/learn/frames.cc src/learn/model.cc src/learn/train.cc
+add_library(roadschool_torch MODULE src/learn/model.cc src/learn/train.cc src/learn/frames.cc)
+target_include_directories(roadschool_torch PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(roadschool_torch PRIVATE PkgConfig::HDF5 ${TORCH_LIBRARIES} roadschool_warnings)
+target_link_options(roadschool_torch PRIVATE -Wl,-Bsymbolic -Wl,--no-undefined)
+roadschool_module(learn SOURCES src/learn/dataset.cc src/learn/frames.cc src/learn/torch_facade.cc
                   src/learn/student_agent.cc
-                  DEPS roadschool_agents PRIVATE_DEPS PkgConfig::HDF5 ${TORCH_LIBRARIES})
+                  DEPS roadschool_agents PRIVATE_DEPS PkgConfig::HDF5 ${CMAKE_DL_LIBS})
+target_compile_definitions(roadschool_learn PRIVATE ROADSCHOOL_TORCH_PLUGIN="$<TARGET_FILE:roadschool_torch>")
+add_dependencies(roadschool_learn roadschool_torch)
 target_sources(roadschool PRIVATE src/cli/collect.cc src/cli/train.cc src/cli/dagger.cc)
 target_sources(roadschool_tools PRIVATE src/cli/learn_bench.cc)
 target_link_libraries(roadschool_tools PUBLIC roadschool_learn)

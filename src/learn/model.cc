@@ -6,10 +6,11 @@
 #include <filesystem>
 
 #include "net.h"
+#include "torch_plugin.h"
 
 namespace roadschool::learn {
 
-void SetThreads(int n) {
+void TorchSetThreads(int n) {
   torch::set_num_threads(std::max(1, n));
   // denormal floats (tiny gradients late in training) are slow on x86: flush them to zero
   at::globalContext().setFlushDenormal(true);
@@ -178,9 +179,9 @@ StudentNet LoadStudentNet(const std::string& path, StudentConfig* config) {
   return net;
 }
 
-std::unique_ptr<Policy> LoadStudent(const std::string& path) { return std::make_unique<StudentPolicy>(path); }
-std::unique_ptr<Policy> LoadTorchScript(const std::string& path) {
-  return std::make_unique<TorchScriptPolicy>(path);
-}
-
 }  // namespace roadschool::learn
+
+using namespace roadschool::learn;
+void roadschool_torch_set_threads(int n) { TorchSetThreads(n); }
+Policy* roadschool_torch_load_student(const std::string& path) { return new StudentPolicy(path); }
+Policy* roadschool_torch_load_torchscript(const std::string& path) { return new TorchScriptPolicy(path); }

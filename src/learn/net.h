@@ -95,6 +95,9 @@ inline void MeasurementRow(float speed, const float target[2], int command, floa
   for (int k = 0; k < kCommands; ++k) row[3 + k] = k == command ? 1.0f : 0.0f;
 }
 
+/// torch's and OpenBLAS's threads (student.h's SetThreads, inside the plugin).
+void TorchSetThreads(int n);
+
 /// Checkpoints: the network's parameters and buffers, and the config as strings.
 void SaveStudent(StudentNet& net, const StudentConfig& config, const std::string& path);
 StudentNet LoadStudentNet(const std::string& path, StudentConfig* config);

@@ -7,6 +7,7 @@
 
 #include "frames.h"
 #include "net.h"
+#include "torch_plugin.h"
 #include "roadschool/planner/control.h"
 
 namespace roadschool::learn {
@@ -70,7 +71,7 @@ torch::Tensor Loss(const StudentOutput& y, const Batch& x) {
 
 }  // namespace
 
-TrainResult Train(const TrainOptions& o, const TrainProgress& progress) {
+TrainResult TorchTrain(const TrainOptions& o, const TrainProgress& progress) {
   if (o.data.empty()) throw InputError("train: give at least one --data folder");
   if (o.out.empty()) throw InputError("train: --out is required (e.g. models/bc.pt)");
   if (o.epochs < 1 || o.batch < 1 || !(o.lr > 0) || o.frame_stride < 1 || o.student.history < 0 ||
@@ -78,7 +79,7 @@ TrainResult Train(const TrainOptions& o, const TrainProgress& progress) {
     throw InputError("train: --epochs, --batch, --frame-stride, --history-gap must be >= 1, --lr > 0, "
                      "--history >= 0, --val-fraction in [0, 1)");
   }
-  SetThreads(o.threads);
+  TorchSetThreads(o.threads);
   torch::manual_seed(o.seed);
   TrainResult r;
   const double t0 = Now();
@@ -198,8 +199,8 @@ TrainResult Train(const TrainOptions& o, const TrainProgress& progress) {
 
 namespace roadschool::learn {
 
-double MeasureTrainImagesPerSecond(const StudentConfig& c, int batch, int steps, int threads) {
-  SetThreads(threads);
+double TorchMeasureTrain(const StudentConfig& c, int batch, int steps, int threads) {
+  TorchSetThreads(threads);
   torch::manual_seed(1);
   StudentNet net(c);
   net->train();
@@ -216,7 +217,7 @@ double MeasureTrainImagesPerSecond(const StudentConfig& c, int batch, int steps,
   return static_cast<double>(batch) * steps / (Now() - t0);
 }
 
-void WriteUntrainedStudent(const StudentConfig& c, uint64_t seed, const std::string& path) {
+void TorchWriteUntrained(const StudentConfig& c, uint64_t seed, const std::string& path) {
   torch::manual_seed(seed);
   StudentNet net(c);
   StudentConfig config = c;
@@ -225,3 +226,14 @@ void WriteUntrainedStudent(const StudentConfig& c, uint64_t seed, const std::str
 }
 
 }  // namespace roadschool::learn
+
+using namespace roadschool::learn;
+void roadschool_torch_train(const TrainOptions& options, const TrainProgress& progress, TrainResult* out) {
+  *out = TorchTrain(options, progress);
+}
+double roadschool_torch_measure_train(const StudentConfig& config, int batch, int steps, int threads) {
+  return TorchMeasureTrain(config, batch, steps, threads);
+}
+void roadschool_torch_write_untrained(const StudentConfig& config, uint64_t seed, const std::string& path) {
+  TorchWriteUntrained(config, seed, path);
+}

@@ -1,0 +1,66 @@
+// student.h's torch functions, forwarded to the plugin (torch_plugin.h), opened on first use.
+
+#include <dlfcn.h>
+
+#include "roadschool/core/types.h"
+#include "torch_plugin.h"
+
+namespace roadschool::learn {
+namespace {
+
+struct Plugin {
+  decltype(&roadschool_torch_set_threads) set_threads;
+  decltype(&roadschool_torch_load_student) load_student;
+  decltype(&roadschool_torch_load_torchscript) load_torchscript;
+  decltype(&roadschool_torch_train) train;
+  decltype(&roadschool_torch_measure_train) measure_train;
+  decltype(&roadschool_torch_write_untrained) write_untrained;
+};
+
+template <typename F>
+void Bind(void* handle, const char* name, F* out) {
+  *out = reinterpret_cast<F>(dlsym(handle, name));
+  if (!*out) throw InputError(std::string(ROADSCHOOL_TORCH_PLUGIN) + ": no " + name + " (rebuild roadschool)");
+}
+
+const Plugin& Torch() {
+  static const Plugin plugin = [] {
+    void* h = dlopen(ROADSCHOOL_TORCH_PLUGIN, RTLD_NOW | RTLD_LOCAL);
+    if (!h) {
+      throw InputError(std::string("cannot open the torch plugin: ") + dlerror() +
+                       " (build it: cmake --build build)");
+    }
+    Plugin p{};
+    Bind(h, "roadschool_torch_set_threads", &p.set_threads);
+    Bind(h, "roadschool_torch_load_student", &p.load_student);
+    Bind(h, "roadschool_torch_load_torchscript", &p.load_torchscript);
+    Bind(h, "roadschool_torch_train", &p.train);
+    Bind(h, "roadschool_torch_measure_train", &p.measure_train);
+    Bind(h, "roadschool_torch_write_untrained", &p.write_untrained);
+    return p;  // never closed: policies made by it live as long as the process
+  }();
+  return plugin;
+}
+
+}  // namespace
+
+void SetThreads(int n) { Torch().set_threads(n); }
+std::unique_ptr<Policy> LoadStudent(const std::string& path) {
+  return std::unique_ptr<Policy>(Torch().load_student(path));
+}
+std::unique_ptr<Policy> LoadTorchScript(const std::string& path) {
+  return std::unique_ptr<Policy>(Torch().load_torchscript(path));
+}
+TrainResult Train(const TrainOptions& options, const TrainProgress& progress) {
+  TrainResult r;
+  Torch().train(options, progress, &r);
+  return r;
+}
+double MeasureTrainImagesPerSecond(const StudentConfig& config, int batch, int steps, int threads) {
+  return Torch().measure_train(config, batch, steps, threads);
+}
+void WriteUntrainedStudent(const StudentConfig& config, uint64_t seed, const std::string& path) {
+  Torch().write_untrained(config, seed, path);
+}
+
+}  // namespace roadschool::learn
