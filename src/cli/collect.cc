@@ -204,8 +204,8 @@ class Recorder : public sim::Driver {
     if (student_) student_driver_ = std::make_unique<agents::AgentDriver>(student_.get(), model, &cameras_);
   }
   vehicle::Controls Act(const sim::WorldModel& model, const sim::WorldState& s) override {
-    render::Image& camera_ = cameras_.front();
-    renderer_.RenderCamera(s, 0, &camera_);
+    render::Image& camera = cameras_.front();
+    renderer_.RenderCamera(s, 0, &camera);
     renderer_.RenderBev(s, &bev_);
     const vehicle::Controls c = driver_.Act(model, s);  // the label: the teacher's, from this state
     vehicle::Controls executed = perturber_.Apply(c, s.ego.speed_mps);
@@ -219,7 +219,7 @@ class Recorder : public sim::Driver {
     }
     const agents::Measurements& m = driver_.last_measurements();
     learn::Sample x;
-    x.camera = camera_.rgb.data();
+    x.camera = camera.rgb.data();
     x.bev = bev_.data.data();
     x.speed_mps = static_cast<float>(m.speed_mps);
     x.command = static_cast<int8_t>(m.command);

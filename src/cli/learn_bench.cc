@@ -52,26 +52,16 @@ nlohmann::json MeasureLearn(const io::Suite& suite, std::ostream& log) {
   const sim::WorldModel model = sim::BuildWorldModel(*grid, suite.NetworkOf(*grid));
   sim::Simulation sim(model);
   agents::AgentDriver driver(agent.get(), model);
-  // every step of the agent timed: rendering its camera, inference, control
-  struct Timed : sim::Driver {
-    agents::AgentDriver* inner;
-    std::vector<double> ms;
-    vehicle::Controls Act(const sim::WorldModel& m, const sim::WorldState& s) override {
-      Timer t;
-      const auto c = inner->Act(m, s);
-      ms.push_back(1e3 * t.Seconds());
-      return c;
-    }
-  } timed;
-  timed.inner = &driver;
+  // the whole closed loop: the co-simulation, rendering the agent's camera, inference, control
   const int steps = 1000;
   Timer wall;
-  sim.Run(timed, steps);
-  const double steps_per_s = static_cast<double>(timed.ms.size()) / wall.Seconds();
+  sim.Run(driver, steps);
+  const int64_t done = sim.state().step;
+  const double steps_per_s = static_cast<double>(done) / wall.Seconds();
   out["closed_loop_steps_per_s"] = steps_per_s;
-  out["closed_loop_steps"] = timed.ms.size();
-  std::snprintf(line, sizeof line, "student closed loop, grid regular, 1 thread  %.0f steps/s (%zu steps)\n",
-                steps_per_s, timed.ms.size());
+  out["closed_loop_steps"] = done;
+  std::snprintf(line, sizeof line, "student closed loop, grid regular, 1 thread  %.0f steps/s (%lld steps)\n",
+                steps_per_s, static_cast<long long>(done));
   log << line << std::flush;
   return out;
 }

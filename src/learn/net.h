@@ -66,8 +66,7 @@ struct StudentNetImpl : torch::nn::Module {
   }
   StudentOutput FromNormalised(const torch::Tensor& x, const torch::Tensor& measurements) {
     const torch::Tensor f = dropout->forward(torch::relu(image_fc->forward(Encode(x))));
-    const torch::Tensor scale = torch::tensor({0.1f, 0.05f, 0.05f, 1.f, 1.f, 1.f, 1.f, 1.f, 1.f});
-    const torch::Tensor m = torch::relu(measurement_fc->forward(measurements * scale));
+    const torch::Tensor m = torch::relu(measurement_fc->forward(measurements * measurement_scale));
     const torch::Tensor joint = torch::cat({f, m}, 1);
     StudentOutput out;
     out.waypoints = head->forward(joint).mul(10.0).view({-1, kWaypoints, 2});
@@ -82,6 +81,8 @@ struct StudentNetImpl : torch::nn::Module {
 
   torch::nn::Sequential encoder{nullptr}, head{nullptr};
   int64_t frames = 1;
+  // speed /10, target /20, command one-hot as is (a constant, not a parameter: not in checkpoints)
+  const torch::Tensor measurement_scale = torch::tensor({0.1f, 0.05f, 0.05f, 1.f, 1.f, 1.f, 1.f, 1.f, 1.f});
   torch::nn::Linear image_fc{nullptr}, measurement_fc{nullptr}, aux{nullptr};
   torch::nn::Dropout dropout{torch::nn::DropoutOptions(0.3)};  // no parameters: old checkpoints load
 };

@@ -37,15 +37,17 @@ class StudentAgent : public agents::Agent {
     }
     // the frame history, newest last: history * gap + 1 frames (the first repeated at the start)
     const size_t keep = static_cast<size_t>(c.history * c.history_gap + 1);
-    std::vector<uint8_t> frame(static_cast<size_t>(c.width) * c.height * 3);
+    // the oldest frame's buffer takes the new frame (no allocation a step once the history is full)
+    std::vector<uint8_t> frame;
+    if (history_.size() == keep) frame = std::move(history_.front()), history_.pop_front();
+    frame.resize(static_cast<size_t>(c.width) * c.height * 3);
     if (full) {
-      frame = cam.rgb;
+      std::copy(cam.rgb.begin(), cam.rgb.end(), frame.begin());
     } else {
       Downsample2x(cam.rgb.data(), cam.width, cam.height, frame.data());
     }
-    if (history_.empty()) history_.assign(keep, frame);
+    if (history_.empty()) history_.assign(keep - 1, frame);
     history_.push_back(std::move(frame));
-    while (history_.size() > keep) history_.pop_front();
     StudentInput in;
     for (int j = 0; j <= c.history; ++j) in.frames.push_back(history_[static_cast<size_t>(j * c.history_gap)].data());
     const agents::Measurements& m = obs.measurements;
