@@ -27,6 +27,8 @@ void AddTrainOptions(CLI::App* c, learn::TrainOptions* o) {
   c->add_option("--seed", o->seed, "initialisation and shuffling")->capture_default_str();
   c->add_option("--history", o->student.history, "past frames besides the current one")->capture_default_str();
   c->add_option("--history-gap", o->student.history_gap, "steps between history frames")->capture_default_str();
+  c->add_option("--speed-input", o->student.speed_input, "the network sees the ego speed (1) or not (0)")
+      ->capture_default_str();
   c->add_option("--channels", o->student.channels, "width of the first convolution")->capture_default_str();
   c->add_option("--frame-stride", o->frame_stride, "train on every n-th frame")->capture_default_str();
   c->add_option("--val-fraction", o->val_fraction, "episodes held out for validation")->capture_default_str();

@@ -77,6 +77,17 @@ void DrawLabel(cv::Mat& img, const std::string& text, cv::Point at, double scale
   cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, colour, 1, cv::LINE_AA);
 }
 
+std::string FitText(const std::string& text, double scale, int max_width) {
+  const auto width = [&](const std::string& t) {
+    int baseline = 0;
+    return cv::getTextSize(t, cv::FONT_HERSHEY_SIMPLEX, scale, 3, &baseline).width;
+  };
+  if (width(text) <= max_width) return text;
+  std::string cut = text;
+  while (!cut.empty() && width(cut + "..") > max_width) cut.pop_back();
+  return cut + "..";
+}
+
 render::Image Mosaic(const std::vector<render::Image>& images, const std::vector<std::string>& labels,
                      int columns) {
   if (images.empty()) return {};

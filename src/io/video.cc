@@ -123,7 +123,8 @@ render::Image ComposeFrame(const render::Image& camera, const render::Image& bev
   const cv::Scalar white(235, 235, 235), grey(170, 170, 175);
   char text[160];
   // row 1: title and time
-  DrawLabel(canvas, hud.title, {10, kViewH + 22}, 0.5, white);
+  // (a long title is cut short of the time, which it overwrote)
+  DrawLabel(canvas, FitText(hud.title, 0.5, cam_w - 110), {10, kViewH + 22}, 0.5, white);
   std::snprintf(text, sizeof text, "t %.1f s", hud.time_s);
   DrawLabel(canvas, text, {cam_w - 90, kViewH + 22}, 0.5, grey);
   // row 2: speed and route progress

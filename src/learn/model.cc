@@ -33,6 +33,7 @@ std::map<std::string, std::string> ConfigStrings(const StudentConfig& c) {
   m["height"] = std::to_string(c.height);
   m["channels"] = std::to_string(c.channels);
   m["aux"] = c.aux ? "1" : "0";
+  m["speed_input"] = c.speed_input ? "1" : "0";
   return m;
 }
 
@@ -167,7 +168,11 @@ StudentNet LoadStudentNet(const std::string& path, StudentConfig* config) {
   c.height = IntKey(m, "height", path);
   c.channels = IntKey(m, "channels", path);
   c.aux = IntKey(m, "aux", path) != 0;
-  for (const char* k : {"format", "method", "history", "history_gap", "width", "height", "channels", "aux"}) m.erase(k);
+  c.speed_input = !m.count("speed_input") || IntKey(m, "speed_input", path) != 0;
+  for (const char* k :
+       {"format", "method", "history", "history_gap", "width", "height", "channels", "aux", "speed_input"}) {
+    m.erase(k);
+  }
   c.info = m;
   StudentNet net(c);
   try {

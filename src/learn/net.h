@@ -42,6 +42,7 @@ struct StudentNetImpl : torch::nn::Module {
     head = register_module("head", nn::Sequential(nn::Linear(256 + 64, 256), nn::ReLU(),
                                                   nn::Linear(256, 2 * kWaypoints)));
     if (c.aux) aux = register_module("aux", nn::Linear(256 + 64, kLights + kReasons + 1));
+    if (!c.speed_input) measurement_scale[0] = 0.0f;  // the speed's input is zero: the net never sees it
   }
 
   /// Normalised frames [B, 3F, H, W] to image features [B, D].
@@ -82,7 +83,7 @@ struct StudentNetImpl : torch::nn::Module {
   torch::nn::Sequential encoder{nullptr}, head{nullptr};
   int64_t frames = 1;
   // speed /10, target /20, command one-hot as is (a constant, not a parameter: not in checkpoints)
-  const torch::Tensor measurement_scale = torch::tensor({0.1f, 0.05f, 0.05f, 1.f, 1.f, 1.f, 1.f, 1.f, 1.f});
+  torch::Tensor measurement_scale = torch::tensor({0.1f, 0.05f, 0.05f, 1.f, 1.f, 1.f, 1.f, 1.f, 1.f});
   torch::nn::Linear image_fc{nullptr}, measurement_fc{nullptr}, aux{nullptr};
   torch::nn::Dropout dropout{torch::nn::DropoutOptions(0.3)};  // no parameters: old checkpoints load
 };

@@ -108,7 +108,7 @@ TrainResult TorchTrain(const TrainOptions& o, const TrainProgress& progress) {
     StudentConfig init;
     net = LoadStudentNet(o.init, &init);
     if (init.history != config.history || init.history_gap != config.history_gap ||
-        init.channels != config.channels) {
+        init.channels != config.channels || init.speed_input != config.speed_input) {
       throw InputError(o.init + ": --init checkpoint has another architecture (history/channels) than asked");
     }
   }

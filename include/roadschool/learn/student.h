@@ -35,6 +35,11 @@ struct StudentConfig {
   /// Auxiliary heads (as LBC's and TCP's): the light ahead, the teacher's reason and its
   /// intent to stop, trained alongside; the stop head's decision also brakes the car.
   bool aux = true;
+  /// The network sees the ego speed. Without it (as Codevilla et al. 2019 advise against the
+  /// "inertia" of cloned policies: the speed now predicts the speed next, so the net learns to
+  /// keep going and not to look), it reads motion from the image alone; the controller still
+  /// uses the speed. Checkpoints without the key had it.
+  bool speed_input = true;
   /// The rest of the training record (data, epochs, losses, time), as text.
   std::map<std::string, std::string> info;
   int frames() const { return history + 1; }
