@@ -47,13 +47,13 @@ class Students : public ::testing::Test {
   }
 
   // a fixed input: a gradient picture, 4 m/s, a target ahead-left, command LEFT
-  static std::vector<Vec2> Probe(Policy& p) {
+  static std::vector<Vec2> Probe(Policy& p, float speed_mps = 4.0f) {
     const StudentConfig& c = p.config();
     std::vector<uint8_t> img(static_cast<size_t>(c.width) * c.height * 3);
     for (size_t i = 0; i < img.size(); ++i) img[i] = static_cast<uint8_t>((i * 7) % 256);
     StudentInput in;
     for (int k = 0; k < c.frames(); ++k) in.frames.push_back(img.data());
-    in.speed_mps = 4.0f, in.command = 1, in.target_point[0] = 20.0f, in.target_point[1] = 5.0f;
+    in.speed_mps = speed_mps, in.command = 1, in.target_point[0] = 20.0f, in.target_point[1] = 5.0f;
     return p.Predict(in).waypoints;
   }
 
@@ -95,6 +95,23 @@ TEST_F(Students, TheLossFallsAndTheCheckpointHoldsItsConfig) {
   EXPECT_EQ(p->config().info.at("epochs"), "4");
   EXPECT_EQ(p->config().info.at("data"), o.data.front());
   EXPECT_EQ(Probe(*p).size(), static_cast<size_t>(kWaypoints));
+}
+
+TEST_F(Students, WithoutSpeedInputThePredictionIgnoresTheSpeed) {
+  TrainOptions blind = Small("blind.pt"), seeing = Small("seeing.pt");
+  blind.epochs = seeing.epochs = 1;
+  blind.student.speed_input = false;
+  Train(blind), Train(seeing);
+  const std::unique_ptr<Policy> b = LoadStudent(blind.out), s = LoadStudent(seeing.out);
+  EXPECT_FALSE(b->config().speed_input);
+  EXPECT_TRUE(s->config().speed_input);
+  const auto diff = [](const std::vector<Vec2>& p, const std::vector<Vec2>& q) {
+    double d = 0;
+    for (size_t i = 0; i < p.size(); ++i) d += std::abs(p[i].x - q[i].x) + std::abs(p[i].y - q[i].y);
+    return d;
+  };
+  EXPECT_EQ(diff(Probe(*b, 2.0f), Probe(*b, 12.0f)), 0.0);
+  EXPECT_GT(diff(Probe(*s, 2.0f), Probe(*s, 12.0f)), 1e-4);
 }
 
 TEST_F(Students, TrainVerbWritesLogCurveAndTheStudentDrives) {
