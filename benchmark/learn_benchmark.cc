@@ -14,13 +14,15 @@ namespace {
 
 using namespace roadschool;
 
+// args: threads, history frames
 void BM_TrainImages(benchmark::State& state) {
-  const learn::StudentConfig config;
+  learn::StudentConfig config;
+  config.history = static_cast<int>(state.range(1));
   double rate = 0;
   for (auto _ : state) rate = learn::MeasureTrainImagesPerSecond(config, 64, 10, static_cast<int>(state.range(0)));
   state.counters["images_per_s"] = rate;
 }
-BENCHMARK(BM_TrainImages)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_TrainImages)->Args({1, 0})->Args({2, 0})->Args({2, 1})->Iterations(1)->Unit(benchmark::kSecond);
 
 void BM_Inference(benchmark::State& state) {
   learn::StudentConfig config;

@@ -1,6 +1,7 @@
 // Student checkpoints, inference, TorchScript models (torch).
 
 #include <dlfcn.h>
+#include <malloc.h>
 #include <torch/script.h>
 
 #include <filesystem>
@@ -17,6 +18,12 @@ void TorchSetThreads(int n) {
   // OpenBLAS runs its own pool under torch's: one thread of it per caller
   using SetBlas = void (*)(int);
   if (auto f = reinterpret_cast<SetBlas>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) f(1);
+  // torch allocates and frees its activations every step; glibc hands such blocks back to the
+  // kernel and takes them again, and each fresh page is a fault: 110k faults/s and a quarter of
+  // the time in training. Freed blocks below 32 MB stay in the heap instead (2-4x faster
+  // training, docs/students.md); the process keeps its peak memory until it exits
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
 }
 
 namespace {

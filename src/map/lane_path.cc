@@ -274,4 +274,10 @@ const PathSegment& LanePath::SegmentAt(double s_m) const {
   return segments_.front();
 }
 
+double LanePath::ZAt(const RoadNetwork& net, double s_m) const {
+  const PathSegment& seg = SegmentAt(s_m);
+  const Lane& lane = net.lanes()[seg.lane];
+  return lane.shape_z.empty() ? 0.0 : lane.ZAt(seg.lane_s0_m + (s_m - seg.path_s0_m));
+}
+
 }  // namespace roadschool::map

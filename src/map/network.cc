@@ -51,8 +51,10 @@ double SegmentProjection(Vec2 a, Vec2 b, Vec2 p, double* t) {
 
 }  // namespace
 
-bool ParseShape(std::string_view text, std::vector<Vec2>* out) {
+bool ParseShape(std::string_view text, std::vector<Vec2>* out, std::vector<double>* z) {
   out->clear();
+  bool raised = false;
+  if (z) z->clear();
   const char* p = text.data();
   const char* end = text.data() + text.size();
   while (p < end) {
@@ -70,8 +72,21 @@ bool ParseShape(std::string_view text, std::vector<Vec2>* out) {
     }
     if (n < 2) return false;
     out->push_back({v[0], v[1]});
+    if (z) z->push_back(v[2]);
+    raised |= v[2] != 0.0;
   }
+  if (z && !raised) z->clear();
   return out->size() >= 2;
+}
+
+double Lane::ZAt(double s_m) const {
+  if (shape_z.empty()) return 0.0;
+  s_m = std::clamp(s_m, 0.0, shape_s.back());
+  const size_t i = std::clamp<size_t>(std::upper_bound(shape_s.begin(), shape_s.end(), s_m) - shape_s.begin(), 1,
+                                      shape.size() - 1);
+  const double seg = shape_s[i] - shape_s[i - 1];
+  const double u = seg > 0.0 ? (s_m - shape_s[i - 1]) / seg : 0.0;
+  return shape_z[i - 1] + u * (shape_z[i] - shape_z[i - 1]);
 }
 
 Vec2 Lane::PointAt(double s_m, double* heading_rad) const {
@@ -136,9 +151,10 @@ RoadNetwork RoadNetwork::Load(const std::string& path) {
       lane.allows_car = Permits(l, "passenger") && edge.function != EdgeFunction::kCrossing &&
                         edge.function != EdgeFunction::kWalkingArea;
       lane.allows_pedestrian = Permits(l, "pedestrian");
-      if (!ParseShape(l.attribute("shape").value(), &lane.shape)) {
+      if (!ParseShape(l.attribute("shape").value(), &lane.shape, &lane.shape_z)) {
         throw InputError(path + ": lane '" + lane.id + "' has a malformed shape attribute");
       }
+      net.has_elevation_ |= !lane.shape_z.empty();
       lane.shape_s.resize(lane.shape.size());
       lane.shape_s[0] = 0.0;
       for (size_t i = 1; i < lane.shape.size(); ++i) {

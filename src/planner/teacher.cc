@@ -226,6 +226,9 @@ TeacherOutput Teacher::Plan(const sim::WorldState& s) {
     if (s.ego.pose.ToBody(a.pose.Position()).x < -2.0) continue;  // behind us
     double lat, dist;
     const double sa = path.ProjectWindow(a.pose.Position(), ego_s - 5.0, ego_s + config_.horizon_m, &lat, &dist);
+    // on a bridge above our path, or on the road under our bridge: it never meets us
+    const bool levels = model_.net->has_elevation();
+    if (levels && std::abs(a.z_m - path.ZAt(*model_.net, sa)) > kLevelSeparation_m) continue;
     double path_heading;
     path.PointAt(sa, &path_heading);
     // the actor's footprint across and along the path, as it is turned
@@ -273,6 +276,7 @@ TeacherOutput Teacher::Plan(const sim::WorldState& s) {
       }
       double lat_t, dist_t;
       const double st = path.ProjectWindow(p, ego_s - 5.0, ego_s + config_.horizon_m, &lat_t, &dist_t);
+      if (levels && std::abs(a.z_m - path.ZAt(*model_.net, st)) > kLevelSeparation_m) continue;
       if (st > ego_s && std::abs(lat_t) < half) {
         // we would meet it if we reach st around then: keep a stop before its path
         if (st - front_s < v * t + 3.0 * car.length_m) {
@@ -330,8 +334,11 @@ TeacherOutput Teacher::Plan(const sim::WorldState& s) {
       if (a.kind != ActorKind::kPedestrian) continue;
       if (Norm(a.pose.Position() - meet) > 9.0) continue;  // far along the crossing
       double d;
-      crossing.Project(a.pose.Position(), &d);
-      const bool on_crossing = a.lane == c.crossing_lane || d < 0.5 * crossing.width_m;
+      const double along = crossing.Project(a.pose.Position(), &d);
+      // on it: not one standing at the kerb past either end (waiting for its own green, it would
+      // hold us through every cycle of the light); one who steps off the kerb is `stepping_on`
+      const bool on_crossing = a.lane == c.crossing_lane ||
+                               (d < 0.5 * crossing.width_m && along > 0.25 && along < crossing.shape_s.back() - 0.25);
       // before entering the junction whose exit the crossing guards, look wider: do not enter
       // to stop inside it for someone about to step on
       bool before_junction = false;

@@ -165,6 +165,7 @@ Simulation::Simulation(const WorldModel& model) : model_(model) {
   physics_ = std::make_unique<vehicle::PhysicsWorld>(model.vehicle, model.start_pose,
                                                      model.start_speed_mps);
   state_.ego = physics_->ego();
+  state_.ego_z_m = model.path.ZAt(*model.net, state_.route_s_m);
   state_.actors.reserve(model.traffic.vehicles + model.traffic.pedestrians + 64);
   state_.contacts.reserve(16);
 }
@@ -191,6 +192,7 @@ void Simulation::Step(Driver& driver) {
 
   // 2. mirror: every actor becomes a kinematic body at its pose
   physics_->MirrorActors(s.actors);
+  physics_->SetEgoElevation(s.ego_z_m);
   lap(kPhaseMirror);
 
   // 3-4. observe and act: the driver sees the world after traffic moved
@@ -205,7 +207,14 @@ void Simulation::Step(Driver& driver) {
   lap(kPhaseDynamics);
 
   // 6. push: SUMO learns where the ego is, so traffic reacts to it
-  traffic_->PushEgo(s.ego.pose);
+  // on a network with bridges, SUMO is told the ego's route edge (it could match the road under it)
+  static const std::string kNoHint;
+  const std::string* hint = &kNoHint;
+  if (model_.net->has_elevation()) {
+    const map::Edge& e = model_.net->edges()[model_.net->lanes()[model_.path.SegmentAt(s.route_s_m).lane].edge];
+    if (e.function == map::EdgeFunction::kNormal) hint = &e.id;
+  }
+  traffic_->PushEgo(s.ego.pose, *hint);
   lap(kPhasePush);
 
   // 7. criteria: progress, collisions, and the end of the episode
@@ -213,6 +222,7 @@ void Simulation::Step(Driver& driver) {
   // a short window around the last projection keeps s continuous where the route passes near itself
   s.route_s_m = model_.path.Project(s.ego.pose.Position(), s.route_s_m, &s.route_lateral_m, 5.0, 25.0);
   s.progress_m = std::max(s.progress_m, s.route_s_m);
+  s.ego_z_m = model_.path.ZAt(*model_.net, s.route_s_m);
   s.collisions += static_cast<int>(s.contacts.size());
   s.stopped_s = std::abs(s.ego.speed_mps) < kStoppedSpeed_mps ? s.stopped_s + model_.dt_s : 0.0;
   ++s.step;

@@ -321,7 +321,7 @@ void TrafficSim::ReadActors(std::vector<Actor>* out) {
   const auto read = [&](const std::string& id, bool person) {
     Impl::Known& k = m.Lookup(id, person);
     const libsumo::TraCIPosition front =
-        person ? libsumo::Person::getPosition(id) : libsumo::Vehicle::getPosition(id);
+        person ? libsumo::Person::getPosition(id, true) : libsumo::Vehicle::getPosition(id, true);
     const double yaw = CompassDegToYaw(person ? libsumo::Person::getAngle(id)
                                               : libsumo::Vehicle::getAngle(id));
     Actor a;
@@ -338,6 +338,7 @@ void TrafficSim::ReadActors(std::vector<Actor>* out) {
       k.lane = m.net->FindLane(person ? libsumo::Person::getLaneID(id) : libsumo::Vehicle::getLaneID(id));
     }
     a.lane = k.lane;
+    a.z_m = front.z;
     out->push_back(a);
   };
   for (const std::string& id : libsumo::Vehicle::getIDList()) {
@@ -362,14 +363,14 @@ void TrafficSim::ReadLights(std::vector<LightState>* out) {
   }
 }
 
-void TrafficSim::PushEgo(const Pose2& centre) {
+void TrafficSim::PushEgo(const Pose2& centre, const std::string& edge_hint) {
   Impl& m = *impl_;
   m.ego_pose = centre;
   if (!ego_in_sumo_) return;
   const Vec2 front = centre.ToWorld({0.5 * m.ego_length_m, 0.0});
   try {
     // keepRoute=2: SUMO maps the ego to whatever lane it is on, off its route too
-    libsumo::Vehicle::moveToXY(kEgoId, "", -1, front.x, front.y, YawToCompassDeg(centre.yaw_rad), 2,
+    libsumo::Vehicle::moveToXY(kEgoId, edge_hint, -1, front.x, front.y, YawToCompassDeg(centre.yaw_rad), 2,
                                  kEgoMatchRadius_m);
   } catch (const libsumo::TraCIException&) {
     ego_in_sumo_ = false;  // not inserted or removed by SUMO; traffic no longer sees it

@@ -29,6 +29,7 @@ struct PhysicsWorld::Impl : public b2ContactListener {
     ActorKind kind = ActorKind::kVehicle;
     double length_m = 0, width_m = 0;
     double speed_mps = 0;
+    double z_m = 0;    // elevation: one on a bridge does not meet the ego under it
     int touching = 0;  // fixtures of the ego touching this actor now
     uint64_t stamp = 0;
   };
@@ -38,6 +39,7 @@ struct PhysicsWorld::Impl : public b2ContactListener {
   uint64_t stamp = 0;
   int static_count = 0;
   std::vector<Contact>* new_contacts = nullptr;
+  double ego_z_m = 0;
 
   static ActorHandle HandleOf(uintptr_t tag) {
     return static_cast<ActorHandle>(tag) - static_cast<ActorHandle>(kActorTagOffset);
@@ -71,7 +73,7 @@ struct PhysicsWorld::Impl : public b2ContactListener {
     if (!EgoContact(c, &h)) return;
     ActorBody* a = Find(h);
     if (!a) return;
-    if (a->touching++ == 0 && new_contacts) {
+    if (a->touching++ == 0 && new_contacts && std::abs(a->z_m - ego_z_m) <= kLevelSeparation_m) {
       const b2Vec2 pos = ego->GetPosition();
       new_contacts->push_back({h, a->kind, {pos.x, pos.y},
                                b2Dot(ego->GetLinearVelocity(), ego->GetWorldVector({1, 0})), a->speed_mps});
@@ -143,6 +145,8 @@ PhysicsWorld::PhysicsWorld(const VehicleParams& params, const Pose2& start, doub
 
 PhysicsWorld::~PhysicsWorld() = default;
 
+void PhysicsWorld::SetEgoElevation(double z_m) { impl_->ego_z_m = z_m; }
+
 void PhysicsWorld::MirrorActors(const std::vector<Actor>& actors) {
   Impl& m = *impl_;
   ++m.stamp;
@@ -163,6 +167,7 @@ void PhysicsWorld::MirrorActors(const std::vector<Actor>& actors) {
       ab.body->SetTransform(position, angle);
     }
     ab.speed_mps = a.speed_mps;
+    ab.z_m = a.z_m;
     ab.stamp = m.stamp;
   }
   // actors that left SUMO leave the world

@@ -18,6 +18,13 @@ TEST(ParseShape, ReadsPointsAndRejectsGarbage) {
   EXPECT_DOUBLE_EQ(pts[1].x, 10.5);
   EXPECT_DOUBLE_EQ(pts[1].y, -2.0);
   EXPECT_DOUBLE_EQ(pts[2].y, 4.0);  // z is dropped
+  std::vector<double> z;
+  ASSERT_TRUE(ParseShape("0,0 10.5,-2 3,4,1.5", &pts, &z));
+  ASSERT_EQ(z.size(), 3u);  // 0 where a point has none
+  EXPECT_DOUBLE_EQ(z[0], 0.0);
+  EXPECT_DOUBLE_EQ(z[2], 1.5);
+  ASSERT_TRUE(ParseShape("0,0 1,1", &pts, &z));
+  EXPECT_TRUE(z.empty());  // flat: no elevations kept
   EXPECT_FALSE(ParseShape("0,0", &pts));  // one point is no line
   EXPECT_FALSE(ParseShape("0,0 a,b", &pts));
 }
@@ -83,6 +90,19 @@ TEST(RoadNetwork, NearestCarLaneSnapsAPoint) {
   ASSERT_GE(found, 0);
   EXPECT_TRUE(net->lanes()[found].allows_car);
   EXPECT_LT(d, 1.0);
+}
+
+TEST(RoadNetwork, TheHighwayBridgeIsRaisedAndTheGridIsFlat) {
+  EXPECT_FALSE(Net("grid")->has_elevation());
+  const auto net = Net("highway");
+  ASSERT_TRUE(net->has_elevation());
+  // the crossroad over the motorway at interchange A: up at 5.5 m between its ramps, 0 at its ends
+  const Lane& bridge = net->lanes()[net->edges()[net->FindEdge("ASAN")].lanes.back()];
+  EXPECT_NEAR(bridge.ZAt(0.5 * bridge.shape_s.back()), 5.5, 1e-9);
+  EXPECT_NEAR(bridge.ZAt(0.0), 0.0, 1e-9);
+  const Lane& motorway = net->lanes()[net->edges()[net->FindEdge("WB1a")].lanes.front()];
+  EXPECT_TRUE(motorway.shape_z.empty());
+  EXPECT_EQ(motorway.ZAt(10.0), 0.0);
 }
 
 // A network converted from OpenStreetMap and shipped with SUMO: rails, bus and

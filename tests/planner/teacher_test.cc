@@ -87,6 +87,18 @@ TEST(Teacher, MergesFromARampIntoDenseTraffic) {
   EXPECT_EQ(Scored(d.events), 0) << d.events.front().message;
 }
 
+// over the bridge at interchange A and onto the westbound ramp: the motorway traffic 5.5 m below
+// neither stops the teacher nor touches it (with seed 137 it once braked to a stand on the
+// bridge for cars passing under it, and they were counted as collisions)
+TEST(Teacher, CrossesABridgeOverTheMotorwayAsIfTheTrafficBelowWereNotThere) {
+  sim::RouteSpec r = Route("highway", "ASfAS", "WB3a");
+  r.traffic = "dense";
+  r.seed = 137;
+  const Drive d = RunTeacher(r);
+  EXPECT_EQ(d.end, sim::EndReason::kCompleted);
+  EXPECT_EQ(Scored(d.events), 0) << d.events.front().message;
+}
+
 TEST(Teacher, DrivesAmongPedestriansWithoutTouchingThem) {
   sim::RouteSpec r = Route("grid", "B1C1", "B1B2");  // around the block: crossings at every turn
   r.pedestrians = "high";
@@ -147,6 +159,46 @@ TEST(Teacher, YieldsToAPedestrianInItsWay) {
   const double gap = ped_s - (k.state.route_s_m + 0.5 * m.vehicle.length_m);
   EXPECT_GT(gap, 1.0);  // stopped short of it
   EXPECT_LT(gap, 6.0);  // and not absurdly far
+}
+
+// a pedestrian standing still at the kerb just past a crossing's end (waiting for its own green)
+// does not hold the teacher; the same pedestrian standing on the crossing's end does
+TEST(Teacher, PassesAPedestrianWaitingAtTheKerbButNotOneOnTheCrossing) {
+  const sim::WorldModel m = sim::BuildWorldModel(Route("grid", "W1A1", "D1E1"), Net("grid"));
+  ASSERT_FALSE(m.path.crossings().empty());
+  const map::CrossingOnPath& c = m.path.crossings().front();
+  const map::Lane& crossing = m.net->lanes()[c.crossing_lane];
+  // from the crossing's end on our side of the road (nearer to where we cross it)
+  const Vec2 meet = m.path.PointAt(c.s_m);
+  const double length = crossing.shape_s.back();
+  const bool from_start = Norm(crossing.PointAt(0.0) - meet) < Norm(crossing.PointAt(length) - meet);
+  double heading;
+  const Vec2 end = crossing.PointAt(from_start ? 0.0 : length, &heading);
+  const Vec2 inward = from_start ? Vec2{std::cos(heading), std::sin(heading)} : Vec2{-std::cos(heading), -std::sin(heading)};
+  const auto standing_at = [&](double along_m) {
+    // along the crossing from that end, negative: before it, on the kerb
+    Actor a;
+    a.handle = 1;
+    a.kind = ActorKind::kPedestrian;
+    a.pose = {end.x + along_m * inward.x, end.y + along_m * inward.y, heading};
+    a.length_m = 0.3, a.width_m = 0.5;
+    return a;
+  };
+  for (const double along : {-1.0, 0.6}) {
+    Kinematic k(m, 8.0);
+    bool held = false;
+    for (int i = 0; i < 600 && k.state.route_s_m < c.s_m + 10.0; ++i) {
+      k.state.actors = {standing_at(along)};
+      held |= k.Step().reason == Reason::kPedestrian;
+    }
+    if (along < 0) {
+      EXPECT_FALSE(held) << "held by a pedestrian on the kerb";
+      EXPECT_GT(k.state.route_s_m, c.s_m + 10.0);
+    } else {
+      EXPECT_TRUE(held) << "not held by a pedestrian on the crossing";
+      EXPECT_LT(k.state.route_s_m + 0.5 * m.vehicle.length_m, c.s_m);
+    }
+  }
 }
 
 TEST(Teacher, FollowsABrakingLeaderWithoutTouchingIt) {

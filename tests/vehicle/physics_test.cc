@@ -152,6 +152,25 @@ TEST(Physics, AnActorThatComesBackIsANewEpisode) {
   EXPECT_EQ(events, 3);
 }
 
+TEST(Physics, ActorsOnAnotherLevelAreNoContacts) {
+  // the ego on a bridge 5.5 m up: a car on the road under it is no contact, one beside it on
+  // the bridge is; and back on the ground, the same car under it is
+  PhysicsWorld w(VehicleParams{}, {0, 0, 0}, 0.0);
+  Actor below = Box(4, 1.0, 0.0), beside = Box(5, 1.0, 0.5);
+  below.z_m = 0.0, beside.z_m = 5.0;
+  int events_below = 0, events_beside = 0;
+  for (int i = 0; i < 40; ++i) {
+    w.SetEgoElevation(i < 20 ? 5.5 : 0.0);
+    // (the car below leaves and comes back at step 20: a new contact episode)
+    below.pose.x = i == 19 ? 50.0 : 1.0;
+    w.MirrorActors({below, beside});
+    w.Step({0, 0, 1}, kDt);
+    for (const Contact& c : w.new_contacts()) events_below += c.actor == 4, events_beside += c.actor == 5;
+  }
+  EXPECT_EQ(events_beside, 1);
+  EXPECT_EQ(events_below, 1);  // only once the ego was down on its level
+}
+
 TEST(Physics, ActorsThatLeaveAreRemoved) {
   PhysicsWorld w(VehicleParams{}, {0, 0, 0}, 0.0);
   w.MirrorActors({Box(1, 20, 0), Box(2, 30, 0)});

@@ -30,7 +30,11 @@ struct Actor {
   double length_m = 0.0;    // [m] footprint, along the heading
   double width_m = 0.0;     // [m] footprint, across
   int lane = -1;            // index into the map's lanes (as SUMO places it), -1 off any lane
+  double z_m = 0.0;         // [m] elevation (on a bridge), as SUMO places it
 };
+
+/// Things farther apart in height than this do not meet (a bridge and the road under it). [m]
+inline constexpr double kLevelSeparation_m = 3.0;
 
 /// One traffic light (a SUMO traffic-light logic) at one step.
 struct LightState {

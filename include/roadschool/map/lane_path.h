@@ -77,6 +77,8 @@ class LanePath {
   double ProjectWindow(Vec2 p, double lo_s, double hi_s, double* lateral_m, double* distance_m) const;
   /// The segment that contains path arc length s.
   const PathSegment& SegmentAt(double s_m) const;
+  /// The path's elevation at arc length s (its lane's; 0 on a flat network).
+  double ZAt(const RoadNetwork& net, double s_m) const;
 
  private:
   double ProjectRange(Vec2 p, size_t i0, size_t i1, double* distance_m, double* lateral_m) const;

@@ -30,6 +30,7 @@ struct Lane {
   bool allows_pedestrian = false;
   std::vector<Vec2> shape;       // centreline, in driving direction
   std::vector<double> shape_s;   // [m] arc length at each shape point
+  std::vector<double> shape_z;   // [m] elevation at each shape point (bridges); empty when flat
   std::vector<int> outgoing;     // indices into RoadNetwork::connections()
 
   /// The point and heading (rad) at arc length s along the shape (clamped).
@@ -37,6 +38,8 @@ struct Lane {
   /// The arc length of the point of the shape nearest to p; `distance_m`
   /// receives the distance to it.
   double Project(Vec2 p, double* distance_m = nullptr) const;
+  /// The elevation at arc length s (0 for a flat lane).
+  double ZAt(double s_m) const;
 };
 
 /// A link between a lane and a lane of another edge across a junction.
@@ -79,6 +82,8 @@ class RoadNetwork {
   const std::vector<Edge>& edges() const { return edges_; }
   const std::vector<Connection>& connections() const { return connections_; }
   const std::vector<Junction>& junctions() const { return junctions_; }
+  /// Some lane is raised (a bridge): places in the plane can be on two levels.
+  bool has_elevation() const { return has_elevation_; }
 
   /// Index of the edge / lane / junction with this id, or -1.
   int FindEdge(std::string_view id) const;
@@ -126,9 +131,11 @@ class RoadNetwork {
   std::vector<std::vector<Successor>> car_successors_;  // edge -> edges one junction on
   double car_lane_length_m_ = 0.0, sidewalk_length_m_ = 0.0;
   Vec2 min_, max_;
+  bool has_elevation_ = false;
 };
 
-/// Parses a SUMO shape attribute "x,y x,y ..."; false on malformed text.
-bool ParseShape(std::string_view text, std::vector<Vec2>* out);
+/// Parses a SUMO shape attribute "x,y[,z] x,y[,z] ..."; false on malformed text. `z`, if
+/// given, receives each point's elevation (0 where it has none), or is cleared when none has one.
+bool ParseShape(std::string_view text, std::vector<Vec2>* out, std::vector<double>* z = nullptr);
 
 }  // namespace roadschool::map

@@ -64,6 +64,7 @@ struct WorldState {
   std::vector<vehicle::Contact> contacts;  // contact episodes begun this step
   double route_s_m = 0.0;               // [m] ego's projection on the route
   double route_lateral_m = 0.0;         // [m] signed offset from the route (left +)
+  double ego_z_m = 0.0;                 // [m] the ego's elevation: its route's at route_s (bridges)
   double progress_m = 0.0;              // [m] farthest point reached along the route
   double distance_m = 0.0;              // [m] driven
   double stopped_s = 0.0;               // [s] continuously below 0.1 m/s

@@ -31,7 +31,10 @@ struct TrafficConfig {
   int pedestrians = 0;         // pedestrians kept walking (random walks)
   std::vector<Flow> flows;     // explicit flows, on top of `vehicles`
   double keep_clear_m = 40.0;  // [m] no vehicle is inserted this close to the ego
-  double time_to_teleport_s = 300.0;  // [s] SUMO removes a vehicle stuck this long (-1: never)
+  // [s] SUMO moves on a vehicle stuck this long at the head of a queue (-1: never). Under the
+  // evaluator's 180 s blocked rule, so a gridlock of background traffic (an off-ramp starved by
+  // a saturated crossroad) clears before the ego waiting behind it counts as blocked
+  double time_to_teleport_s = 120.0;
 };
 
 /// The ego as SUMO should know it.
@@ -76,7 +79,9 @@ class TrafficSim {
   void ReadLights(std::vector<LightState>* out);
   /// Moves SUMO's ego to this footprint centre pose (SUMO then derives its
   /// speed from the displacement), so that traffic reacts to it.
-  void PushEgo(const Pose2& centre);
+  /// `edge_hint`: the edge the ego should be on, where the plane is ambiguous (a bridge over
+  /// a road: without it SUMO may put the ego on the road under it); "" lets SUMO choose.
+  void PushEgo(const Pose2& centre, const std::string& edge_hint = "");
   /// Whether SUMO still has the ego (it may lose it, e.g. when teleporting).
   bool ego_in_sumo() const { return ego_in_sumo_; }
 

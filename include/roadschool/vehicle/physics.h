@@ -69,6 +69,9 @@ class PhysicsWorld {
   /// Mirrors the actors: creates bodies for new ones, moves the known ones to
   /// their poses, destroys those gone. `actors` is sorted by handle or not; any order.
   void MirrorActors(const std::vector<Actor>& actors);
+  /// The ego's elevation [m]: contacts with actors farther above or below it than
+  /// kLevelSeparation_m (a bridge) are not contacts.
+  void SetEgoElevation(double z_m);
 
   /// Adds a static obstacle (a closed polygon, map frame), for layout collisions.
   void AddStaticObstacle(const std::vector<Vec2>& polygon);
