@@ -89,12 +89,12 @@ FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames)
     std::sort(here.begin(), here.end());
     files.insert(files.end(), here.begin(), here.end());
   }
-  FrameSet set;
-  set.width = kInputWidth, set.height = kInputHeight;
-  const size_t frame_bytes = static_cast<size_t>(kInputWidth) * kInputHeight * 3;
-  std::vector<uint8_t> block;
+  // first the episodes' lengths (checking their shapes), so every array is allocated once: grown
+  // an episode at a time, the image array's reallocations doubled the loader's peak memory
+  std::vector<std::pair<std::string, hsize_t>> episodes;
+  size_t total = 0;
   for (const std::string& path : files) {
-    if (max_frames > 0 && set.size() >= max_frames) break;
+    if (max_frames > 0 && total >= static_cast<size_t>(max_frames)) break;
     const Episode ep(path);
     const std::vector<hsize_t> cam = ep.Shape("camera/front");
     if (cam.size() != 4 || cam[1] != 2 * kInputHeight || cam[2] != 2 * kInputWidth || cam[3] != 3) {
@@ -106,18 +106,30 @@ FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames)
       throw InputError(path + ": teacher/waypoints must be [N, " + std::to_string(kWaypoints) + ", 2]");
     }
     hsize_t n = cam[0];
-    if (max_frames > 0) n = std::min<hsize_t>(n, static_cast<hsize_t>(max_frames - set.size()));
+    if (max_frames > 0) n = std::min<hsize_t>(n, static_cast<hsize_t>(max_frames) - total);
     if (n == 0) continue;
-    const size_t base = static_cast<size_t>(set.size());
+    episodes.emplace_back(path, n);
+    total += n;
+  }
+  FrameSet set;
+  set.width = kInputWidth, set.height = kInputHeight;
+  const size_t frame_bytes = static_cast<size_t>(kInputWidth) * kInputHeight * 3;
+  set.speed.resize(total);
+  set.command.resize(total);
+  set.target.resize(2 * total);
+  set.waypoints.resize(2 * kWaypoints * total);
+  set.light.resize(total);
+  set.reason.resize(total);
+  set.controls.resize(3 * total);
+  set.images.resize(total * frame_bytes);
+  set.episode.reserve(total);
+  set.first.reserve(total);
+  std::vector<uint8_t> block;
+  size_t base = 0;
+  for (const auto& [path, n] : episodes) {
+    const Episode ep(path);
     const int32_t index = static_cast<int32_t>(set.episode_files.size());
     set.episode_files.push_back(path);
-    set.speed.resize(base + n);
-    set.command.resize(base + n);
-    set.target.resize(2 * (base + n));
-    set.waypoints.resize(2 * kWaypoints * (base + n));
-    set.light.resize(base + n);
-    set.reason.resize(base + n);
-    set.controls.resize(3 * (base + n));
     ep.Read("measurements/speed", H5T_NATIVE_FLOAT, 0, n, set.speed.data() + base);
     ep.Read("measurements/command", H5T_NATIVE_INT8, 0, n, set.command.data() + base);
     ep.Read("measurements/target_point", H5T_NATIVE_FLOAT, 0, n, set.target.data() + 2 * base);
@@ -125,15 +137,14 @@ FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames)
     ep.Read("measurements/light_ahead", H5T_NATIVE_INT8, 0, n, set.light.data() + base);
     ep.Read("teacher/reason", H5T_NATIVE_INT8, 0, n, set.reason.data() + base);
     ep.Read("teacher/controls", H5T_NATIVE_FLOAT, 0, n, set.controls.data() + 3 * base);
-    set.images.resize((base + n) * frame_bytes);
     const hsize_t chunk = 64;
-    const size_t full = static_cast<size_t>(cam[1] * cam[2] * cam[3]);
+    const size_t full = static_cast<size_t>(4) * kInputHeight * kInputWidth * 3;
     for (hsize_t s = 0; s < n; s += chunk) {
       const hsize_t c = std::min(chunk, n - s);
       block.resize(c * full);
       ep.Read("camera/front", H5T_NATIVE_UINT8, s, c, block.data());
       for (hsize_t k = 0; k < c; ++k) {
-        Downsample2x(block.data() + k * full, static_cast<int>(cam[2]), static_cast<int>(cam[1]),
+        Downsample2x(block.data() + k * full, 2 * kInputWidth, 2 * kInputHeight,
                      set.images.data() + (base + s + k) * frame_bytes);
       }
     }
@@ -141,6 +152,7 @@ FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames)
       set.episode.push_back(index);
       set.first.push_back(static_cast<int64_t>(base));
     }
+    base += n;
   }
   return set;
 }
