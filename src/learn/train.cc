@@ -109,7 +109,7 @@ TrainResult TorchTrain(const TrainOptions& o, const TrainProgress& progress) {
     net = LoadStudentNet(o.init, &init);
     if (init.history != config.history || init.history_gap != config.history_gap ||
         init.channels != config.channels || init.speed_input != config.speed_input) {
-      throw InputError(o.init + ": --init checkpoint has another architecture (history/channels) than asked");
+      throw InputError(o.init + ": --init checkpoint has another architecture (history/channels/speed input) than asked");
     }
   }
   torch::optim::AdamW opt(net->parameters(), torch::optim::AdamWOptions(o.lr).weight_decay(1e-4));

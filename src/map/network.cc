@@ -79,24 +79,31 @@ bool ParseShape(std::string_view text, std::vector<Vec2>* out, std::vector<doubl
   return out->size() >= 2;
 }
 
-double Lane::ZAt(double s_m) const {
-  if (shape_z.empty()) return 0.0;
+namespace {
+
+// the shape segment [i - 1, i] holding arc length s (clamped to the shape) and the fraction u along it
+size_t Locate(const std::vector<double>& shape_s, double s_m, double* u) {
   s_m = std::clamp(s_m, 0.0, shape_s.back());
   const size_t i = std::clamp<size_t>(std::upper_bound(shape_s.begin(), shape_s.end(), s_m) - shape_s.begin(), 1,
-                                      shape.size() - 1);
+                                      shape_s.size() - 1);
   const double seg = shape_s[i] - shape_s[i - 1];
-  const double u = seg > 0.0 ? (s_m - shape_s[i - 1]) / seg : 0.0;
+  *u = seg > 0.0 ? (s_m - shape_s[i - 1]) / seg : 0.0;
+  return i;
+}
+
+}  // namespace
+
+double Lane::ZAt(double s_m) const {
+  if (shape_z.empty()) return 0.0;
+  double u;
+  const size_t i = Locate(shape_s, s_m, &u);
   return shape_z[i - 1] + u * (shape_z[i] - shape_z[i - 1]);
 }
 
 Vec2 Lane::PointAt(double s_m, double* heading_rad) const {
-  const size_t n = shape.size();
-  s_m = std::clamp(s_m, 0.0, shape_s.back());
-  size_t i = std::upper_bound(shape_s.begin(), shape_s.end(), s_m) - shape_s.begin();
-  i = std::clamp<size_t>(i, 1, n - 1);
+  double u;
+  const size_t i = Locate(shape_s, s_m, &u);
   const Vec2 a = shape[i - 1], b = shape[i];
-  const double seg = shape_s[i] - shape_s[i - 1];
-  const double u = seg > 0.0 ? (s_m - shape_s[i - 1]) / seg : 0.0;
   if (heading_rad) *heading_rad = std::atan2(b.y - a.y, b.x - a.x);
   return a + u * (b - a);
 }

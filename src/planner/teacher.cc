@@ -220,15 +220,18 @@ TeacherOutput Teacher::Plan(const sim::WorldState& s) {
 
   // actors in the ego's corridor now, or predicted to enter it
   const Vec2 ego = s.ego.pose.Position();
+  // on a bridge above our path where it would meet us, or on the road under our bridge: it never does
+  const bool levels = model_.net->has_elevation();
+  const auto other_level = [&](const Actor& a, double path_s) {
+    return levels && std::abs(a.z_m - path.ZAt(*model_.net, path_s)) > kLevelSeparation_m;
+  };
   for (const Actor& a : s.actors) {
     const Vec2 d = a.pose.Position() - ego;
     if (Dot(d, d) > config_.horizon_m * config_.horizon_m) continue;
     if (s.ego.pose.ToBody(a.pose.Position()).x < -2.0) continue;  // behind us
     double lat, dist;
     const double sa = path.ProjectWindow(a.pose.Position(), ego_s - 5.0, ego_s + config_.horizon_m, &lat, &dist);
-    // on a bridge above our path, or on the road under our bridge: it never meets us
-    const bool levels = model_.net->has_elevation();
-    if (levels && std::abs(a.z_m - path.ZAt(*model_.net, sa)) > kLevelSeparation_m) continue;
+    if (other_level(a, sa)) continue;
     double path_heading;
     path.PointAt(sa, &path_heading);
     // the actor's footprint across and along the path, as it is turned
@@ -276,7 +279,7 @@ TeacherOutput Teacher::Plan(const sim::WorldState& s) {
       }
       double lat_t, dist_t;
       const double st = path.ProjectWindow(p, ego_s - 5.0, ego_s + config_.horizon_m, &lat_t, &dist_t);
-      if (levels && std::abs(a.z_m - path.ZAt(*model_.net, st)) > kLevelSeparation_m) continue;
+      if (other_level(a, st)) continue;
       if (st > ego_s && std::abs(lat_t) < half) {
         // we would meet it if we reach st around then: keep a stop before its path
         if (st - front_s < v * t + 3.0 * car.length_m) {
