@@ -204,7 +204,18 @@ LanePath LanePath::Build(const RoadNetwork& net, const std::vector<int>& edges, 
         double t;
         if (SegmentsIntersect(path.points_[k - 1], path.points_[k], shape[m - 1], shape[m], &t)) {
           const double s = path.points_s_[k - 1] + t * (path.points_s_[k] - path.points_s_[k - 1]);
-          path.crossings_.push_back({s, static_cast<int>(l)});
+          CrossingOnPath c;
+          c.s_m = s;
+          c.crossing_lane = static_cast<int>(l);
+          // its pedestrians' signal: the link from a walking area onto it
+          for (const Connection& conn : net.connections()) {
+            if (conn.to_lane == static_cast<int>(l) && !conn.tl.empty()) {
+              c.tl = conn.tl;
+              c.link_index = conn.link_index;
+              break;
+            }
+          }
+          path.crossings_.push_back(std::move(c));
           hit = true;
         }
       }

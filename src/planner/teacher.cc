@@ -225,6 +225,35 @@ TeacherOutput Teacher::Plan(const sim::WorldState& s) {
   const auto other_level = [&](const Actor& a, double path_s) {
     return levels && std::abs(a.z_m - path.ZAt(*model_.net, path_s)) > kLevelSeparation_m;
   };
+  // a signalled crossing at red for its pedestrians: those at the kerb wait for their green
+  // (SUMO's pedestrians keep to their lights), so only someone already on it counts, unless the
+  // light may turn before we are over it (pulling away at 1.5 m/s^2, 2 s to spare)
+  std::vector<char> kerb_waits_at(path.crossings().size(), 0);
+  for (size_t k = 0; k < path.crossings().size(); ++k) {
+    const map::CrossingOnPath& c = path.crossings()[k];
+    if (c.tl.empty() || c.s_m < ego_s - car.length_m || c.s_m > front_s + 60.0) continue;
+    for (const LightState& l : s.lights) {
+      if (l.id != c.tl) continue;
+      const char walk = sim::LinkState(s.lights, c.tl, c.link_index);
+      const double over_m = std::max(0.0, c.s_m + 0.5 * lanes[c.crossing_lane].width_m + car.length_m - front_s);
+      const double over_s = (std::sqrt(v * v + 2.0 * 1.5 * over_m) - v) / 1.5;
+      kerb_waits_at[k] = (walk == 'r' || walk == 'u') && l.next_switch_s - s.time_s > over_s + 2.0;
+    }
+  }
+  // a pedestrian on a sidewalk or walking area (not on a crossing, not on the road)
+  const auto kerbside = [&](const Actor& a) {
+    return a.kind == ActorKind::kPedestrian && a.lane >= 0 && !lanes[a.lane].allows_car &&
+           model_.net->edges()[lanes[a.lane].edge].function != map::EdgeFunction::kCrossing;
+  };
+  // one whose forecast meets our path at one of those crossings: it stops at the kerb
+  const auto stops_at_kerb = [&](const Actor& a, double path_s) {
+    if (!kerbside(a)) return false;
+    for (size_t k = 0; k < path.crossings().size(); ++k) {
+      const map::CrossingOnPath& c = path.crossings()[k];
+      if (kerb_waits_at[k] && std::abs(path_s - c.s_m) < 0.5 * lanes[c.crossing_lane].width_m + 1.5) return true;
+    }
+    return false;
+  };
   for (const Actor& a : s.actors) {
     const Vec2 d = a.pose.Position() - ego;
     if (Dot(d, d) > config_.horizon_m * config_.horizon_m) continue;
@@ -239,7 +268,9 @@ TeacherOutput Teacher::Plan(const sim::WorldState& s) {
     const double across = 0.5 * (a.length_m * std::abs(std::sin(rel)) + a.width_m * std::abs(std::cos(rel)));
     const double lengthwise = 0.5 * (a.length_m * std::abs(std::cos(rel)) + a.width_m * std::abs(std::sin(rel)));
     // in creep mode (a deadlock) only what truly overlaps our swept footprint holds us
-    const double margin = a.kind == ActorKind::kPedestrian ? 0.9 : (creeping ? 0.1 : 0.4);
+    // a pedestrian on the sidewalk is off the road: standing at the kerb by our lane it is passed,
+    // not stopped for (were it to step off, the forecast sees it)
+    const double margin = a.kind == ActorKind::kPedestrian ? (kerbside(a) ? 0.3 : 0.9) : (creeping ? 0.1 : 0.4);
     const double half = 0.5 * car.width_m + across + margin;
     const Reason why = a.kind == ActorKind::kPedestrian ? Reason::kPedestrian : Reason::kLeader;
     if (sa > ego_s && std::abs(lat) < half) {
@@ -281,6 +312,7 @@ TeacherOutput Teacher::Plan(const sim::WorldState& s) {
       const double st = path.ProjectWindow(p, ego_s - 5.0, ego_s + config_.horizon_m, &lat_t, &dist_t);
       if (other_level(a, st)) continue;
       if (st > ego_s && std::abs(lat_t) < half) {
+        if (stops_at_kerb(a, st)) break;
         // we would meet it if we reach st around then: keep a stop before its path
         if (st - front_s < v * t + 3.0 * car.length_m) {
           stop_at(st - 0.5 * a.length_m - 2.0 + config_.stop_gap_m, why);
@@ -333,6 +365,7 @@ TeacherOutput Teacher::Plan(const sim::WorldState& s) {
     if (to_crossing < -1.0 || to_crossing > 40.0) continue;
     const map::Lane& crossing = lanes[c.crossing_lane];
     const Vec2 meet = path.PointAt(c.s_m);
+    const bool kerb_waits = kerb_waits_at[&c - path.crossings().data()];
     for (const Actor& a : s.actors) {
       if (a.kind != ActorKind::kPedestrian) continue;
       if (Norm(a.pose.Position() - meet) > 9.0) continue;  // far along the crossing
@@ -360,7 +393,7 @@ TeacherOutput Teacher::Plan(const sim::WorldState& s) {
       const double to_us_s = std::max(0.0, Norm(a.pose.Position() - meet) - 2.5) / std::max(a.speed_mps, 0.3);
       const double clear_s = (c.s_m + 0.5 * crossing.width_m + car.length_m - front_s) / std::max(v, 0.5);
       if (v > 2.0 && clear_s + 1.5 < to_us_s) continue;
-      if (on_crossing || stepping_on || approaching) {
+      if (on_crossing || (!kerb_waits && (stepping_on || approaching))) {
         // stop with the bumper a metre before the crossing's near edge, wider where it is oblique
         double heading, crossing_heading;
         path.PointAt(c.s_m, &heading);

@@ -201,6 +201,77 @@ TEST(Teacher, PassesAPedestrianWaitingAtTheKerbButNotOneOnTheCrossing) {
   }
 }
 
+// pulling away from a green light toward a crossing just past the junction: someone walking up
+// to that crossing holds the teacher only while the crossing may be green for them before we are
+// over it (at red, SUMO's pedestrians wait at the kerb: holding for them held us a whole cycle)
+TEST(Teacher, EntersTheJunctionWhenThePedestriansPastItHaveALongRed) {
+  const sim::WorldModel m = sim::BuildWorldModel(Route("grid", "W1A1", "D1E1"), Net("grid"));
+  // the first signalled junction with a crossing at its exit (past the junction's box)
+  const map::JunctionEntry* signal = nullptr;
+  const map::CrossingOnPath* exit = nullptr;
+  for (const map::JunctionEntry& e : m.path.junctions()) {
+    for (const map::CrossingOnPath& c : m.path.crossings()) {
+      if (!exit && e.control == map::Control::kTrafficLight && c.s_m > e.exit_s_m - 6.0 && c.s_m < e.exit_s_m + 6.0) {
+        signal = &e, exit = &c;
+      }
+    }
+  }
+  ASSERT_NE(exit, nullptr);
+  const map::JunctionEntry& j = *signal;
+  ASSERT_FALSE(exit->tl.empty());
+  ASSERT_GE(exit->link_index, 0);
+  const map::Lane& crossing = m.net->lanes()[exit->crossing_lane];
+  // 2 m from the crossing's nearer end, off it, walking toward it
+  const Vec2 meet = m.path.PointAt(exit->s_m);
+  const double length = crossing.shape_s.back();
+  const bool from_start = Norm(crossing.PointAt(0.0) - meet) < Norm(crossing.PointAt(length) - meet);
+  double heading;
+  const Vec2 end = crossing.PointAt(from_start ? 0.0 : length, &heading);
+  const Vec2 inward = from_start ? Vec2{std::cos(heading), std::sin(heading)} : Vec2{-std::cos(heading), -std::sin(heading)};
+  Actor ped;
+  ped.handle = 1;
+  ped.kind = ActorKind::kPedestrian;
+  ped.pose = {end.x - 2.0 * inward.x, end.y - 2.0 * inward.y, std::atan2(inward.y, inward.x)};
+  ped.speed_mps = 1.2;
+  ped.length_m = 0.3, ped.width_m = 0.5;
+  // on the walking area it enters the crossing from (as SUMO places it)
+  double nearest = 1e9;
+  for (const map::Connection& conn : m.net->connections()) {
+    for (const int l : {conn.from_lane, conn.to_lane}) {
+      if (conn.to_lane != exit->crossing_lane && conn.from_lane != exit->crossing_lane) continue;
+      if (m.net->edges()[m.net->lanes()[l].edge].function != map::EdgeFunction::kWalkingArea) continue;
+      double d;
+      m.net->lanes()[l].Project(ped.pose.Position(), &d);
+      if (d < nearest) nearest = d, ped.lane = l;
+    }
+  }
+  ASSERT_GE(ped.lane, 0);
+
+  // (the crossing's state, seconds to the light's next switch) -> held by the pedestrian?
+  const auto held = [&](char walk, double switch_in_s) {
+    Kinematic k(m, 0.0);
+    k.state.route_s_m = j.s_m - 0.5 * m.vehicle.length_m - 2.0;  // at the stop line
+    const Vec2 p = m.path.PointAt(k.state.route_s_m, &heading);
+    k.state.ego.pose = {p.x, p.y, heading};
+    bool by_pedestrian = false;
+    for (int i = 0; i < 200 && k.state.route_s_m < exit->s_m + 10.0; ++i) {
+      LightState light;
+      light.id = j.tl;
+      light.state.assign(64, 'r');
+      light.state[j.link_index] = 'G';
+      light.state[exit->link_index] = walk;
+      light.next_switch_s = k.state.time_s + switch_in_s;  // it never comes, here
+      k.state.lights = {light};
+      k.state.actors = {ped};
+      by_pedestrian |= k.Step().reason == Reason::kPedestrian;
+    }
+    return by_pedestrian;
+  };
+  EXPECT_FALSE(held('r', 30.0)) << "held by a pedestrian who has red for a long while";
+  EXPECT_TRUE(held('G', 30.0)) << "not held by a pedestrian who has green";
+  EXPECT_TRUE(held('r', 1.0)) << "not held by a pedestrian whose light may turn before we are over";
+}
+
 TEST(Teacher, FollowsABrakingLeaderWithoutTouchingIt) {
   const sim::WorldModel m = sim::BuildWorldModel(Route("highway", "EB1a", "EBoffB"), Net("highway"));
   Kinematic k(m, 20.0);

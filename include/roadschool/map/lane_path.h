@@ -37,6 +37,8 @@ struct JunctionEntry {
 struct CrossingOnPath {
   double s_m = 0;     // [m] along the path where the crossing's centreline meets it
   int crossing_lane = -1;
+  std::string tl;     // the light that signals its pedestrians ("" = unsignalled)
+  int link_index = -1;  // index into that light's state string
 };
 
 /// A lane change the route needs (from the entry lane to the exit lane of an edge).
