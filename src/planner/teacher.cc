@@ -254,12 +254,25 @@ TeacherOutput Teacher::Plan(const sim::WorldState& s) {
     }
     return false;
   };
+  // where a point lies along our path, and how far across; past the route's end, along its
+  // straight continuation (a car standing just beyond the end is still ahead of us, not beside)
+  double end_heading;
+  const Vec2 end = path.PointAt(path.length_m(), &end_heading);
+  const Vec2 end_dir{std::cos(end_heading), std::sin(end_heading)};
+  const auto project = [&](Vec2 p, double* lat) {
+    double dist;
+    const double sp = path.ProjectWindow(p, ego_s - 5.0, ego_s + config_.horizon_m, lat, &dist);
+    const double beyond = Dot(p - end, end_dir);
+    if (sp < path.length_m() - 1e-6 || beyond <= 0.0) return sp;
+    *lat = Cross(end_dir, p - end);
+    return path.length_m() + beyond;
+  };
   for (const Actor& a : s.actors) {
     const Vec2 d = a.pose.Position() - ego;
     if (Dot(d, d) > config_.horizon_m * config_.horizon_m) continue;
     if (s.ego.pose.ToBody(a.pose.Position()).x < -2.0) continue;  // behind us
-    double lat, dist;
-    const double sa = path.ProjectWindow(a.pose.Position(), ego_s - 5.0, ego_s + config_.horizon_m, &lat, &dist);
+    double lat;
+    const double sa = project(a.pose.Position(), &lat);
     if (other_level(a, sa)) continue;
     double path_heading;
     path.PointAt(sa, &path_heading);
@@ -308,8 +321,8 @@ TeacherOutput Teacher::Plan(const sim::WorldState& s) {
         const double beyond = ahead_s - own->shape_s.back();
         if (beyond > 0.0) p = p + beyond * Vec2{std::cos(end_heading), std::sin(end_heading)};
       }
-      double lat_t, dist_t;
-      const double st = path.ProjectWindow(p, ego_s - 5.0, ego_s + config_.horizon_m, &lat_t, &dist_t);
+      double lat_t;
+      const double st = project(p, &lat_t);
       if (other_level(a, st)) continue;
       if (st > ego_s && std::abs(lat_t) < half) {
         if (stops_at_kerb(a, st)) break;

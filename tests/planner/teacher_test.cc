@@ -287,6 +287,31 @@ TEST(Teacher, FollowsABrakingLeaderWithoutTouchingIt) {
   EXPECT_LT(k.state.ego.speed_mps, 0.05);
 }
 
+// a car standing just past the route's end is still ahead of us (the end's projection is no
+// "beside"): the teacher stops behind it (train suburb_right_before_left, dense, once drove into one)
+TEST(Teacher, StopsBehindACarStandingJustPastTheRouteEnd) {
+  const sim::WorldModel m = sim::BuildWorldModel(Route("grid", "W1A1", "D1E1"), Net("grid"));
+  Kinematic k(m, 8.0);
+  k.state.route_s_m = m.path.length_m() - 40.0;
+  double heading;
+  const Vec2 p = m.path.PointAt(k.state.route_s_m, &heading);
+  k.state.ego.pose = {p.x, p.y, heading};
+  const Vec2 end = m.path.PointAt(m.path.length_m(), &heading);
+  Actor car;
+  car.handle = 1;
+  car.kind = ActorKind::kVehicle;
+  car.pose = {end.x + 3.5 * std::cos(heading), end.y + 3.5 * std::sin(heading), heading};
+  car.length_m = 4.6, car.width_m = 1.8;
+  double min_gap = 1e9;
+  for (int i = 0; i < 600; ++i) {
+    k.state.actors = {car};
+    k.Step();
+    min_gap = std::min(min_gap, m.path.length_m() + 3.5 - k.state.route_s_m - 0.5 * (m.vehicle.length_m + car.length_m));
+  }
+  EXPECT_GT(min_gap, 0.5);
+  EXPECT_LT(k.state.ego.speed_mps, 0.05);
+}
+
 TEST(Teacher, PlansEightWaypointsAheadInTheEgoFrame) {
   const sim::WorldModel m = sim::BuildWorldModel(Route("grid", "W1A1", "D1E1"), Net("grid"));
   Kinematic k(m, 8.0);
