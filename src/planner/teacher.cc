@@ -443,7 +443,14 @@ TeacherOutput Teacher::Plan(const sim::WorldState& s) {
   // lane changes: keep to the current lane until the target lane has a gap
   const map::LaneChange* change = nullptr;
   for (const map::LaneChange& lc : path.lane_changes()) {
-    if (lc.s_m - 30.0 < front_s + 15.0 && lc.s_m + 15.0 > ego_s) {
+    if (lc.s_m - 30.0 >= front_s + 15.0) continue;
+    // past the manoeuvre's window but still held on the old lane: the change is not over (the
+    // path is already on the new lane, and following it would cut in without a gap)
+    double off;
+    const map::Lane& from = lanes[lc.from_lane];
+    const double along = from.Project(ego, &off);
+    const bool still_on_from = off < 0.5 * from.width_m && along < from.length_m - 0.5;
+    if (lc.s_m + 15.0 > ego_s || still_on_from) {
       change = &lc;
       break;
     }

@@ -312,6 +312,36 @@ TEST(Teacher, StopsBehindACarStandingJustPastTheRouteEnd) {
   EXPECT_LT(k.state.ego.speed_mps, 0.05);
 }
 
+// held on its lane by a car beside it on the target lane, past the point where the route's
+// path has moved over: the teacher keeps steering along its own lane (it once followed the path
+// there and cut into the car: SUMO's OpenStreetMap network, osm_c)
+TEST(Teacher, StaysInItsLaneWhileTheTargetLaneIsTakenEvenPastTheChangePoint) {
+  // the left turn at B0 leaves from the left-most lane: the route changes lanes to it
+  const sim::WorldModel m = sim::BuildWorldModel(Route("grid", "A0B0", "B1C1"), Net("grid"));
+  ASSERT_FALSE(m.path.lane_changes().empty());
+  const map::LaneChange& lc = m.path.lane_changes().front();
+  const map::Lane& from = m.net->lanes()[lc.from_lane];
+  const double s = lc.s_m + 20.0;  // the path is on the target lane here
+  const Vec2 on_path = m.path.PointAt(s);
+  double heading;
+  const Vec2 p = from.PointAt(from.Project(on_path), &heading);
+  ASSERT_LT(from.Project(on_path) + 10.0, from.length_m);  // still on the old lane's edge
+  const auto steer = [&](bool car_beside) {
+    Kinematic k(m, 20.0);
+    k.state.route_s_m = s;
+    k.state.ego.pose = {p.x, p.y, heading};
+    if (car_beside) {
+      Actor car = OnPath(m, s, ActorKind::kVehicle, 20.0);
+      car.lane = lc.to_lane;
+      k.state.actors = {car};
+    }
+    return k.teacher.Plan(k.state).controls.steer;
+  };
+  const double free = steer(false), held = steer(true);
+  EXPECT_GT(std::abs(free), 0.05) << "the free road's steer does not head for the new lane";
+  EXPECT_LT(std::abs(held), 0.02) << "it steers toward the taken lane";
+}
+
 TEST(Teacher, PlansEightWaypointsAheadInTheEgoFrame) {
   const sim::WorldModel m = sim::BuildWorldModel(Route("grid", "W1A1", "D1E1"), Net("grid"));
   Kinematic k(m, 8.0);
