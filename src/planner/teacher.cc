@@ -500,7 +500,9 @@ TeacherOutput Teacher::Plan(const sim::WorldState& s) {
       vp = std::clamp(vp + out.target_accel_mps2 * h, 0.0, std::max(v0, v));
       sp += vp * h;
     }
-    out.waypoints.push_back(s.ego.pose.ToBody(path.PointAt(sp)));
+    // where it means to go: on its own lane while a lane change is held (the path is on the next)
+    const Vec2 p = hold ? lanes[change->from_lane].PointAt(from_lane_s + (sp - ego_s)) : path.PointAt(sp);
+    out.waypoints.push_back(s.ego.pose.ToBody(p));
   }
   return out;
 }

@@ -335,11 +335,16 @@ TEST(Teacher, StaysInItsLaneWhileTheTargetLaneIsTakenEvenPastTheChangePoint) {
       car.lane = lc.to_lane;
       k.state.actors = {car};
     }
-    return k.teacher.Plan(k.state).controls.steer;
+    const TeacherOutput out = k.teacher.Plan(k.state);
+    // and its plan, the students' label, says so: the last waypoint's offset across
+    return std::pair{out.controls.steer, out.waypoints.back().y};
   };
-  const double free = steer(false), held = steer(true);
+  const auto [free, free_y] = steer(false);
+  const auto [held, held_y] = steer(true);
   EXPECT_GT(std::abs(free), 0.05) << "the free road's steer does not head for the new lane";
   EXPECT_LT(std::abs(held), 0.02) << "it steers toward the taken lane";
+  EXPECT_GT(std::abs(free_y), 2.0) << "the free road's plan does not move over";
+  EXPECT_LT(std::abs(held_y), 0.5) << "the held plan moves over to the taken lane";
 }
 
 TEST(Teacher, PlansEightWaypointsAheadInTheEgoFrame) {
