@@ -232,12 +232,13 @@ TeacherOutput Teacher::Plan(const sim::WorldState& s) {
   for (size_t k = 0; k < path.crossings().size(); ++k) {
     const map::CrossingOnPath& c = path.crossings()[k];
     if (c.tl.empty() || c.s_m < ego_s - car.length_m || c.s_m > front_s + 60.0) continue;
+    const char walk = sim::LinkState(s.lights, c.tl, c.link_index);
+    if (walk != 'r' && walk != 'u') continue;
     for (const LightState& l : s.lights) {
       if (l.id != c.tl) continue;
-      const char walk = sim::LinkState(s.lights, c.tl, c.link_index);
       const double over_m = std::max(0.0, c.s_m + 0.5 * lanes[c.crossing_lane].width_m + car.length_m - front_s);
       const double over_s = (std::sqrt(v * v + 2.0 * 1.5 * over_m) - v) / 1.5;
-      kerb_waits_at[k] = (walk == 'r' || walk == 'u') && l.next_switch_s - s.time_s > over_s + 2.0;
+      kerb_waits_at[k] = l.next_switch_s - s.time_s > over_s + 2.0;
     }
   }
   // a pedestrian on a sidewalk or walking area (not on a crossing, not on the road)
@@ -446,11 +447,12 @@ TeacherOutput Teacher::Plan(const sim::WorldState& s) {
     if (lc.s_m - 30.0 >= front_s + 15.0) continue;
     // past the manoeuvre's window but still held on the old lane: the change is not over (the
     // path is already on the new lane, and following it would cut in without a gap)
-    double off;
-    const map::Lane& from = lanes[lc.from_lane];
-    const double along = from.Project(ego, &off);
-    const bool still_on_from = off < 0.5 * from.width_m && along < from.length_m - 0.5;
-    if (lc.s_m + 15.0 > ego_s || still_on_from) {
+    const auto still_on_from = [&] {
+      double off;
+      const map::Lane& from = lanes[lc.from_lane];
+      return from.Project(ego, &off) < from.length_m - 0.5 && off < 0.5 * from.width_m;
+    };
+    if (lc.s_m + 15.0 > ego_s || still_on_from()) {
       change = &lc;
       break;
     }
