@@ -214,11 +214,10 @@ TrafficSim::~TrafficSim() {
   try {
     // SUMO 1.15 keeps remote-controlled vehicles in a static list that close()
     // does not clear; a later simulation then crashes in moveToXY's
-    // post-processing. Removing the ego first (and stepping) clears it.
-    if (ego_in_sumo_) {
-      libsumo::Vehicle::remove(kEgoId);
-      libsumo::Simulation::step();
-    }
+    // post-processing. A step processes (and clears) it. Not removing the ego
+    // first: remove + step crashed in MSVehicle::planMoveInternal when the ego had
+    // been pushed off its route (the smoke suite's highway_merge, scripted agent).
+    if (ego_in_sumo_) libsumo::Simulation::step();
     libsumo::Simulation::close();
   } catch (...) {
   }

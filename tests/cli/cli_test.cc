@@ -47,6 +47,14 @@ TEST(Cli, DriveRunsARouteToItsEndAndSummarises) {
   EXPECT_NE(r.out.find("blocked"), std::string::npos) << r.out;  // idle never moves
 }
 
+// a scripted ego that leaves its route (the highway merge's ramp): the run ends, and the process
+// with it, cleanly (SUMO once crashed in the teardown: removing such an ego, then stepping)
+TEST(Cli, DriveOfAnEgoOffItsRouteEndsCleanly) {
+  const Result r = RunCli("drive --suite " + Smoke() + " --route highway_merge --agent 'scripted:0,0.5,0@6;0,0,1@4'");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("highway_merge:"), std::string::npos) << r.out;
+}
+
 TEST(Cli, BadInputExitsTwoWithOneLine) {
   const auto dir = std::filesystem::temp_directory_path();
   const std::string bad = (dir / "roadschool_cli_bad.yaml").string();
