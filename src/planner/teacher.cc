@@ -228,7 +228,8 @@ TeacherOutput Teacher::Plan(const sim::WorldState& s) {
   // a signalled crossing at red for its pedestrians: those at the kerb wait for their green
   // (SUMO's pedestrians keep to their lights), so only someone already on it counts, unless the
   // light may turn before we are over it (pulling away at 1.5 m/s^2, 2 s to spare)
-  std::vector<char> kerb_waits_at(path.crossings().size(), 0);
+  std::vector<char>& kerb_waits_at = kerb_waits_;
+  kerb_waits_at.assign(path.crossings().size(), 0);
   for (size_t k = 0; k < path.crossings().size(); ++k) {
     const map::CrossingOnPath& c = path.crossings()[k];
     if (c.tl.empty() || c.s_m < ego_s - car.length_m || c.s_m > front_s + 60.0) continue;

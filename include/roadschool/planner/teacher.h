@@ -66,10 +66,11 @@ class Teacher {
   std::vector<std::vector<int>> foe_lanes_;  // per junction entry: lanes whose traffic crosses ours
   std::vector<char> stop_done_;              // per junction entry: full stop made
   std::vector<double> waiting_s_;            // per junction entry: time spent yielding
-  double lane_change_wait_s_ = 0.0;
+  double lane_change_wait_s_ = 0.0;          // time held back from a lane change at a standstill
   double standstill_s_ = 0.0;                // stopped behind a leader this long
-  double creep_s_ = 0.0;                     // > 0: creeping out of a deadlock, seconds left          // time held back from a lane change at a standstill
+  double creep_s_ = 0.0;                     // > 0: creeping out of a deadlock, seconds left
   std::vector<Vec2> centreline_;             // scratch: path ahead in the ego frame
+  std::vector<char> kerb_waits_;             // scratch, per crossing of the path: its pedestrians wait
 };
 
 }  // namespace roadschool::planner
