@@ -289,7 +289,7 @@ double LanePath::ZAt(const RoadNetwork& net, double s_m) const {
   if (!net.has_elevation()) return 0.0;  // (called every step: skip the segment search on flat towns)
   const PathSegment& seg = SegmentAt(s_m);
   const Lane& lane = net.lanes()[seg.lane];
-  return lane.shape_z.empty() ? 0.0 : lane.ZAt(seg.lane_s0_m + (s_m - seg.path_s0_m));
+  return lane.ZAt(seg.LaneS(s_m));
 }
 
 }  // namespace roadschool::map

@@ -103,7 +103,7 @@ double Teacher::SpeedLimitAhead(double ego_s, double v, Reason* reason) const {
     // curvature of the lane itself (a lane change's blend is no curve), three points 3 m apart
     const map::PathSegment& seg = path.SegmentAt(s);
     const map::Lane& lane = lanes[seg.lane];
-    const double ls = seg.lane_s0_m + (s - seg.path_s0_m);
+    const double ls = seg.LaneS(s);
     const Vec2 p0 = lane.PointAt(ls - 3.0), p1 = lane.PointAt(ls), p2 = lane.PointAt(ls + 3.0);
     const double area2 = std::abs(Cross(p1 - p0, p2 - p0));
     const double abc = Norm(p1 - p0) * Norm(p2 - p1) * Norm(p2 - p0);

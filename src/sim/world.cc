@@ -165,12 +165,25 @@ Simulation::Simulation(const WorldModel& model) : model_(model) {
   physics_ = std::make_unique<vehicle::PhysicsWorld>(model.vehicle, model.start_pose,
                                                      model.start_speed_mps);
   state_.ego = physics_->ego();
-  state_.ego_z_m = model.path.ZAt(*model.net, state_.route_s_m);
+  PlaceOnRoute();
   state_.actors.reserve(model.traffic.vehicles + model.traffic.pedestrians + 64);
   state_.contacts.reserve(16);
 }
 
 Simulation::~Simulation() = default;
+
+void Simulation::PlaceOnRoute() {
+  static const std::string kNoHint;
+  edge_hint_ = &kNoHint;
+  state_.ego_z_m = 0.0;
+  if (!model_.net->has_elevation()) return;  // flat: no lookup (this runs every step)
+  const map::PathSegment& seg = model_.path.SegmentAt(state_.route_s_m);
+  const map::Lane& lane = model_.net->lanes()[seg.lane];
+  state_.ego_z_m = lane.ZAt(seg.LaneS(state_.route_s_m));
+  // on a network with bridges SUMO is told the ego's route edge (it could match the road under it)
+  const map::Edge& e = model_.net->edges()[lane.edge];
+  if (e.function == map::EdgeFunction::kNormal) edge_hint_ = &e.id;
+}
 
 void Simulation::Step(Driver& driver) {
   if (done()) return;
@@ -207,14 +220,7 @@ void Simulation::Step(Driver& driver) {
   lap(kPhaseDynamics);
 
   // 6. push: SUMO learns where the ego is, so traffic reacts to it
-  // on a network with bridges, SUMO is told the ego's route edge (it could match the road under it)
-  static const std::string kNoHint;
-  const std::string* hint = &kNoHint;
-  if (model_.net->has_elevation()) {
-    const map::Edge& e = model_.net->edges()[model_.net->lanes()[model_.path.SegmentAt(s.route_s_m).lane].edge];
-    if (e.function == map::EdgeFunction::kNormal) hint = &e.id;
-  }
-  traffic_->PushEgo(s.ego.pose, *hint);
+  traffic_->PushEgo(s.ego.pose, *edge_hint_);
   lap(kPhasePush);
 
   // 7. criteria: progress, collisions, and the end of the episode
@@ -222,7 +228,7 @@ void Simulation::Step(Driver& driver) {
   // a short window around the last projection keeps s continuous where the route passes near itself
   s.route_s_m = model_.path.Project(s.ego.pose.Position(), s.route_s_m, &s.route_lateral_m, 5.0, 25.0);
   s.progress_m = std::max(s.progress_m, s.route_s_m);
-  s.ego_z_m = model_.path.ZAt(*model_.net, s.route_s_m);
+  PlaceOnRoute();
   s.collisions += static_cast<int>(s.contacts.size());
   s.stopped_s = std::abs(s.ego.speed_mps) < kStoppedSpeed_mps ? s.stopped_s + model_.dt_s : 0.0;
   ++s.step;

@@ -20,6 +20,8 @@ struct PathSegment {
   double lane_s0_m = 0;   // [m] where the segment starts on its lane
   double lane_s1_m = 0;   // [m] where it ends on its lane
   double path_s0_m = 0;   // [m] where it starts along the path
+  /// The arc length on its lane of path arc length s.
+  double LaneS(double path_s_m) const { return lane_s0_m + (path_s_m - path_s0_m); }
 };
 
 /// The place where the path enters a junction (the stop line of its lane).

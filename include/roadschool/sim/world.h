@@ -103,10 +103,14 @@ class Simulation {
   void AddStaticObstacle(const std::vector<Vec2>& polygon) { physics_->AddStaticObstacle(polygon); }
 
  private:
+  /// The ego's elevation and the edge SUMO is told it is on, from its route position (one lookup).
+  void PlaceOnRoute();
+
   const WorldModel& model_;
   WorldState state_;
   std::unique_ptr<traffic::TrafficSim> traffic_;
   std::unique_ptr<vehicle::PhysicsWorld> physics_;
+  const std::string* edge_hint_ = nullptr;  // for SUMO's moveToXY: "" on flat networks
 };
 
 }  // namespace roadschool::sim
