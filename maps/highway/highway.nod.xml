@@ -3,7 +3,7 @@
      diamond interchanges A (x=1200) and B (x=2400). Eastbound (EB) nodes lie at y=-2, westbound (WB)
      at y=+2 (4 m median). Node ids: <dir><d|x|m|t><interchange> = deceleration lane start, off-ramp
      diverge, on-ramp merge, acceleration lane end. Each crossroad passes over the motorway
-     on a bridge (z = 5.5 m) between its ramp terminals AS/AN and BS/BN. -->
+     on a bridge (z = 5.5 m) between its ramp terminals AS/AN and BS/BN, each an actuated signal. -->
 <nodes xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/nodes_file.xsd">
     <node id="EBw" x="0" y="-2" type="priority" fringe="outer"/> <!-- EB start (fringe) -->
     <node id="EBdA" x="800" y="-2" type="priority"/> <!-- EB deceleration lane starts (interchange A) -->
@@ -26,11 +26,11 @@
     <node id="WBtA" x="700" y="2" type="priority"/> <!-- WB acceleration lane ends (interchange A) -->
     <node id="WBw" x="0" y="2" type="priority" fringe="outer"/> <!-- WB end (fringe) -->
     <node id="ASf" x="1200" y="-400" type="priority" fringe="outer"/> <!-- interchange A crossroad, south fringe -->
-    <node id="AS" x="1200" y="-100" type="priority"/> <!-- interchange A south ramp terminal (EB ramps), ramp yields -->
-    <node id="AN" x="1200" y="100" type="priority"/> <!-- interchange A north ramp terminal (WB ramps), ramp yields -->
+    <node id="AS" x="1200" y="-100" type="traffic_light" tlType="actuated"/> <!-- interchange A south ramp terminal (EB ramps), actuated signal -->
+    <node id="AN" x="1200" y="100" type="traffic_light" tlType="actuated"/> <!-- interchange A north ramp terminal (WB ramps), actuated signal -->
     <node id="ANf" x="1200" y="400" type="priority" fringe="outer"/> <!-- interchange A crossroad, north fringe -->
     <node id="BSf" x="2400" y="-400" type="priority" fringe="outer"/> <!-- interchange B crossroad, south fringe -->
-    <node id="BS" x="2400" y="-100" type="priority"/> <!-- interchange B south ramp terminal (EB ramps), ramp yields -->
-    <node id="BN" x="2400" y="100" type="priority"/> <!-- interchange B north ramp terminal (WB ramps), ramp yields -->
+    <node id="BS" x="2400" y="-100" type="traffic_light" tlType="actuated"/> <!-- interchange B south ramp terminal (EB ramps), actuated signal -->
+    <node id="BN" x="2400" y="100" type="traffic_light" tlType="actuated"/> <!-- interchange B north ramp terminal (WB ramps), actuated signal -->
     <node id="BNf" x="2400" y="400" type="priority" fringe="outer"/> <!-- interchange B crossroad, north fringe -->
 </nodes>

@@ -374,9 +374,9 @@ TEST(Scene, IsTheSameForTheSameMapAndHasItsParts) {
   EXPECT_GT(a.buildings, 50u);              // the grid's blocks fill with buildings
   EXPECT_EQ(a.light_heads, 16u * 4u * 3u);  // 16 signals x 4 approaches x 3 car lanes
   EXPECT_GT(a.light_bars, a.light_heads);   // a lane with several links has several bars
-  // the highway has no signals
+  // the highway's signals: its 4 ramp terminals, each with 3 one-lane approaches (2 crossroad, 1 ramp)
   const sim::WorldModel hw = sim::BuildWorldModel(Route("highway", "ASfAS", "EB2"), Net("highway"));
-  EXPECT_EQ(Renderer(hw).stats().light_heads, 0u);
+  EXPECT_EQ(Renderer(hw).stats().light_heads, 4u * 3u);
 }
 
 // ------------------------------------------------------------- golden images
