@@ -30,6 +30,16 @@ void AddTrainOptions(CLI::App* c, learn::TrainOptions* o) {
   c->add_option("--speed-input", o->student.speed_input, "the network sees the ego speed (1) or not (0)")
       ->capture_default_str();
   c->add_option("--channels", o->student.channels, "width of the first convolution")->capture_default_str();
+  c->add_option_function<std::string>(
+       "--resolution",
+       [o](const std::string& r) {
+         const bool full = r == "full";
+         o->student.width = full ? learn::kCameraWidth : learn::kInputWidth;
+         o->student.height = full ? learn::kCameraHeight : learn::kInputHeight;
+       },
+       "the camera image as it is (full, 256 x 144) or averaged 2 x 2 (half, 128 x 72)")
+      ->check(CLI::IsMember({"half", "full"}))
+      ->default_str("half");
   c->add_option("--frame-stride", o->frame_stride, "train on every n-th frame")->capture_default_str();
   c->add_option("--val-fraction", o->val_fraction, "episodes held out for validation")->capture_default_str();
   c->add_option("--max-frames", o->max_frames, "at most this many frames (0: all)")->capture_default_str();

@@ -73,7 +73,12 @@ struct Episode {
 
 }  // namespace
 
-FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames) {
+FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames, int width, int height) {
+  const bool half = width == kCameraWidth / 2 && height == kCameraHeight / 2;
+  if (!half && (width != kCameraWidth || height != kCameraHeight)) {
+    throw InputError("student frames of " + std::to_string(width) + "x" + std::to_string(height) + ": the camera is " +
+                     std::to_string(kCameraWidth) + "x" + std::to_string(kCameraHeight) + " (full) or half of it");
+  }
   std::vector<std::string> files;
   for (const std::string& f : folders) {
     if (fs::is_regular_file(f) && fs::path(f).extension() == ".h5") {  // one episode file
@@ -97,9 +102,9 @@ FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames)
     if (max_frames > 0 && total >= static_cast<size_t>(max_frames)) break;
     const Episode ep(path);
     const std::vector<hsize_t> cam = ep.Shape("camera/front");
-    if (cam.size() != 4 || cam[1] != 2 * kInputHeight || cam[2] != 2 * kInputWidth || cam[3] != 3) {
-      throw InputError(path + ": camera/front must be [N, " + std::to_string(2 * kInputHeight) + ", " +
-                       std::to_string(2 * kInputWidth) + ", 3]");
+    if (cam.size() != 4 || cam[1] != kCameraHeight || cam[2] != kCameraWidth || cam[3] != 3) {
+      throw InputError(path + ": camera/front must be [N, " + std::to_string(kCameraHeight) + ", " +
+                       std::to_string(kCameraWidth) + ", 3]");
     }
     const std::vector<hsize_t> wp = ep.Shape("teacher/waypoints");
     if (wp.size() != 3 || wp[1] != kWaypoints || wp[2] != 2) {
@@ -112,8 +117,8 @@ FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames)
     total += n;
   }
   FrameSet set;
-  set.width = kInputWidth, set.height = kInputHeight;
-  const size_t frame_bytes = static_cast<size_t>(kInputWidth) * kInputHeight * 3;
+  set.width = width, set.height = height;
+  const size_t frame_bytes = static_cast<size_t>(width) * height * 3;
   set.speed.resize(total);
   set.command.resize(total);
   set.target.resize(2 * total);
@@ -138,14 +143,18 @@ FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames)
     ep.Read("teacher/reason", H5T_NATIVE_INT8, 0, n, set.reason.data() + base);
     ep.Read("teacher/controls", H5T_NATIVE_FLOAT, 0, n, set.controls.data() + 3 * base);
     const hsize_t chunk = 64;
-    const size_t full = static_cast<size_t>(4) * kInputHeight * kInputWidth * 3;
+    const size_t full = static_cast<size_t>(kCameraHeight) * kCameraWidth * 3;
     for (hsize_t s = 0; s < n; s += chunk) {
       const hsize_t c = std::min(chunk, n - s);
+      uint8_t* out = set.images.data() + (base + s) * frame_bytes;
+      if (!half) {  // the camera as it is: straight into place
+        ep.Read("camera/front", H5T_NATIVE_UINT8, s, c, out);
+        continue;
+      }
       block.resize(c * full);
       ep.Read("camera/front", H5T_NATIVE_UINT8, s, c, block.data());
       for (hsize_t k = 0; k < c; ++k) {
-        Downsample2x(block.data() + k * full, 2 * kInputWidth, 2 * kInputHeight,
-                     set.images.data() + (base + s + k) * frame_bytes);
+        Downsample2x(block.data() + k * full, kCameraWidth, kCameraHeight, out + k * frame_bytes);
       }
     }
     for (hsize_t k = 0; k < n; ++k) {

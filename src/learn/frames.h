@@ -27,8 +27,9 @@ struct FrameSet {
 
 /// Reads every *.h5 episode of the folders (sorted by name, so the order is
 /// the same on every machine); an entry may also be one .h5 file. At most
-/// max_frames frames when > 0.
+/// max_frames frames when > 0. Frames are stored at width x height: the camera's size
+/// (copied) or half of it (Downsample2x).
 /// InputError naming the folder or file when one is missing or malformed.
-FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames);
+FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames, int width, int height);
 
 }  // namespace roadschool::learn

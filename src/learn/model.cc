@@ -71,7 +71,6 @@ class StudentPolicy : public Policy {
  public:
   explicit StudentPolicy(const std::string& path) : net_(LoadStudentNet(path, &config_)) { net_->eval(); }
   const StudentConfig& config() const override { return config_; }
-  bool full_camera() const override { return false; }
   PolicyOutput Predict(const StudentInput& in) override {
     torch::NoGradGuard no_grad;
     float row[3 + kCommands];
@@ -100,10 +99,9 @@ class TorchScriptPolicy : public Policy {
     }
     module_.eval();
     config_.method = "torchscript";
-    config_.width = 2 * kInputWidth, config_.height = 2 * kInputHeight;
+    config_.width = kCameraWidth, config_.height = kCameraHeight;
   }
   const StudentConfig& config() const override { return config_; }
-  bool full_camera() const override { return true; }
   PolicyOutput Predict(const StudentInput& in) override {
     torch::NoGradGuard no_grad;
     const torch::Tensor image = Frames(in, config_.width, config_.height).to(torch::kFloat32).div(255.0);

@@ -27,13 +27,20 @@ struct StudentNetImpl : torch::nn::Module {
     // the first convolution sees one frame at a time (3 channels, shared weights); its outputs of
     // the frames go side by side into the second ("late fusion": over more than 8 input channels,
     // the first convolution is 4-6x slower in Debian's libtorch, docs/students.md)
-    encoder = register_module(
-        "encoder",
-        nn::Sequential(nn::Conv2d(nn::Conv2dOptions(3, w, 8).stride(4).padding(2)), nn::BatchNorm2d(w), nn::ReLU(),
-                       nn::Conv2d(nn::Conv2dOptions(c.frames() * w, 2 * w, 4).stride(2).padding(1)),
-                       nn::BatchNorm2d(2 * w), nn::ReLU(),
-                       nn::Conv2d(nn::Conv2dOptions(2 * w, 4 * w, 3).stride(2).padding(1)), nn::BatchNorm2d(4 * w),
-                       nn::ReLU(), nn::Flatten()));
+    nn::Sequential layers(nn::Conv2d(nn::Conv2dOptions(3, w, 8).stride(4).padding(2)), nn::BatchNorm2d(w), nn::ReLU(),
+                          nn::Conv2d(nn::Conv2dOptions(c.frames() * w, 2 * w, 4).stride(2).padding(1)),
+                          nn::BatchNorm2d(2 * w), nn::ReLU(),
+                          nn::Conv2d(nn::Conv2dOptions(2 * w, 4 * w, 3).stride(2).padding(1)),
+                          nn::BatchNorm2d(4 * w), nn::ReLU());
+    // the full camera (256 x 144) gets one more 3x3/2 convolution: its features are then as many as
+    // half's (128 x 5 x 8), and so is the first dense layer (without it: 4.7 M parameters, 19 MB)
+    if (c.width > kInputWidth) {
+      layers->push_back(nn::Conv2d(nn::Conv2dOptions(4 * w, 4 * w, 3).stride(2).padding(1)));
+      layers->push_back(nn::BatchNorm2d(4 * w));
+      layers->push_back(nn::ReLU());
+    }
+    layers->push_back(nn::Flatten());
+    encoder = register_module("encoder", layers);
     frames = c.frames();
     const int64_t features = Encode(torch::zeros({1, 3 * c.frames(), c.height, c.width})).size(1);
     image_fc = register_module("image_fc", nn::Linear(features, 256));

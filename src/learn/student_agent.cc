@@ -29,9 +29,9 @@ class StudentAgent : public agents::Agent {
     if (!obs.cameras || obs.cameras->empty() || !obs.vehicle) throw agents::AgentError("student: no camera image");
     const render::Image& cam = obs.cameras->front();
     const StudentConfig& c = policy_->config();
-    const bool full = policy_->full_camera();
-    if (full ? (cam.width != c.width || cam.height != c.height)
-             : (cam.width != 2 * c.width || cam.height != 2 * c.height)) {
+    // the camera as it is (a full-resolution student, a TorchScript model), or averaged 2 x 2
+    const bool full = cam.width == c.width && cam.height == c.height;
+    if (!full && (cam.width != 2 * c.width || cam.height != 2 * c.height)) {
       throw agents::AgentError("student: the camera is " + std::to_string(cam.width) + "x" +
                                std::to_string(cam.height) + ", the model wants another size");
     }

@@ -83,7 +83,7 @@ TrainResult TorchTrain(const TrainOptions& o, const TrainProgress& progress) {
   torch::manual_seed(o.seed);
   TrainResult r;
   const double t0 = Now();
-  const FrameSet d = LoadFrames(o.data, o.max_frames);
+  const FrameSet d = LoadFrames(o.data, o.max_frames, o.student.width, o.student.height);
   r.load_s = Now() - t0;
   r.episodes = static_cast<int64_t>(d.episode_files.size());
   r.dataset_mb = (d.images.size() + 4.0 * (d.speed.size() * 3 + d.waypoints.size())) / 1e6;

@@ -141,6 +141,27 @@ TEST_F(Students, TrainVerbWritesLogCurveAndTheStudentDrives) {
   for (const auto& rec : records) EXPECT_EQ(rec["status"].get<std::string>().find("crashed"), std::string::npos) << rec["status"];
 }
 
+// --resolution full: the camera as it is (256 x 144) into a deeper encoder, in training and driving
+TEST_F(Students, AFullResolutionStudentTakesTheCameraAsItIs) {
+  const std::string model = (dir_ / "full.pt").string();
+  const auto r = RunCli("train --data " + (dir_ / "data").string() + " --out " + model +
+                        " --epochs 1 --batch 16 --channels 8 --frame-stride 3 --resolution full");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::unique_ptr<Policy> p = LoadStudent(model);
+  EXPECT_EQ(p->config().width, kCameraWidth);
+  EXPECT_EQ(p->config().height, kCameraHeight);
+  const std::vector<Vec2> w = Probe(*p);
+  ASSERT_EQ(w.size(), static_cast<size_t>(kWaypoints));
+  for (const Vec2& v : w) EXPECT_TRUE(std::isfinite(v.x) && std::isfinite(v.y));
+  const auto d = RunCli("drive --suite " + Source("scenarios/smoke.yaml") + " --route grid_left --agent student:" +
+                        model + " --max-steps 40");
+  EXPECT_EQ(d.code, 0) << d.out;
+  const auto bad = RunCli("train --data " + (dir_ / "data").string() + " --out " + (dir_ / "q.pt").string() +
+                          " --resolution quarter");
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.out.find("--resolution"), std::string::npos) << bad.out;
+}
+
 TEST_F(Students, BadModelsAndDataAreOneLineErrors) {
   auto r = RunCli("train --data " + (dir_ / "nothing").string() + " --out " + (dir_ / "x.pt").string());
   EXPECT_EQ(r.code, 2);
@@ -182,7 +203,6 @@ TEST_F(Students, TorchScriptFromPythonGivesPythonsOutputAndDrives) {
   const auto [ok, out] = Python(Source("examples/export_torchscript.py") + " --out " + model + " --check " + check);
   ASSERT_TRUE(ok) << out;
   const std::unique_ptr<Policy> p = LoadTorchScript(model);
-  ASSERT_TRUE(p->full_camera());
   // Python's input: image[c, h, w] = linspace(0, 1) -- rebuilt here in HWC, exactly as floats
   const nlohmann::json j = nlohmann::json::parse(std::ifstream(check));
   const int w = p->config().width, h = p->config().height;

@@ -15,8 +15,10 @@
 
 namespace roadschool::learn {
 
-/// The student's camera input: the front camera (256 x 144) averaged 2 x 2.
-inline constexpr int kInputWidth = 128, kInputHeight = 72;
+/// The front camera of the sensors track, and the student's default input: that camera
+/// averaged 2 x 2 (`--resolution half`; `full` takes it as it is).
+inline constexpr int kCameraWidth = 256, kCameraHeight = 144;
+inline constexpr int kInputWidth = kCameraWidth / 2, kInputHeight = kCameraHeight / 2;
 /// Waypoints a student predicts, 0.5 s apart (the teacher's labels).
 inline constexpr int kWaypoints = 8;
 inline constexpr double kWaypointDt_s = 0.5;
@@ -30,7 +32,7 @@ struct StudentConfig {
   std::string method = "bc";  // bc | dagger
   int history = 0;            // past frames besides the current one (p(a_t | o_{t-K..t}))
   int history_gap = 5;        // [steps] between those frames (0.25 s)
-  int width = kInputWidth, height = kInputHeight;
+  int width = kInputWidth, height = kInputHeight;  // the camera's size, or half of it
   int channels = 32;          // width of the first convolution (the others scale with it)
   /// Auxiliary heads (as LBC's and TCP's): the light ahead, the teacher's reason and its
   /// intent to stop, trained alongside; the stop head's decision also brakes the car.
@@ -45,8 +47,8 @@ struct StudentConfig {
   int frames() const { return history + 1; }
 };
 
-/// One step's input of a student: frames oldest first, each kInputHeight x
-/// kInputWidth x 3 RGB (config.frames() of them).
+/// One step's input of a student: frames oldest first, each config.height x
+/// config.width x 3 RGB (config.frames() of them).
 struct StudentInput {
   std::vector<const uint8_t*> frames;
   float speed_mps = 0.0f;
@@ -64,11 +66,9 @@ struct PolicyOutput {
 class Policy {
  public:
   virtual ~Policy() = default;
+  /// Its input's size (config().width x height): the front camera as it is (a TorchScript
+  /// model, which resizes itself; a `--resolution full` student) or averaged 2 x 2.
   virtual const StudentConfig& config() const = 0;
-  /// The camera images it takes: downsampled student frames, or the full front
-  /// camera for a TorchScript model (which resizes itself).
-  virtual bool full_camera() const = 0;
-  /// For full_camera(): frames holds one 144 x 256 x 3 image.
   virtual PolicyOutput Predict(const StudentInput& input) = 0;
 };
 
