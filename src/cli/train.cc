@@ -39,7 +39,7 @@ void AddTrainOptions(CLI::App* c, learn::TrainOptions* o) {
        },
        "the camera image as it is (full, 256 x 144) or averaged 2 x 2 (half, 128 x 72)")
       ->check(CLI::IsMember({"half", "full"}))
-      ->default_str("half");
+      ->default_str("full");
   c->add_option("--frame-stride", o->frame_stride, "train on every n-th frame")->capture_default_str();
   c->add_option("--val-fraction", o->val_fraction, "episodes held out for validation")->capture_default_str();
   c->add_option("--max-frames", o->max_frames, "at most this many frames (0: all)")->capture_default_str();

@@ -128,6 +128,7 @@ TEST_F(Students, TrainVerbWritesLogCurveAndTheStudentDrives) {
   while (std::getline(csv, line)) ++rows;
   EXPECT_EQ(rows, 2);
   EXPECT_GT(fs::file_size(dir_ / "cli.loss.png"), 1000u);
+  EXPECT_EQ(LoadStudent(model)->config().width, kCameraWidth);  // the default: the camera as it is
   // closed loop on the sensors track, with rendering (history of 1 frame 2 steps back)
   const auto d = RunCli("drive --suite " + Source("scenarios/smoke.yaml") + " --route " +
                         "grid_left --agent student:" + model + " --max-steps 80");
@@ -141,15 +142,16 @@ TEST_F(Students, TrainVerbWritesLogCurveAndTheStudentDrives) {
   for (const auto& rec : records) EXPECT_EQ(rec["status"].get<std::string>().find("crashed"), std::string::npos) << rec["status"];
 }
 
-// --resolution full: the camera as it is (256 x 144) into a deeper encoder, in training and driving
-TEST_F(Students, AFullResolutionStudentTakesTheCameraAsItIs) {
-  const std::string model = (dir_ / "full.pt").string();
+// the camera as it is by default (256 x 144, a deeper encoder); --resolution half averages it 2 x 2
+// (128 x 72), in training and driving alike
+TEST_F(Students, TheResolutionOptionSetsTheInputSize) {
+  const std::string model = (dir_ / "half.pt").string();
   const auto r = RunCli("train --data " + (dir_ / "data").string() + " --out " + model +
-                        " --epochs 1 --batch 16 --channels 8 --frame-stride 3 --resolution full");
+                        " --epochs 1 --batch 16 --channels 8 --frame-stride 3 --resolution half");
   ASSERT_EQ(r.code, 0) << r.out;
   const std::unique_ptr<Policy> p = LoadStudent(model);
-  EXPECT_EQ(p->config().width, kCameraWidth);
-  EXPECT_EQ(p->config().height, kCameraHeight);
+  EXPECT_EQ(p->config().width, kCameraWidth / 2);
+  EXPECT_EQ(p->config().height, kCameraHeight / 2);
   const std::vector<Vec2> w = Probe(*p);
   ASSERT_EQ(w.size(), static_cast<size_t>(kWaypoints));
   for (const Vec2& v : w) EXPECT_TRUE(std::isfinite(v.x) && std::isfinite(v.y));

@@ -15,8 +15,8 @@
 
 namespace roadschool::learn {
 
-/// The front camera of the sensors track, and the student's default input: that camera
-/// averaged 2 x 2 (`--resolution half`; `full` takes it as it is).
+/// The front camera of the sensors track: the student's input as it is (`--resolution full`, the
+/// default) or averaged 2 x 2 (`half`).
 inline constexpr int kCameraWidth = 256, kCameraHeight = 144;
 inline constexpr int kInputWidth = kCameraWidth / 2, kInputHeight = kCameraHeight / 2;
 /// Waypoints a student predicts, 0.5 s apart (the teacher's labels).
@@ -32,7 +32,7 @@ struct StudentConfig {
   std::string method = "bc";  // bc | dagger
   int history = 0;            // past frames besides the current one (p(a_t | o_{t-K..t}))
   int history_gap = 5;        // [steps] between those frames (0.25 s)
-  int width = kInputWidth, height = kInputHeight;  // the camera's size, or half of it
+  int width = kCameraWidth, height = kCameraHeight;  // the camera's size, or half of it
   int channels = 32;          // width of the first convolution (the others scale with it)
   /// Auxiliary heads (as LBC's and TCP's): the light ahead, the teacher's reason and its
   /// intent to stop, trained alongside; the stop head's decision also brakes the car.
