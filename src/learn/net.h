@@ -1,7 +1,7 @@
 #pragma once
 // The student network (learn/ internal; includes torch: keep it to model.cc
 // and train.cc). An encoder in the style of the Nature DQN (8x8/4, 4x4/2,
-// 3x3/2 convolutions with batch norm) over the stacked frames, a small MLP
+// 3x3/2 convolutions with batch norm, and one more 3x3/2 on the full camera) over the frames, a small MLP
 // over speed, target point and command, and a head that regresses the
 // waypoints. Inputs are normalised inside forward(), so callers pass raw
 // uint8 images and SI measurements.
