@@ -34,8 +34,8 @@ void AddTrainOptions(CLI::App* c, learn::TrainOptions* o) {
        "--resolution",
        [o](const std::string& r) {
          const bool full = r == "full";
-         o->student.width = full ? learn::kCameraWidth : learn::kInputWidth;
-         o->student.height = full ? learn::kCameraHeight : learn::kInputHeight;
+         o->student.width = full ? learn::kCameraWidth : learn::kHalfWidth;
+         o->student.height = full ? learn::kCameraHeight : learn::kHalfHeight;
        },
        "the camera image as it is (full, 256 x 144) or averaged 2 x 2 (half, 128 x 72)")
       ->check(CLI::IsMember({"half", "full"}))

@@ -34,7 +34,7 @@ struct StudentNetImpl : torch::nn::Module {
                           nn::BatchNorm2d(4 * w), nn::ReLU());
     // the full camera (256 x 144) gets one more 3x3/2 convolution: its features are then as many as
     // half's (128 x 5 x 8), and so is the first dense layer (without it: 4.7 M parameters, 19 MB)
-    if (c.width > kInputWidth) {
+    if (c.width > kHalfWidth) {
       layers->push_back(nn::Conv2d(nn::Conv2dOptions(4 * w, 4 * w, 3).stride(2).padding(1)));
       layers->push_back(nn::BatchNorm2d(4 * w));
       layers->push_back(nn::ReLU());

@@ -18,7 +18,7 @@ namespace roadschool::learn {
 /// The front camera of the sensors track: the student's input as it is (`--resolution full`, the
 /// default) or averaged 2 x 2 (`half`).
 inline constexpr int kCameraWidth = 256, kCameraHeight = 144;
-inline constexpr int kInputWidth = kCameraWidth / 2, kInputHeight = kCameraHeight / 2;
+inline constexpr int kHalfWidth = kCameraWidth / 2, kHalfHeight = kCameraHeight / 2;
 /// Waypoints a student predicts, 0.5 s apart (the teacher's labels).
 inline constexpr int kWaypoints = 8;
 inline constexpr double kWaypointDt_s = 0.5;
