@@ -29,6 +29,9 @@ void AddTrainOptions(CLI::App* c, learn::TrainOptions* o) {
   c->add_option("--history-gap", o->student.history_gap, "steps between history frames")->capture_default_str();
   c->add_option("--speed-input", o->student.speed_input, "the network sees the ego speed (1) or not (0)")
       ->capture_default_str();
+  c->add_option("--bev-aux", o->student.bev_aux,
+                "train an auxiliary decoder of the bird's-eye view alongside (1) or not (0)")
+      ->capture_default_str();
   c->add_option("--channels", o->student.channels, "width of the first convolution")->capture_default_str();
   c->add_option_function<std::string>(
        "--resolution",

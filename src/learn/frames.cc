@@ -73,7 +73,31 @@ struct Episode {
 
 }  // namespace
 
-FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames, int width, int height) {
+namespace {
+
+// the decoder's targets of one BEV [13, 192, 192]: the chosen channels, max-pooled 4 x 4, as 0/1
+void PoolBev(const uint8_t* bev, uint8_t* out) {
+  constexpr int kIn = kBevSize * kBevPool;
+  for (int t = 0; t < kBevTargets; ++t) {
+    const uint8_t* ch = bev + static_cast<size_t>(kBevChannels[t]) * kIn * kIn;
+    uint8_t* o = out + static_cast<size_t>(t) * kBevSize * kBevSize;
+    for (int r = 0; r < kBevSize; ++r) {
+      for (int c = 0; c < kBevSize; ++c) {
+        uint8_t any = 0;
+        for (int dr = 0; dr < kBevPool; ++dr) {
+          const uint8_t* row = ch + static_cast<size_t>(r * kBevPool + dr) * kIn + c * kBevPool;
+          for (int dc = 0; dc < kBevPool; ++dc) any |= row[dc];
+        }
+        o[r * kBevSize + c] = any ? 1 : 0;
+      }
+    }
+  }
+}
+
+}  // namespace
+
+FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames, int width, int height,
+                    bool bev) {
   const bool half = width == kCameraWidth / 2 && height == kCameraHeight / 2;
   if (!half && (width != kCameraWidth || height != kCameraHeight)) {
     throw InputError("student frames of " + std::to_string(width) + "x" + std::to_string(height) + ": the camera is " +
@@ -110,6 +134,14 @@ FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames,
     if (wp.size() != 3 || wp[1] != kWaypoints || wp[2] != 2) {
       throw InputError(path + ": teacher/waypoints must be [N, " + std::to_string(kWaypoints) + ", 2]");
     }
+    if (bev) {
+      const std::vector<hsize_t> b = ep.Shape("bev");
+      constexpr hsize_t kIn = kBevSize * kBevPool;
+      if (b.size() != 4 || b[0] != cam[0] || b[1] <= static_cast<hsize_t>(kBevChannels[kBevTargets - 1]) ||
+          b[2] != kIn || b[3] != kIn) {
+        throw InputError(path + ": bev must be [N, 13, 192, 192] for the BEV decoder (or train with --bev-aux 0)");
+      }
+    }
     hsize_t n = cam[0];
     if (max_frames > 0) n = std::min<hsize_t>(n, static_cast<hsize_t>(max_frames) - total);
     if (n == 0) continue;
@@ -127,6 +159,8 @@ FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames,
   set.reason.resize(total);
   set.controls.resize(3 * total);
   set.images.resize(total * frame_bytes);
+  const size_t bev_bytes = static_cast<size_t>(kBevTargets) * kBevSize * kBevSize;
+  if (bev) set.bev.resize(total * bev_bytes);
   set.episode.reserve(total);
   set.first.reserve(total);
   std::vector<uint8_t> block;
@@ -155,6 +189,16 @@ FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames,
       ep.Read("camera/front", H5T_NATIVE_UINT8, s, c, block.data());
       for (hsize_t k = 0; k < c; ++k) {
         Downsample2x(block.data() + k * full, kCameraWidth, kCameraHeight, out + k * frame_bytes);
+      }
+    }
+    if (bev) {
+      std::vector<hsize_t> shape = ep.Shape("bev");
+      const size_t one = static_cast<size_t>(shape[1] * shape[2] * shape[3]);
+      for (hsize_t s = 0; s < n; s += chunk) {
+        const hsize_t c = std::min(chunk, n - s);
+        block.resize(c * one);
+        ep.Read("bev", H5T_NATIVE_UINT8, s, c, block.data());
+        for (hsize_t k = 0; k < c; ++k) PoolBev(block.data() + k * one, set.bev.data() + (base + s + k) * bev_bytes);
       }
     }
     for (hsize_t k = 0; k < n; ++k) {

@@ -8,6 +8,11 @@
 
 namespace roadschool::learn {
 
+/// The BEV channels (docs/rendering.md) a student's auxiliary decoder paints: road, stop_line,
+/// route, light_red, light_green, vehicle, pedestrian; each 192 x 192 channel max-pooled 4 x 4.
+inline constexpr int kBevTargets = 7, kBevSize = 48, kBevPool = 4;
+inline constexpr int kBevChannels[kBevTargets] = {0, 5, 6, 7, 9, 10, 11};
+
 struct FrameSet {
   int width = 0, height = 0;      // [px] of the stored student frames
   std::vector<uint8_t> images;    // [N, H, W, 3]
@@ -18,18 +23,21 @@ struct FrameSet {
   std::vector<int8_t> light;      // [N] measurements/light_ahead
   std::vector<int8_t> reason;     // [N] teacher/reason
   std::vector<float> controls;    // [N, 3] teacher/controls
+  std::vector<uint8_t> bev;       // [N, kBevTargets, kBevSize, kBevSize] 0/1 (only when asked for)
   std::vector<int32_t> episode;   // [N] index into episode_files
   std::vector<int64_t> first;     // [N] the first frame of its episode
   std::vector<std::string> episode_files;
   int64_t size() const { return static_cast<int64_t>(speed.size()); }
   const uint8_t* image(int64_t i) const { return images.data() + i * width * height * 3; }
+  const uint8_t* bev_target(int64_t i) const { return bev.data() + i * kBevTargets * kBevSize * kBevSize; }
 };
 
 /// Reads every *.h5 episode of the folders (sorted by name, so the order is
 /// the same on every machine); an entry may also be one .h5 file. At most
 /// max_frames frames when > 0. Frames are stored at width x height: the camera's size
-/// (copied) or half of it (Downsample2x).
-/// InputError naming the folder or file when one is missing or malformed.
-FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames, int width, int height);
+/// (copied) or half of it (Downsample2x). With `bev`, also the BEV targets of the auxiliary
+/// decoder. InputError naming the folder or file when one is missing or malformed.
+FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames, int width, int height,
+                    bool bev = false);
 
 }  // namespace roadschool::learn

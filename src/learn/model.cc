@@ -41,6 +41,7 @@ std::map<std::string, std::string> ConfigStrings(const StudentConfig& c) {
   m["channels"] = std::to_string(c.channels);
   m["aux"] = c.aux ? "1" : "0";
   m["speed_input"] = c.speed_input ? "1" : "0";
+  m["bev_aux"] = c.bev_aux ? "1" : "0";
   return m;
 }
 
@@ -174,8 +175,9 @@ StudentNet LoadStudentNet(const std::string& path, StudentConfig* config) {
   c.channels = IntKey(m, "channels", path);
   c.aux = IntKey(m, "aux", path) != 0;
   c.speed_input = !m.count("speed_input") || IntKey(m, "speed_input", path) != 0;
-  for (const char* k :
-       {"format", "method", "history", "history_gap", "width", "height", "channels", "aux", "speed_input"}) {
+  c.bev_aux = m.count("bev_aux") && IntKey(m, "bev_aux", path) != 0;
+  for (const char* k : {"format", "method", "history", "history_gap", "width", "height", "channels", "aux",
+                        "speed_input", "bev_aux"}) {
     m.erase(k);
   }
   c.info = m;

@@ -8,6 +8,7 @@
 
 #include <torch/torch.h>
 
+#include "frames.h"
 #include "roadschool/learn/student.h"
 
 namespace roadschool::learn {
@@ -15,8 +16,9 @@ namespace roadschool::learn {
 /// What the network says of a batch: the waypoints and, with auxiliary heads,
 /// logits of the light ahead (4: none, red, amber, green), the teacher's reason
 /// (kReasons) and whether the teacher means to stop (1).
+/// And, in training with the BEV decoder, its logits [B, kBevTargets, kBevSize, kBevSize].
 struct StudentOutput {
-  torch::Tensor waypoints, light, reason, stop;
+  torch::Tensor waypoints, light, reason, stop, bev;
 };
 inline constexpr int kLights = 4, kReasons = 8;
 
@@ -49,6 +51,20 @@ struct StudentNetImpl : torch::nn::Module {
     head = register_module("head", nn::Sequential(nn::Linear(256 + 64, 256), nn::ReLU(),
                                                   nn::Linear(256, 2 * kWaypoints)));
     if (c.aux) aux = register_module("aux", nn::Linear(256 + 64, kLights + kReasons + 1));
+    if (c.bev_aux) {
+      // joint features -> 32 x 6 x 6 -> three times (2x nearest upsampling, 3x3 conv) -> 48 x 48
+      bev_fc = register_module("bev_fc", nn::Linear(256 + 64, 32 * 6 * 6));
+      nn::Sequential up;
+      const int widths[] = {32, 16, 16, 8};
+      for (int i = 0; i < 3; ++i) {
+        up->push_back(nn::Upsample(nn::UpsampleOptions().scale_factor(std::vector<double>{2, 2}).mode(torch::kNearest)));
+        up->push_back(nn::Conv2d(nn::Conv2dOptions(widths[i], widths[i + 1], 3).padding(1)));
+        up->push_back(nn::BatchNorm2d(widths[i + 1]));
+        up->push_back(nn::ReLU());
+      }
+      up->push_back(nn::Conv2d(nn::Conv2dOptions(widths[3], kBevTargets, 1)));
+      bev_decoder = register_module("bev_decoder", up);
+    }
     if (!c.speed_input) measurement_scale[0] = 0.0f;  // the speed's input is zero: the net never sees it
   }
 
@@ -84,14 +100,17 @@ struct StudentNetImpl : torch::nn::Module {
       out.reason = a.slice(1, kLights, kLights + kReasons);
       out.stop = a.slice(1, kLights + kReasons, kLights + kReasons + 1).view({-1});
     }
+    if (bev_decoder && is_training()) {
+      out.bev = bev_decoder->forward(torch::relu(bev_fc->forward(joint)).view({-1, 32, 6, 6}));
+    }
     return out;
   }
 
-  torch::nn::Sequential encoder{nullptr}, head{nullptr};
+  torch::nn::Sequential encoder{nullptr}, head{nullptr}, bev_decoder{nullptr};
   int64_t frames = 1;
   // speed /10, target /20, command one-hot as is (a constant, not a parameter: not in checkpoints)
   torch::Tensor measurement_scale = torch::tensor({0.1f, 0.05f, 0.05f, 1.f, 1.f, 1.f, 1.f, 1.f, 1.f});
-  torch::nn::Linear image_fc{nullptr}, measurement_fc{nullptr}, aux{nullptr};
+  torch::nn::Linear image_fc{nullptr}, measurement_fc{nullptr}, aux{nullptr}, bev_fc{nullptr};
   torch::nn::Dropout dropout{torch::nn::DropoutOptions(0.3)};  // no parameters: old checkpoints load
 };
 TORCH_MODULE(StudentNet);

@@ -2,6 +2,7 @@
 // controls (through the teacher's controllers, planner/control.h).
 
 #include <deque>
+#include <limits>
 
 #include "roadschool/agents/agent.h"
 #include "roadschool/learn/student.h"
@@ -56,6 +57,9 @@ class StudentAgent : public agents::Agent {
     in.target_point[0] = static_cast<float>(m.target_point.x);
     in.target_point[1] = static_cast<float>(m.target_point.y);
     const PolicyOutput out = policy_->Predict(in);
+    // never faster than the lane's limit (the teacher never is; a student that takes a wide
+    // arterial for a motorway would be)
+    const double max_mps = m.speed_limit_mps > 0.0 ? m.speed_limit_mps : std::numeric_limits<double>::infinity();
     waypoints_ = out.waypoints;
     // the way out of a wait with no end (a student's "inertia": stopped, it predicts staying
     // stopped), as TransFuser's agents: stopped for kStuck_s, it creeps for kCreep_s
@@ -69,9 +73,9 @@ class StudentAgent : public agents::Agent {
       const double scale = std::max(1.0, kCreep_mps * 2.0 * kWaypointDt_s / std::max(0.1, Norm(ahead[1])));
       for (Vec2& p : ahead) p = scale * p;
       if (Norm(ahead.back()) < 1.0) ahead = {{1.0, 0.0}, {kCreep_mps, 0.0}};  // no direction: straight on
-      return follower_.Follow(ahead, kWaypointDt_s, m.speed_mps, *obs.vehicle);
+      return follower_.Follow(ahead, kWaypointDt_s, m.speed_mps, *obs.vehicle, max_mps);
     }
-    vehicle::Controls controls = follower_.Follow(waypoints_, kWaypointDt_s, m.speed_mps, *obs.vehicle);
+    vehicle::Controls controls = follower_.Follow(waypoints_, kWaypointDt_s, m.speed_mps, *obs.vehicle, max_mps);
     if (out.stop_probability > 0.5) {
       // the stop head's decision: brake to a stop and hold, steering still along the waypoints
       const vehicle::Controls stop = follower_.Follow({{0, 0}, {0, 0}}, kWaypointDt_s, m.speed_mps, *obs.vehicle);

@@ -19,7 +19,7 @@ double Now() {
 
 // a batch of samples as tensors: images uint8 [B, 3F, H, W], measurements, and the labels
 struct Batch {
-  torch::Tensor images, measurements, waypoints, light, reason, stop;
+  torch::Tensor images, measurements, waypoints, light, reason, stop, bev;
 };
 
 // the teacher means to stop: its mean speed to the second waypoint is below the follower's stop speed
@@ -54,6 +54,12 @@ Batch MakeBatch(const FrameSet& d, const StudentConfig& c, const std::vector<int
     out.reason.data_ptr<int64_t>()[k] = std::clamp<int64_t>(d.reason[i], 0, kReasons - 1);
     out.stop.data_ptr<float>()[k] = StopLabel(&d.waypoints[2 * kWaypoints * i]) ? 1.0f : 0.0f;
   }
+  if (!d.bev.empty()) {
+    const size_t bev_bytes = static_cast<size_t>(kBevTargets) * kBevSize * kBevSize;
+    torch::Tensor bev = torch::empty({b, kBevTargets, kBevSize, kBevSize}, torch::kUInt8);
+    for (int64_t k = 0; k < b; ++k) std::memcpy(bev.data_ptr<uint8_t>() + k * bev_bytes, d.bev_target(idx[begin + k]), bev_bytes);
+    out.bev = bev.to(torch::kFloat32);
+  }
   out.images = raw.permute({0, 1, 4, 2, 3}).reshape({b, 3 * f, d.height, d.width}).contiguous();
   return out;
 }
@@ -65,6 +71,11 @@ torch::Tensor Loss(const StudentOutput& y, const Batch& x) {
     loss = loss + 0.2 * torch::cross_entropy_loss(y.light, x.light) +
            0.2 * torch::cross_entropy_loss(y.reason, x.reason) +
            0.5 * torch::binary_cross_entropy_with_logits(y.stop, x.stop);
+  }
+  if (y.bev.defined()) {
+    // the map's things are few of its cells: each set cell weighs 4
+    static const torch::Tensor kPositive = torch::full({1}, 4.0f);
+    loss = loss + 0.5 * torch::binary_cross_entropy_with_logits(y.bev, x.bev, {}, kPositive);
   }
   return loss;
 }
@@ -83,10 +94,10 @@ TrainResult TorchTrain(const TrainOptions& o, const TrainProgress& progress) {
   torch::manual_seed(o.seed);
   TrainResult r;
   const double t0 = Now();
-  const FrameSet d = LoadFrames(o.data, o.max_frames, o.student.width, o.student.height);
+  const FrameSet d = LoadFrames(o.data, o.max_frames, o.student.width, o.student.height, o.student.bev_aux);
   r.load_s = Now() - t0;
   r.episodes = static_cast<int64_t>(d.episode_files.size());
-  r.dataset_mb = (d.images.size() + 4.0 * (d.speed.size() * 3 + d.waypoints.size())) / 1e6;
+  r.dataset_mb = (d.images.size() + d.bev.size() + 4.0 * (d.speed.size() * 3 + d.waypoints.size())) / 1e6;
 
   // every k-th episode is held out (k = 1 / val_fraction; at least one episode of two or more)
   const int k = o.val_fraction > 0 ? std::max(2, std::min(static_cast<int>(std::lround(1.0 / o.val_fraction)),
@@ -108,8 +119,9 @@ TrainResult TorchTrain(const TrainOptions& o, const TrainProgress& progress) {
     StudentConfig init;
     net = LoadStudentNet(o.init, &init);
     if (init.history != config.history || init.history_gap != config.history_gap ||
-        init.channels != config.channels || init.speed_input != config.speed_input) {
-      throw InputError(o.init + ": --init checkpoint has another architecture (history/channels/speed input) than asked");
+        init.channels != config.channels || init.speed_input != config.speed_input ||
+        init.bev_aux != config.bev_aux) {
+      throw InputError(o.init + ": --init checkpoint has another architecture (history/channels/speed input/BEV decoder) than asked");
     }
   }
   torch::optim::AdamW opt(net->parameters(), torch::optim::AdamWOptions(o.lr).weight_decay(1e-4));

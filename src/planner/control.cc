@@ -56,9 +56,9 @@ double LongitudinalController::TowardSpeed(double target, double speed, double a
 }
 
 vehicle::Controls WaypointFollower::Follow(const std::vector<Vec2>& wp, double dt_s, double speed,
-                                           const vehicle::VehicleParams& v) const {
+                                           const vehicle::VehicleParams& v, double max_mps) const {
   if (wp.size() < 2) return {0.0, 0.0, 1.0};
-  const double target = Norm(wp[1]) / (2.0 * dt_s);
+  const double target = std::min(max_mps, Norm(wp[1]) / (2.0 * dt_s));
   vehicle::Controls c;
   if (target < stop_mps) {
     c = longitudinal.Accelerate(speed > 0.3 ? -4.0 : -1.0, speed, v);

@@ -115,6 +115,9 @@ TEST(RoutePlan, IsSparseAndCommandsTheTurns) {
   const Measurements& m = driver.last_measurements();
   EXPECT_GT(m.target_point.x, 0.0);           // ahead
   EXPECT_LT(std::abs(m.target_point.y), 3.0);  // along the lane
+  // and the legal limit of the route's lane there (the map's; the grid's streets are 50 km/h)
+  EXPECT_EQ(m.speed_limit_mps, model.net->lanes()[model.path.SegmentAt(0.0).lane].speed_mps);
+  EXPECT_NEAR(m.speed_limit_mps, 50 / 3.6, 0.01);
 }
 
 }  // namespace

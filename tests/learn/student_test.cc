@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "learn/frames.h"
 #include "roadschool/learn/student.h"
 #include "test_util.h"
 
@@ -162,6 +163,36 @@ TEST_F(Students, TheResolutionOptionSetsTheInputSize) {
                           " --resolution quarter");
   EXPECT_NE(bad.code, 0);
   EXPECT_NE(bad.out.find("--resolution"), std::string::npos) << bad.out;
+}
+
+// the BEV decoder's targets are the teacher's map around the car: in every frame the cell under
+// the ego is road, and the route is there or a cell ahead; `--bev-aux 1` trains the decoder and the checkpoint records it
+TEST_F(Students, TheBevDecoderLearnsTheMapAroundTheCar) {
+  const FrameSet d = LoadFrames({(dir_ / "data").string()}, 0, kCameraWidth, kCameraHeight, true);
+  const size_t cells = static_cast<size_t>(kBevSize) * kBevSize;
+  ASSERT_EQ(d.bev.size(), static_cast<size_t>(d.size()) * kBevTargets * cells);
+  // the ego's centre: column 96, row 144 of the 192 x 192 BEV (docs/rendering.md), pooled 4 x 4
+  const size_t ego = static_cast<size_t>(144 / kBevPool) * kBevSize + 96 / kBevPool;
+  int64_t vehicles = 0;
+  for (int64_t i = 0; i < d.size(); ++i) {
+    const uint8_t* b = d.bev_target(i);
+    EXPECT_EQ(b[0 * cells + ego], 1) << "frame " << i << ": no road under the ego";
+    // at an episode's start the route's band begins a cell ahead of the ego's centre
+    EXPECT_EQ(b[2 * cells + ego] | b[2 * cells + ego - kBevSize], 1) << "frame " << i << ": no route at the ego";
+    for (size_t k = 0; k < cells; ++k) vehicles += b[5 * cells + k];
+    for (size_t k = 0; k < kBevTargets * cells; ++k) ASSERT_LE(b[k], 1);
+  }
+  EXPECT_GT(vehicles, 0);  // the smoke routes have traffic
+
+  const std::string with = (dir_ / "bev.pt").string(), without = (dir_ / "nobev.pt").string();
+  const std::string args = " --epochs 1 --batch 16 --channels 8 --frame-stride 3";
+  ASSERT_EQ(RunCli("train --data " + (dir_ / "data").string() + " --out " + with + args + " --bev-aux 1").code, 0);
+  ASSERT_EQ(RunCli("train --data " + (dir_ / "data").string() + " --out " + without + args).code, 0);
+  const std::unique_ptr<Policy> a = LoadStudent(with), b = LoadStudent(without);
+  EXPECT_TRUE(a->config().bev_aux);
+  EXPECT_FALSE(b->config().bev_aux);
+  EXPECT_GT(fs::file_size(with), fs::file_size(without) + 100000);  // the decoder's parameters
+  for (const Vec2& v : Probe(*a)) EXPECT_TRUE(std::isfinite(v.x) && std::isfinite(v.y));
 }
 
 TEST_F(Students, BadModelsAndDataAreOneLineErrors) {

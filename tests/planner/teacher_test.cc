@@ -410,6 +410,12 @@ TEST(WaypointFollower, TurnsWaypointsIntoControls) {
   EXPECT_EQ(c.throttle, 0.0);
   EXPECT_GE(c.brake, 0.5);
   EXPECT_EQ(c.steer, 0.0);  // no direction in points this near
+  // points at 10 m/s under a 5 m/s limit, at 8 m/s: brake toward the limit, steering the same
+  c = f.Follow(Line(5.0, 0.3), 0.5, 8.0, car, 5.0);
+  EXPECT_EQ(c.throttle, 0.0);
+  EXPECT_GT(c.brake, 0.0);
+  EXPECT_EQ(c.steer, f.Follow(Line(5.0, 0.3), 0.5, 8.0, car).steer);
+  EXPECT_GT(f.Follow(Line(5.0, 0.3), 0.5, 8.0, car).throttle, 0.0);  // without the limit: speed up
 }
 
 }  // namespace

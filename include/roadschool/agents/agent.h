@@ -55,6 +55,9 @@ struct Measurements {
   Command command = Command::kLaneFollow;  // the command of the next plan point
   Vec2 target_point;            // [m] the next plan point in the ego frame (x forward, y left)
   double route_progress = 0.0;  // [0, 1]
+  /// [m/s] the legal limit of the route's lane here, as a navigation map gives
+  /// it (and Intelligent Speed Assistance uses it); 0: none known
+  double speed_limit_mps = 0.0;
 };
 
 /// One step's observation. Privileged pointers are null unless the agent asked

@@ -42,6 +42,12 @@ struct StudentConfig {
   /// keep going and not to look), it reads motion from the image alone; the controller still
   /// uses the speed. Checkpoints without the key had it.
   bool speed_input = true;
+  /// An auxiliary decoder (as TransFuser's BEV semantics): from the joint features it paints a
+  /// coarse bird's-eye map of the scene around the car (road, stop lines, route, red and green
+  /// lights, vehicles, pedestrians: the teacher's BEV, kept at 48 x 48), trained alongside and
+  /// never run when driving. Off by default: it did not help (docs/students.md). Checkpoints
+  /// without the key had none.
+  bool bev_aux = false;
   /// The rest of the training record (data, epochs, losses, time), as text.
   std::map<std::string, std::string> info;
   int frames() const { return history + 1; }

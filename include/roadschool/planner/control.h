@@ -3,6 +3,7 @@
 // speed) into steer, throttle and brake for the Box2D car. The teacher uses
 // them; students reuse them to turn predicted waypoints into controls.
 
+#include <limits>
 #include <vector>
 
 #include "roadschool/core/types.h"
@@ -31,15 +32,17 @@ struct LongitudinalController {
 
 /// Predicted waypoints (ego frame, `dt_s` apart, the first at dt_s) to
 /// controls, as students drive: the target speed is the mean speed to the
-/// second waypoint, held at a stop when it is below stop_mps; pure pursuit on
-/// the waypoints steers (straight when they lie within stop_m of the car).
+/// second waypoint (at most `max_mps`), held at a stop when it is below
+/// stop_mps; pure pursuit on the waypoints steers (straight when they lie
+/// within stop_m of the car).
 struct WaypointFollower {
   LateralController lateral;
   LongitudinalController longitudinal;
   double stop_mps = 0.4;  // [m/s] target speeds below this mean "stop"
   double stop_m = 1.0;    // [m] waypoints all this near: no steering information
   vehicle::Controls Follow(const std::vector<Vec2>& waypoints, double dt_s, double speed_mps,
-                           const vehicle::VehicleParams& vehicle) const;
+                           const vehicle::VehicleParams& vehicle,
+                           double max_mps = std::numeric_limits<double>::infinity()) const;
 };
 
 }  // namespace roadschool::planner
