@@ -80,7 +80,6 @@ class StudentPolicy : public Policy {
     const StudentOutput o = net_->forward(Frames(in, config_.width, config_.height), m);
     PolicyOutput out;
     out.waypoints = ToWaypoints(o.waypoints, "student");
-    if (o.stop.defined()) out.stop_probability = torch::sigmoid(o.stop).item<double>();
     return out;
   }
 

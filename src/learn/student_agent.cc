@@ -75,13 +75,9 @@ class StudentAgent : public agents::Agent {
       if (Norm(ahead.back()) < 1.0) ahead = {{1.0, 0.0}, {kCreep_mps, 0.0}};  // no direction: straight on
       return follower_.Follow(ahead, kWaypointDt_s, m.speed_mps, *obs.vehicle, max_mps);
     }
-    vehicle::Controls controls = follower_.Follow(waypoints_, kWaypointDt_s, m.speed_mps, *obs.vehicle, max_mps);
-    if (out.stop_probability > 0.5) {
-      // the stop head's decision: brake to a stop and hold, steering still along the waypoints
-      const vehicle::Controls stop = follower_.Follow({{0, 0}, {0, 0}}, kWaypointDt_s, m.speed_mps, *obs.vehicle);
-      controls.throttle = stop.throttle, controls.brake = stop.brake;
-    }
-    return controls;
+    // the waypoints alone drive: the stop head shapes the features in training and decides nothing
+    // (braking on it too scored no better, docs/students.md)
+    return follower_.Follow(waypoints_, kWaypointDt_s, m.speed_mps, *obs.vehicle, max_mps);
   }
   const std::vector<Vec2>& waypoints() const { return waypoints_; }
 

@@ -35,7 +35,7 @@ struct StudentConfig {
   int width = kCameraWidth, height = kCameraHeight;  // the camera's size, or half of it
   int channels = 32;          // width of the first convolution (the others scale with it)
   /// Auxiliary heads (as LBC's and TCP's): the light ahead, the teacher's reason and its
-  /// intent to stop, trained alongside; the stop head's decision also brakes the car.
+  /// intent to stop, trained alongside (they shape the features; the waypoints alone drive).
   bool aux = true;
   /// The network sees the ego speed. Without it (as Codevilla et al. 2019 advise against the
   /// "inertia" of cloned policies: the speed now predicts the speed next, so the net learns to
@@ -65,7 +65,6 @@ struct StudentInput {
 /// What a policy predicts for a step.
 struct PolicyOutput {
   std::vector<Vec2> waypoints;     // [m] ego frame, kWaypointDt_s apart
-  double stop_probability = -1.0;  // the stop head's, or -1 without one
 };
 
 /// A loaded policy.
