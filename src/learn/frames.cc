@@ -71,10 +71,6 @@ struct Episode {
   }
 };
 
-}  // namespace
-
-namespace {
-
 // the decoder's targets of one BEV [13, 192, 192]: the chosen channels, max-pooled 4 x 4, as 0/1
 void PoolBev(const uint8_t* bev, uint8_t* out) {
   constexpr int kIn = kBevSize * kBevPool;
@@ -139,7 +135,7 @@ FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames,
       constexpr hsize_t kIn = kBevSize * kBevPool;
       if (b.size() != 4 || b[0] != cam[0] || b[1] <= static_cast<hsize_t>(kBevChannels[kBevTargets - 1]) ||
           b[2] != kIn || b[3] != kIn) {
-        throw InputError(path + ": bev must be [N, 13, 192, 192] for the BEV decoder (or train with --bev-aux 0)");
+        throw InputError(path + ": bev must be [N, 13, 192, 192] for --bev-aux 1 (or train without it)");
       }
     }
     hsize_t n = cam[0];

@@ -57,7 +57,8 @@ struct StudentNetImpl : torch::nn::Module {
       nn::Sequential up;
       const int widths[] = {32, 16, 16, 8};
       for (int i = 0; i < 3; ++i) {
-        up->push_back(nn::Upsample(nn::UpsampleOptions().scale_factor(std::vector<double>{2, 2}).mode(torch::kNearest)));
+        up->push_back(
+            nn::Upsample(nn::UpsampleOptions().scale_factor(std::vector<double>{2, 2}).mode(torch::kNearest)));
         up->push_back(nn::Conv2d(nn::Conv2dOptions(widths[i], widths[i + 1], 3).padding(1)));
         up->push_back(nn::BatchNorm2d(widths[i + 1]));
         up->push_back(nn::ReLU());

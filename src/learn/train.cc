@@ -57,7 +57,9 @@ Batch MakeBatch(const FrameSet& d, const StudentConfig& c, const std::vector<int
   if (!d.bev.empty()) {
     const size_t bev_bytes = static_cast<size_t>(kBevTargets) * kBevSize * kBevSize;
     torch::Tensor bev = torch::empty({b, kBevTargets, kBevSize, kBevSize}, torch::kUInt8);
-    for (int64_t k = 0; k < b; ++k) std::memcpy(bev.data_ptr<uint8_t>() + k * bev_bytes, d.bev_target(idx[begin + k]), bev_bytes);
+    for (int64_t k = 0; k < b; ++k) {
+      std::memcpy(bev.data_ptr<uint8_t>() + k * bev_bytes, d.bev_target(idx[begin + k]), bev_bytes);
+    }
     out.bev = bev.to(torch::kFloat32);
   }
   out.images = raw.permute({0, 1, 4, 2, 3}).reshape({b, 3 * f, d.height, d.width}).contiguous();
@@ -121,7 +123,8 @@ TrainResult TorchTrain(const TrainOptions& o, const TrainProgress& progress) {
     if (init.history != config.history || init.history_gap != config.history_gap ||
         init.channels != config.channels || init.speed_input != config.speed_input ||
         init.bev_aux != config.bev_aux) {
-      throw InputError(o.init + ": --init checkpoint has another architecture (history/channels/speed input/BEV decoder) than asked");
+      throw InputError(o.init + ": --init checkpoint has another architecture (history/channels/speed input/BEV "
+                       "decoder) than asked");
     }
   }
   torch::optim::AdamW opt(net->parameters(), torch::optim::AdamWOptions(o.lr).weight_decay(1e-4));

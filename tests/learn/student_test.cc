@@ -166,7 +166,8 @@ TEST_F(Students, TheResolutionOptionSetsTheInputSize) {
 }
 
 // the BEV decoder's targets are the teacher's map around the car: in every frame the cell under
-// the ego is road, and the route is there or a cell ahead; `--bev-aux 1` trains the decoder and the checkpoint records it
+// the ego is road, and the route is there or a cell ahead; `--bev-aux 1` trains the decoder and
+// the checkpoint records it
 TEST_F(Students, TheBevDecoderLearnsTheMapAroundTheCar) {
   const FrameSet d = LoadFrames({(dir_ / "data").string()}, 0, kCameraWidth, kCameraHeight, true);
   const size_t cells = static_cast<size_t>(kBevSize) * kBevSize;
@@ -186,8 +187,9 @@ TEST_F(Students, TheBevDecoderLearnsTheMapAroundTheCar) {
 
   const std::string with = (dir_ / "bev.pt").string(), without = (dir_ / "nobev.pt").string();
   const std::string args = " --epochs 1 --batch 16 --channels 8 --frame-stride 3";
-  ASSERT_EQ(RunCli("train --data " + (dir_ / "data").string() + " --out " + with + args + " --bev-aux 1").code, 0);
-  ASSERT_EQ(RunCli("train --data " + (dir_ / "data").string() + " --out " + without + args).code, 0);
+  const std::string data = " --data " + (dir_ / "data").string();
+  ASSERT_EQ(RunCli("train" + data + " --out " + with + args + " --bev-aux 1").code, 0);
+  ASSERT_EQ(RunCli("train" + data + " --out " + without + args).code, 0);
   const std::unique_ptr<Policy> a = LoadStudent(with), b = LoadStudent(without);
   EXPECT_TRUE(a->config().bev_aux);
   EXPECT_FALSE(b->config().bev_aux);
