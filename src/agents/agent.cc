@@ -203,11 +203,7 @@ vehicle::Controls AgentDriver::Act(const sim::WorldModel& model, const sim::Worl
   m.command = command;
   m.target_point = state.ego.pose.ToBody(plan_[next_].position);
   m.route_progress = std::clamp(state.progress_m / model.path.length_m(), 0.0, 1.0);
-  m.speed_limit_mps = 0.0;
-  if (!model.path.segments().empty()) {
-    const int lane = model.path.SegmentAt(state.route_s_m).lane;
-    if (lane >= 0) m.speed_limit_mps = model.net->lanes()[lane].speed_mps;
-  }
+  m.speed_limit_mps = sim::RouteSpeedLimit(model, state.route_s_m);
   obs_.time_s = state.time_s;
   obs_.model = privileged_ ? &model : nullptr;
   obs_.world = privileged_ ? &state : nullptr;

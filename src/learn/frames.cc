@@ -155,8 +155,7 @@ FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames,
   set.reason.resize(total);
   set.controls.resize(3 * total);
   set.images.resize(total * frame_bytes);
-  const size_t bev_bytes = static_cast<size_t>(kBevTargets) * kBevSize * kBevSize;
-  if (bev) set.bev.resize(total * bev_bytes);
+  if (bev) set.bev.resize(total * kBevTargetBytes);
   set.episode.reserve(total);
   set.first.reserve(total);
   std::vector<uint8_t> block;
@@ -194,7 +193,7 @@ FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames,
         const hsize_t c = std::min(chunk, n - s);
         block.resize(c * one);
         ep.Read("bev", H5T_NATIVE_UINT8, s, c, block.data());
-        for (hsize_t k = 0; k < c; ++k) PoolBev(block.data() + k * one, set.bev.data() + (base + s + k) * bev_bytes);
+        for (hsize_t k = 0; k < c; ++k) PoolBev(block.data() + k * one, set.bev.data() + (base + s + k) * kBevTargetBytes);
       }
     }
     for (hsize_t k = 0; k < n; ++k) {

@@ -2,6 +2,7 @@
 // The training set in memory: every frame of a list of episode folders, the
 // camera downsampled for the student (learn/ internal).
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -11,6 +12,7 @@ namespace roadschool::learn {
 /// The BEV channels (docs/rendering.md) a student's auxiliary decoder paints: road, stop_line,
 /// route, light_red, light_green, vehicle, pedestrian; each 192 x 192 channel max-pooled 4 x 4.
 inline constexpr int kBevTargets = 7, kBevSize = 48, kBevPool = 4;
+inline constexpr size_t kBevTargetBytes = static_cast<size_t>(kBevTargets) * kBevSize * kBevSize;  // a frame's
 inline constexpr int kBevChannels[kBevTargets] = {0, 5, 6, 7, 9, 10, 11};
 
 struct FrameSet {
@@ -29,7 +31,7 @@ struct FrameSet {
   std::vector<std::string> episode_files;
   int64_t size() const { return static_cast<int64_t>(speed.size()); }
   const uint8_t* image(int64_t i) const { return images.data() + i * width * height * 3; }
-  const uint8_t* bev_target(int64_t i) const { return bev.data() + i * kBevTargets * kBevSize * kBevSize; }
+  const uint8_t* bev_target(int64_t i) const { return bev.data() + i * kBevTargetBytes; }
 };
 
 /// Reads every *.h5 episode of the folders (sorted by name, so the order is

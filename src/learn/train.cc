@@ -55,10 +55,9 @@ Batch MakeBatch(const FrameSet& d, const StudentConfig& c, const std::vector<int
     out.stop.data_ptr<float>()[k] = StopLabel(&d.waypoints[2 * kWaypoints * i]) ? 1.0f : 0.0f;
   }
   if (!d.bev.empty()) {
-    const size_t bev_bytes = static_cast<size_t>(kBevTargets) * kBevSize * kBevSize;
     torch::Tensor bev = torch::empty({b, kBevTargets, kBevSize, kBevSize}, torch::kUInt8);
     for (int64_t k = 0; k < b; ++k) {
-      std::memcpy(bev.data_ptr<uint8_t>() + k * bev_bytes, d.bev_target(idx[begin + k]), bev_bytes);
+      std::memcpy(bev.data_ptr<uint8_t>() + k * kBevTargetBytes, d.bev_target(idx[begin + k]), kBevTargetBytes);
     }
     out.bev = bev.to(torch::kFloat32);
   }

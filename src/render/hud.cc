@@ -9,10 +9,8 @@ HudInfo HudFromState(const sim::WorldModel& model, const sim::WorldState& state)
   HudInfo hud;
   hud.time_s = state.time_s;
   hud.speed_mps = state.ego.speed_mps;
-  if (!model.path.segments().empty()) {
-    const int lane = model.path.SegmentAt(state.route_s_m).lane;
-    if (lane >= 0) hud.speed_limit_mps = model.net->lanes()[lane].speed_mps;
-  }
+  const double limit = sim::RouteSpeedLimit(model, state.route_s_m);
+  if (limit > 0.0) hud.speed_limit_mps = limit;
   hud.steer = state.controls.steer;
   hud.throttle = state.controls.throttle;
   hud.brake = state.controls.brake;

@@ -92,6 +92,12 @@ const char* PhaseName(int phase) {
   return phase >= 0 && phase < kPhaseCount ? kNames[phase] : "?";
 }
 
+double RouteSpeedLimit(const WorldModel& model, double route_s_m) {
+  if (model.path.segments().empty()) return 0.0;
+  const int lane = model.path.SegmentAt(route_s_m).lane;
+  return lane >= 0 ? model.net->lanes()[lane].speed_mps : 0.0;
+}
+
 WorldModel BuildWorldModel(const RouteSpec& route, std::shared_ptr<const map::RoadNetwork> net) {
   WorldModel m;
   m.route = route;

@@ -41,6 +41,10 @@ struct WorldModel {
 /// or 'O' (off) when there is no such light or link.
 char LinkState(const std::vector<LightState>& lights, const std::string& tl, int link_index);
 
+/// [m/s] the legal limit of the route's lane at `route_s_m` along it; 0 when
+/// the path is empty or the lane unknown.
+double RouteSpeedLimit(const WorldModel& model, double route_s_m);
+
 /// Builds the model of one route: resolves places to edges, routes between
 /// them and builds the lane path. Throws InputError naming route.source.
 WorldModel BuildWorldModel(const RouteSpec& route, std::shared_ptr<const map::RoadNetwork> net);
