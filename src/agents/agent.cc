@@ -124,6 +124,7 @@ class FaultAgent : public IdleAgent {
 std::unique_ptr<Agent> MakeAgent(const std::string& name) {
   if (name == "idle") return std::make_unique<IdleAgent>();
   if (name == "teacher") return std::make_unique<TeacherAgent>();
+  if (name == "teacher-plan") return std::make_unique<TeacherPlanAgent>();
   if (name.rfind("fault:", 0) == 0) {
     const std::string spec = name.substr(6);
     const size_t at = spec.find('@');
@@ -138,7 +139,7 @@ std::unique_ptr<Agent> MakeAgent(const std::string& name) {
   if (name.rfind("scripted:", 0) == 0) {
     return std::make_unique<ScriptedAgent>(ScriptedAgent::Parse(name.substr(9)));
   }
-  std::string known = "teacher, idle, scripted:STEER,THROTTLE,BRAKE@SECONDS;...";
+  std::string known = "teacher, teacher-plan, idle, scripted:STEER,THROTTLE,BRAKE@SECONDS;...";
   for (const Kind& k : Kinds()) {
     if (name.rfind(k.prefix + ":", 0) == 0) return k.make(name.substr(k.prefix.size() + 1));
     known += ", " + k.usage;

@@ -1,8 +1,10 @@
 #include "roadschool/agents/builtin.h"
 
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
+#include "roadschool/planner/control.h"
 #include "roadschool/planner/teacher.h"
 
 namespace roadschool::agents {
@@ -58,6 +60,15 @@ vehicle::Controls TeacherAgent::RunStep(const Observation& obs, double time_s) {
   }
   impl_->last = impl_->teacher->Plan(*obs.world);
   return impl_->last.controls;
+}
+
+vehicle::Controls TeacherPlanAgent::RunStep(const Observation& obs, double time_s) {
+  const vehicle::Controls own = TeacherAgent::RunStep(obs, time_s);
+  if (!obs.vehicle) return own;
+  const double limit = obs.measurements.speed_limit_mps;
+  return planner::WaypointFollower{}.Follow(waypoints(), planner::TeacherConfig{}.waypoint_dt_s,
+                                            obs.measurements.speed_mps, *obs.vehicle,
+                                            limit > 0.0 ? limit : std::numeric_limits<double>::infinity());
 }
 
 const char* TeacherAgent::reason() const { return planner::ReasonName(impl_->last.reason); }

@@ -58,13 +58,19 @@ double LongitudinalController::TowardSpeed(double target, double speed, double a
 vehicle::Controls WaypointFollower::Follow(const std::vector<Vec2>& wp, double dt_s, double speed,
                                            const vehicle::VehicleParams& v, double max_mps) const {
   if (wp.size() < 2) return {0.0, 0.0, 1.0};
-  const double target = std::min(max_mps, Norm(wp[1]) / (2.0 * dt_s));
   vehicle::Controls c;
-  if (target < stop_mps) {
+  const double horizon = 2.0 * dt_s;  // [s] to the second waypoint
+  if (Norm(wp[1]) / horizon < stop_mps) {
     c = longitudinal.Accelerate(speed > 0.3 ? -4.0 : -1.0, speed, v);
     c.brake = std::max(c.brake, speed > 0.3 ? 0.3 : 0.5);
   } else {
-    c = longitudinal.Accelerate(longitudinal.TowardSpeed(target, speed), speed, v);
+    // the constant acceleration that covers the path to the second waypoint in `horizon` from
+    // this speed: s = v T + a T^2 / 2. It is the teacher's own plan (an acceleration held,
+    // planner/teacher.cc), so its waypoints are driven as it meant them
+    const double s = Norm(wp[0]) + Norm(wp[1] - wp[0]);
+    double accel = std::clamp(2.0 * (s - speed * horizon) / (horizon * horizon), -decel_max_mps2, accel_max_mps2);
+    accel = std::max(-decel_max_mps2, std::min(accel, (max_mps - speed) / horizon));  // toward the limit in T
+    c = longitudinal.Accelerate(accel, speed, v);
   }
   if (Norm(wp.back()) > stop_m) c.steer = lateral.Steer(wp, speed, v);
   return c;

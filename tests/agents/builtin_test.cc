@@ -43,6 +43,7 @@ TEST(ScriptedAgent, PlaysSegmentsInTimeThenBrakes) {
 
 TEST(MakeAgent, KnowsTheBuiltInsAndRefusesOthers) {
   EXPECT_NE(MakeAgent("idle"), nullptr);
+  EXPECT_NE(dynamic_cast<TeacherPlanAgent*>(MakeAgent("teacher-plan").get()), nullptr);
   EXPECT_NE(MakeAgent("scripted:0,0,1@1"), nullptr);
   EXPECT_THROW(MakeAgent("teacher-from-the-future"), InputError);
 }

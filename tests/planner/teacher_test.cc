@@ -24,11 +24,13 @@ struct Drive {
   bool stopped_at_red = false, went_on_green = false, stopped_at_stop = false;
 };
 
-Drive RunTeacher(const sim::RouteSpec& r, int max_steps = 8000) {
+// `plan`: the teacher's waypoints driven by the students' controller (agents::TeacherPlanAgent)
+Drive RunTeacher(const sim::RouteSpec& r, int max_steps = 8000, bool plan = false) {
   const sim::WorldModel model = sim::BuildWorldModel(r, Net(r.map));
   sim::Simulation sim(model);
-  agents::TeacherAgent teacher;
-  agents::AgentDriver driver(&teacher, model);
+  agents::TeacherAgent own;
+  agents::TeacherPlanAgent planned;
+  agents::AgentDriver driver(plan ? &planned : &own, model);
   eval::Criteria criteria(model);
   Drive d;
   for (int i = 0; i < max_steps && !sim.done(); ++i) {
@@ -64,6 +66,19 @@ TEST(Teacher, StopsAtRedAndGoesAtGreen) {
   sim::RouteSpec r = Route("grid", "W1A1", "D1E1");  // four signals
   r.traffic = "regular";
   const Drive d = RunTeacher(r);
+  EXPECT_EQ(d.end, sim::EndReason::kCompleted);
+  EXPECT_TRUE(d.stopped_at_red);
+  EXPECT_TRUE(d.went_on_green);
+  EXPECT_EQ(Scored(d.events), 0) << d.events.front().message;
+}
+
+// the students' controller on the teacher's own waypoints drives as the teacher: a student that
+// predicted them without error would lose nothing to its controller (with the earlier one, a
+// proportional loop on the mean speed to the second waypoint, it ran red lights: 81 DS on val)
+TEST(Teacher, ItsWaypointsThroughTheStudentsControllerStopAtRedAndGoAtGreen) {
+  sim::RouteSpec r = Route("grid", "W1A1", "D1E1");
+  r.traffic = "regular";
+  const Drive d = RunTeacher(r, 8000, true);
   EXPECT_EQ(d.end, sim::EndReason::kCompleted);
   EXPECT_TRUE(d.stopped_at_red);
   EXPECT_TRUE(d.went_on_green);
@@ -416,6 +431,23 @@ TEST(WaypointFollower, TurnsWaypointsIntoControls) {
   EXPECT_GT(c.brake, 0.0);
   EXPECT_EQ(c.steer, f.Follow(Line(5.0, 0.3), 0.5, 8.0, car).steer);
   EXPECT_GT(f.Follow(Line(5.0, 0.3), 0.5, 8.0, car).throttle, 0.0);  // without the limit: speed up
+}
+
+// waypoints of a constant acceleration `a` from `v` (as the teacher plans them) are driven with
+// that acceleration: the same controls as the longitudinal controller's for `a`
+TEST(WaypointFollower, DrivesTheAccelerationThePointsWerePlannedWith) {
+  const WaypointFollower f;
+  const vehicle::VehicleParams car;
+  for (const double v : {4.0, 10.0, 20.0}) {
+    for (const double a : {-6.0, -3.0, -1.0, 0.0, 1.0, 2.0}) {
+      std::vector<Vec2> w;
+      for (int k = 1; k <= 8; ++k) w.push_back({v * 0.5 * k + 0.5 * a * 0.25 * k * k, 0.0});
+      if (v + a < 0.5) continue;  // the plan stops within the second: the stop rule, tested above
+      const vehicle::Controls c = f.Follow(w, 0.5, v, car), want = f.longitudinal.Accelerate(a, v, car);
+      EXPECT_NEAR(c.throttle, want.throttle, 1e-9) << v << " m/s, " << a << " m/s^2";
+      EXPECT_NEAR(c.brake, want.brake, 1e-9) << v << " m/s, " << a << " m/s^2";
+    }
+  }
 }
 
 }  // namespace

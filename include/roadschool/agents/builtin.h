@@ -59,4 +59,13 @@ class TeacherAgent : public Agent {
   std::unique_ptr<Impl> impl_;
 };
 
+/// The teacher's plan driven as a student drives its predicted waypoints: the teacher plans, and
+/// the students' controller (planner::WaypointFollower, at most the lane's speed limit) turns its
+/// waypoints into controls. A privileged diagnostic: what a student that predicted the teacher's
+/// waypoints without error would score, so what the controller alone costs.
+class TeacherPlanAgent : public TeacherAgent {
+ public:
+  vehicle::Controls RunStep(const Observation& obs, double time_s) override;
+};
+
 }  // namespace roadschool::agents

@@ -31,15 +31,17 @@ struct LongitudinalController {
 };
 
 /// Predicted waypoints (ego frame, `dt_s` apart, the first at dt_s) to
-/// controls, as students drive: the target speed is the mean speed to the
-/// second waypoint (at most `max_mps`), held at a stop when it is below
-/// stop_mps; pure pursuit on the waypoints steers (straight when they lie
-/// within stop_m of the car).
+/// controls, as students drive: the acceleration is the constant one that
+/// covers the path to the second waypoint in its time from the present speed
+/// (as the teacher plans; never toward more than `max_mps`); a stop, held,
+/// when the mean speed to the second waypoint is below stop_mps; pure pursuit
+/// on the waypoints steers (straight when they lie within stop_m of the car).
 struct WaypointFollower {
   LateralController lateral;
   LongitudinalController longitudinal;
   double stop_mps = 0.4;  // [m/s] target speeds below this mean "stop"
   double stop_m = 1.0;    // [m] waypoints all this near: no steering information
+  double accel_max_mps2 = 2.0, decel_max_mps2 = 7.5;  // [m/s^2] the teacher's bounds (TeacherConfig)
   vehicle::Controls Follow(const std::vector<Vec2>& waypoints, double dt_s, double speed_mps,
                            const vehicle::VehicleParams& vehicle,
                            double max_mps = std::numeric_limits<double>::infinity()) const;
