@@ -39,7 +39,7 @@ struct LongitudinalController {
 struct WaypointFollower {
   LateralController lateral;
   LongitudinalController longitudinal;
-  double stop_mps = 0.4;  // [m/s] target speeds below this mean "stop"
+  double stop_mps = 0.4;  // [m/s] mean speeds to the second waypoint below this mean "stop"
   double stop_m = 1.0;    // [m] waypoints all this near: no steering information
   double accel_max_mps2 = 2.0, decel_max_mps2 = 7.5;  // [m/s^2] the teacher's bounds (TeacherConfig)
   vehicle::Controls Follow(const std::vector<Vec2>& waypoints, double dt_s, double speed_mps,
