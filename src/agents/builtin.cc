@@ -1,6 +1,5 @@
 #include "roadschool/agents/builtin.h"
 
-#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -65,10 +64,9 @@ vehicle::Controls TeacherAgent::RunStep(const Observation& obs, double time_s) {
 vehicle::Controls TeacherPlanAgent::RunStep(const Observation& obs, double time_s) {
   const vehicle::Controls own = TeacherAgent::RunStep(obs, time_s);
   if (!obs.vehicle) return own;
-  const double limit = obs.measurements.speed_limit_mps;
   return planner::WaypointFollower{}.Follow(waypoints(), planner::TeacherConfig{}.waypoint_dt_s,
                                             obs.measurements.speed_mps, *obs.vehicle,
-                                            limit > 0.0 ? limit : std::numeric_limits<double>::infinity());
+                                            obs.measurements.speed_limit_mps);
 }
 
 const char* TeacherAgent::reason() const { return planner::ReasonName(impl_->last.reason); }

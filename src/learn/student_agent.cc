@@ -2,7 +2,6 @@
 // controls (through the teacher's controllers, planner/control.h).
 
 #include <deque>
-#include <limits>
 
 #include "roadschool/agents/agent.h"
 #include "roadschool/learn/student.h"
@@ -57,9 +56,9 @@ class StudentAgent : public agents::Agent {
     in.target_point[0] = static_cast<float>(m.target_point.x);
     in.target_point[1] = static_cast<float>(m.target_point.y);
     const PolicyOutput out = policy_->Predict(in);
-    // never faster than the lane's limit, as the teacher (a student that takes a wide arterial for
-    // a motorway would be)
-    const double max_mps = m.speed_limit_mps > 0.0 ? m.speed_limit_mps : std::numeric_limits<double>::infinity();
+    // never faster than the lane's limit (0: none known), as the teacher (a student that takes a
+    // wide arterial for a motorway would be)
+    const double max_mps = m.speed_limit_mps;
     waypoints_ = out.waypoints;
     // the way out of a wait with no end (a student's "inertia": stopped, it predicts staying
     // stopped), as TransFuser's agents: stopped for kStuck_s, it creeps for kCreep_s

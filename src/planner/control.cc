@@ -67,10 +67,11 @@ vehicle::Controls WaypointFollower::Follow(const std::vector<Vec2>& wp, double d
     // the constant acceleration that covers the path to the second waypoint in `horizon` from
     // this speed: s = v T + a T^2 / 2. It is the teacher's own plan (an acceleration held,
     // planner/teacher.cc), so its waypoints are driven as it meant them
+    // (and toward the limit in T when that is less)
     const double s = Norm(wp[0]) + Norm(wp[1] - wp[0]);
-    double accel = std::clamp(2.0 * (s - speed * horizon) / (horizon * horizon), -decel_max_mps2, accel_max_mps2);
-    accel = std::max(-decel_max_mps2, std::min(accel, (max_mps - speed) / horizon));  // toward the limit in T
-    c = longitudinal.Accelerate(accel, speed, v);
+    double accel = 2.0 * (s - speed * horizon) / (horizon * horizon);
+    if (max_mps > 0.0) accel = std::min(accel, (max_mps - speed) / horizon);
+    c = longitudinal.Accelerate(std::clamp(accel, -decel_max_mps2, accel_max_mps2), speed, v);
   }
   if (Norm(wp.back()) > stop_m) c.steer = lateral.Steer(wp, speed, v);
   return c;

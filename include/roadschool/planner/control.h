@@ -33,7 +33,8 @@ struct LongitudinalController {
 /// Predicted waypoints (ego frame, `dt_s` apart, the first at dt_s) to
 /// controls, as students drive: the acceleration is the constant one that
 /// covers the path to the second waypoint in its time from the present speed
-/// (as the teacher plans; never toward more than `max_mps`); a stop, held,
+/// (as the teacher plans; never toward more than `max_mps`, when it is > 0:
+/// agents::Measurements::speed_limit_mps as it comes); a stop, held,
 /// when the mean speed to the second waypoint is below stop_mps; pure pursuit
 /// on the waypoints steers (straight when they lie within stop_m of the car).
 struct WaypointFollower {
