@@ -194,14 +194,21 @@ void WriteLineChart(const std::string& path, const std::string& title, const std
   const auto px = [&](double x) { return left + (x - x0) / (x1 - x0) * (W - left - right); };
   const auto py = [&](double y) { return H - bottom - (y - y0) / (y1 - y0) * (H - top - bottom); };
   const cv::Scalar grid(225, 225, 225), ink(40, 40, 40);
-  for (int k = 0; k <= 5; ++k) {
-    const double y = y0 + k * (y1 - y0) / 5, x = x0 + k * (x1 - x0) / 5;
+  // grid lines at round values: about five a side, 1, 2 or 5 times a power of ten apart
+  const auto step = [](double range) {
+    const double raw = range / 5, p = std::pow(10.0, std::floor(std::log10(raw))), f = raw / p;
+    return p * (f < 1.5 ? 1 : f < 3.5 ? 2 : f < 7.5 ? 5 : 10);
+  };
+  const double sx = step(x1 - x0), sy = step(y1 - y0);
+  char buf[32];
+  for (double y = std::ceil(y0 / sy - 1e-9) * sy; y <= y1 + 1e-9 * sy; y += sy) {
     cv::line(img, {left, static_cast<int>(py(y))}, {W - right, static_cast<int>(py(y))}, grid, 1);
-    cv::line(img, {static_cast<int>(px(x)), top}, {static_cast<int>(px(x)), H - bottom}, grid, 1);
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.3g", y);
+    std::snprintf(buf, sizeof buf, "%.3g", std::abs(y) < 1e-9 * sy ? 0.0 : y);
     cv::putText(img, buf, {5, static_cast<int>(py(y)) + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4, ink, 1, cv::LINE_AA);
-    std::snprintf(buf, sizeof buf, "%.3g", x);
+  }
+  for (double x = std::ceil(x0 / sx - 1e-9) * sx; x <= x1 + 1e-9 * sx; x += sx) {
+    cv::line(img, {static_cast<int>(px(x)), top}, {static_cast<int>(px(x)), H - bottom}, grid, 1);
+    std::snprintf(buf, sizeof buf, "%.3g", std::abs(x) < 1e-9 * sx ? 0.0 : x);
     cv::putText(img, buf, {static_cast<int>(px(x)) - 10, H - bottom + 18}, cv::FONT_HERSHEY_SIMPLEX, 0.4, ink, 1,
                 cv::LINE_AA);
   }
