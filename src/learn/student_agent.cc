@@ -56,9 +56,6 @@ class StudentAgent : public agents::Agent {
     in.target_point[0] = static_cast<float>(m.target_point.x);
     in.target_point[1] = static_cast<float>(m.target_point.y);
     const PolicyOutput out = policy_->Predict(in);
-    // never faster than the lane's limit (0: none known), as the teacher (a student that takes a
-    // wide arterial for a motorway would be)
-    const double max_mps = m.speed_limit_mps;
     waypoints_ = out.waypoints;
     // the way out of a wait with no end (a student's "inertia": stopped, it predicts staying
     // stopped), as TransFuser's agents: stopped for kStuck_s, it creeps for kCreep_s
@@ -72,11 +69,13 @@ class StudentAgent : public agents::Agent {
       const double scale = std::max(1.0, kCreep_mps * 2.0 * kWaypointDt_s / std::max(0.1, Norm(ahead[1])));
       for (Vec2& p : ahead) p = scale * p;
       if (Norm(ahead.back()) < 1.0) ahead = {{1.0, 0.0}, {kCreep_mps, 0.0}};  // no direction: straight on
-      return follower_.Follow(ahead, kWaypointDt_s, m.speed_mps, *obs.vehicle, max_mps);
+      return follower_.Follow(ahead, kWaypointDt_s, m.speed_mps, *obs.vehicle, m.speed_limit_mps);
     }
     // the waypoints alone drive: the stop head shapes the features in training and decides nothing
-    // (braking on it too scored no better, docs/students.md)
-    return follower_.Follow(waypoints_, kWaypointDt_s, m.speed_mps, *obs.vehicle, max_mps);
+    // (braking on it too scored no better, docs/students.md). Both ways, never faster than the
+    // lane's limit (0: none known), as the teacher (a student that takes a wide arterial for a
+    // motorway would be)
+    return follower_.Follow(waypoints_, kWaypointDt_s, m.speed_mps, *obs.vehicle, m.speed_limit_mps);
   }
   const std::vector<Vec2>& waypoints() const { return waypoints_; }
 
