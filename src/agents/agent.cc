@@ -175,7 +175,8 @@ struct AgentDriver::Views {
 };
 
 AgentDriver::AgentDriver(Agent* agent, const sim::WorldModel& model, const std::vector<render::Image>* given)
-    : agent_(agent), plan_(MakeRoutePlan(model)), privileged_(agent->sensors().privileged) {
+    : agent_(agent), plan_(MakeRoutePlan(model)), privileged_(agent->sensors().privileged),
+      radar_(agent->sensors().radar) {
   obs_.plan = &plan_;
   obs_.vehicle = &model.vehicle;
   const int cameras = agent->sensors().cameras;
@@ -205,6 +206,7 @@ vehicle::Controls AgentDriver::Act(const sim::WorldModel& model, const sim::Worl
   m.target_point = state.ego.pose.ToBody(plan_[next_].position);
   m.route_progress = std::clamp(state.progress_m / model.path.length_m(), 0.0, 1.0);
   m.speed_limit_mps = sim::RouteSpeedLimit(model, state.route_s_m);
+  if (radar_) m.radar = ReadRadar(model, state);
   obs_.time_s = state.time_s;
   obs_.model = privileged_ ? &model : nullptr;
   obs_.world = privileged_ ? &state : nullptr;

@@ -12,7 +12,7 @@ int main(int argc, char** argv) {
   CLI::App app{"roadschool: a closed-loop driving benchmark for imitation learning (SUMO x Box2D)"};
   app.set_version_flag("--version", ROADSCHOOL_VERSION);
   app.require_subcommand(1);
-  learn::RegisterStudentAgents();  // student:MODEL.pt, torchscript:MODEL.pt
+  learn::RegisterStudentAgents();  // student:MODEL.pt, student-aeb:MODEL.pt, torchscript:MODEL.pt
   const std::vector<cli::Verb> verbs = {cli::AddMaps(app),       cli::AddSuites(app),
                                         cli::AddDrive(app),      cli::AddEval(app),
                                         cli::AddMerge(app),      cli::AddLeaderboard(app),

@@ -1,5 +1,6 @@
 #include "run_video.h"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "roadschool/agents/builtin.h"
@@ -14,6 +15,18 @@ std::vector<std::string> HudLines(const sim::WorldState& state, const agents::Ag
     lines.push_back(std::string("teacher: ") + teacher->reason());
   }
   char line[96];
+  if (agent.sensors().radar) {  // the nearest return of the front radar
+    const agents::RadarScan& scan = driver.last_measurements().radar;
+    const agents::RadarReturn& r =
+        *std::min_element(scan.begin(), scan.end(), [](const auto& a, const auto& b) { return a.range_m < b.range_m; });
+    if (r.range_m < agents::kRadarRange_m) {
+      std::snprintf(line, sizeof line, "radar %.1f m, %+.0f deg, closing %.1f m/s", r.range_m,
+                    r.bearing_rad * 180.0 / kPi, r.closing_mps);
+    } else {
+      std::snprintf(line, sizeof line, "radar clear");
+    }
+    lines.push_back(line);
+  }
   std::snprintf(line, sizeof line, "drove %.0f m, %d collision%s", state.distance_m, state.collisions,
                 state.collisions == 1 ? "" : "s");
   lines.push_back(line);

@@ -32,6 +32,8 @@ void AddTrainOptions(CLI::App* c, learn::TrainOptions* o) {
   c->add_option("--bev-aux", o->student.bev_aux,
                 "train an auxiliary decoder of the bird's-eye view alongside (1) or not (0)")
       ->capture_default_str();
+  c->add_option("--radar", o->student.radar, "the network sees the front radar's returns (1) or not (0)")
+      ->capture_default_str();
   c->add_option("--channels", o->student.channels, "width of the first convolution")->capture_default_str();
   c->add_option_function<std::string>(
        "--resolution",

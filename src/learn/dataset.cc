@@ -88,7 +88,7 @@ void Attr(hid_t obj, const char* name, double value) {
 
 struct EpisodeWriter::Impl {
   hid_t file = -1;
-  Column camera, bev, speed, command, target, light, controls, waypoints, reason, noise, driver;
+  Column camera, bev, speed, command, target, radar, light, controls, waypoints, reason, noise, driver;
 };
 
 EpisodeWriter::EpisodeWriter(const std::string& path, const EpisodeMeta& m)
@@ -109,6 +109,7 @@ EpisodeWriter::EpisodeWriter(const std::string& path, const EpisodeMeta& m)
   d.speed.Create(d.file, "measurements/speed", H5T_NATIVE_FLOAT, {}, false);
   d.command.Create(d.file, "measurements/command", H5T_NATIVE_INT8, {}, false);
   d.target.Create(d.file, "measurements/target_point", H5T_NATIVE_FLOAT, {2}, false);
+  d.radar.Create(d.file, "measurements/radar", H5T_NATIVE_FLOAT, {agents::kRadarSectors, 2}, false);
   d.light.Create(d.file, "measurements/light_ahead", H5T_NATIVE_INT8, {}, false);
   d.controls.Create(d.file, "teacher/controls", H5T_NATIVE_FLOAT, {3}, false);
   d.waypoints.Create(d.file, "teacher/waypoints", H5T_NATIVE_FLOAT, {static_cast<hsize_t>(m.waypoints), 2}, false);
@@ -132,7 +133,7 @@ EpisodeWriter::EpisodeWriter(const std::string& path, const EpisodeMeta& m)
 EpisodeWriter::~EpisodeWriter() {
   Impl& d = *impl_;
   if (d.file >= 0) {  // never closed: the temporary goes, nothing half-written is left
-    for (Column* c : {&d.camera, &d.bev, &d.speed, &d.command, &d.target, &d.light, &d.controls, &d.waypoints,
+    for (Column* c : {&d.camera, &d.bev, &d.speed, &d.command, &d.target, &d.radar, &d.light, &d.controls, &d.waypoints,
                       &d.reason, &d.noise, &d.driver}) {
       c->Close();
     }
@@ -146,7 +147,7 @@ void EpisodeWriter::Append(const Sample& s) {
   Impl& d = *impl_;
   const hsize_t n = static_cast<hsize_t>(steps_);
   const bool ok = d.camera.Append(n, s.camera) && d.bev.Append(n, s.bev) && d.speed.Append(n, &s.speed_mps) &&
-                  d.command.Append(n, &s.command) && d.target.Append(n, s.target_point) &&
+                  d.command.Append(n, &s.command) && d.target.Append(n, s.target_point) && d.radar.Append(n, s.radar) &&
                   d.light.Append(n, &s.light_ahead) && d.controls.Append(n, s.controls) &&
                   d.waypoints.Append(n, s.waypoints) && d.reason.Append(n, &s.reason) &&
                   d.noise.Append(n, &s.noise) && d.driver.Append(n, &s.driver);
@@ -157,7 +158,7 @@ void EpisodeWriter::Append(const Sample& s) {
 void EpisodeWriter::Close() {
   Impl& d = *impl_;
   if (d.file < 0) return;
-  for (Column* c : {&d.camera, &d.bev, &d.speed, &d.command, &d.target, &d.light, &d.controls, &d.waypoints,
+  for (Column* c : {&d.camera, &d.bev, &d.speed, &d.command, &d.target, &d.radar, &d.light, &d.controls, &d.waypoints,
                     &d.reason, &d.noise, &d.driver}) {
     c->Close();
   }

@@ -93,7 +93,7 @@ void PoolBev(const uint8_t* bev, uint8_t* out) {
 }  // namespace
 
 FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames, int width, int height,
-                    bool bev) {
+                    bool bev, bool radar) {
   const bool half = width == kCameraWidth / 2 && height == kCameraHeight / 2;
   if (!half && (width != kCameraWidth || height != kCameraHeight)) {
     throw InputError("student frames of " + std::to_string(width) + "x" + std::to_string(height) + ": the camera is " +
@@ -138,6 +138,17 @@ FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames,
         throw InputError(path + ": bev must be [N, 13, 192, 192] for --bev-aux 1 (or train without it)");
       }
     }
+    if (radar) {
+      H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+      if (H5Lexists(ep.file, "measurements/radar", H5P_DEFAULT) <= 0) {
+        throw InputError(path + ": no measurements/radar (collected before the radar: collect it again, or train "
+                                "with --radar 0)");
+      }
+      const std::vector<hsize_t> r = ep.Shape("measurements/radar");
+      if (r.size() != 3 || r[0] != cam[0] || r[1] * r[2] != kRadarValues || r[2] != 2) {
+        throw InputError(path + ": measurements/radar must be [N, " + std::to_string(kRadarValues / 2) + ", 2]");
+      }
+    }
     hsize_t n = cam[0];
     if (max_frames > 0) n = std::min<hsize_t>(n, static_cast<hsize_t>(max_frames) - total);
     if (n == 0) continue;
@@ -151,6 +162,7 @@ FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames,
   set.command.resize(total);
   set.target.resize(2 * total);
   set.waypoints.resize(2 * kWaypoints * total);
+  if (radar) set.radar.resize(kRadarValues * total);
   set.light.resize(total);
   set.reason.resize(total);
   set.controls.resize(3 * total);
@@ -168,6 +180,7 @@ FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames,
     ep.Read("measurements/command", H5T_NATIVE_INT8, 0, n, set.command.data() + base);
     ep.Read("measurements/target_point", H5T_NATIVE_FLOAT, 0, n, set.target.data() + 2 * base);
     ep.Read("teacher/waypoints", H5T_NATIVE_FLOAT, 0, n, set.waypoints.data() + 2 * kWaypoints * base);
+    if (radar) ep.Read("measurements/radar", H5T_NATIVE_FLOAT, 0, n, set.radar.data() + kRadarValues * base);
     ep.Read("measurements/light_ahead", H5T_NATIVE_INT8, 0, n, set.light.data() + base);
     ep.Read("teacher/reason", H5T_NATIVE_INT8, 0, n, set.reason.data() + base);
     ep.Read("teacher/controls", H5T_NATIVE_FLOAT, 0, n, set.controls.data() + 3 * base);

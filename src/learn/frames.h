@@ -22,6 +22,7 @@ struct FrameSet {
   std::vector<int8_t> command;    // [N]
   std::vector<float> target;      // [N, 2]
   std::vector<float> waypoints;   // [N, kWaypoints, 2]
+  std::vector<float> radar;       // [N, kRadarValues] measurements/radar (only when asked for)
   std::vector<int8_t> light;      // [N] measurements/light_ahead
   std::vector<int8_t> reason;     // [N] teacher/reason
   std::vector<float> controls;    // [N, 3] teacher/controls
@@ -38,8 +39,9 @@ struct FrameSet {
 /// the same on every machine); an entry may also be one .h5 file. At most
 /// max_frames frames when > 0. Frames are stored at width x height: the camera's size
 /// (copied) or half of it (Downsample2x). With `bev`, also the BEV targets of the auxiliary
-/// decoder. InputError naming the folder or file when one is missing or malformed.
+/// decoder; with `radar`, the front radar's returns. InputError naming the folder or file when one
+/// is missing or malformed.
 FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames, int width, int height,
-                    bool bev = false);
+                    bool bev = false, bool radar = false);
 
 }  // namespace roadschool::learn

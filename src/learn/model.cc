@@ -42,6 +42,7 @@ std::map<std::string, std::string> ConfigStrings(const StudentConfig& c) {
   m["aux"] = c.aux ? "1" : "0";
   m["speed_input"] = c.speed_input ? "1" : "0";
   m["bev_aux"] = c.bev_aux ? "1" : "0";
+  m["radar"] = c.radar ? "1" : "0";
   return m;
 }
 
@@ -74,9 +75,9 @@ class StudentPolicy : public Policy {
   const StudentConfig& config() const override { return config_; }
   PolicyOutput Predict(const StudentInput& in) override {
     torch::NoGradGuard no_grad;
-    float row[3 + kCommands];
-    MeasurementRow(in.speed_mps, in.target_point, in.command, row);
-    const torch::Tensor m = torch::from_blob(row, {1, 3 + kCommands}, torch::kFloat32);
+    float row[3 + kCommands + kRadarValues];
+    MeasurementRow(in.speed_mps, in.target_point, in.command, config_.radar ? in.radar : nullptr, row);
+    const torch::Tensor m = torch::from_blob(row, {1, MeasurementSize(config_)}, torch::kFloat32);
     const StudentOutput o = net_->forward(Frames(in, config_.width, config_.height), m);
     PolicyOutput out;
     out.waypoints = ToWaypoints(o.waypoints, "student");
@@ -175,8 +176,9 @@ StudentNet LoadStudentNet(const std::string& path, StudentConfig* config) {
   c.aux = IntKey(m, "aux", path) != 0;
   c.speed_input = !m.count("speed_input") || IntKey(m, "speed_input", path) != 0;
   c.bev_aux = m.count("bev_aux") && IntKey(m, "bev_aux", path) != 0;
+  c.radar = m.count("radar") && IntKey(m, "radar", path) != 0;
   for (const char* k : {"format", "method", "history", "history_gap", "width", "height", "channels", "aux",
-                        "speed_input", "bev_aux"}) {
+                        "speed_input", "bev_aux", "radar"}) {
     m.erase(k);
   }
   c.info = m;

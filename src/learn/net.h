@@ -22,6 +22,10 @@ struct StudentOutput {
 };
 inline constexpr int kLights = 4, kReasons = 8;
 
+/// The measurements row's length: speed, target point, command one-hot, and the radar if the
+/// student sees it.
+inline int MeasurementSize(const StudentConfig& c) { return 3 + kCommands + (c.radar ? kRadarValues : 0); }
+
 struct StudentNetImpl : torch::nn::Module {
   explicit StudentNetImpl(const StudentConfig& c) {
     namespace nn = torch::nn;
@@ -47,7 +51,7 @@ struct StudentNetImpl : torch::nn::Module {
     const int64_t features = Encode(torch::zeros({1, 3 * c.frames(), c.height, c.width})).size(1);
     image_fc = register_module("image_fc", nn::Linear(features, 256));
     register_module("dropout", dropout);
-    measurement_fc = register_module("measurement_fc", nn::Linear(3 + kCommands, 64));
+    measurement_fc = register_module("measurement_fc", nn::Linear(MeasurementSize(c), 64));
     head = register_module("head", nn::Sequential(nn::Linear(256 + 64, 256), nn::ReLU(),
                                                   nn::Linear(256, 2 * kWaypoints)));
     if (c.aux) aux = register_module("aux", nn::Linear(256 + 64, kLights + kReasons + 1));
@@ -66,6 +70,8 @@ struct StudentNetImpl : torch::nn::Module {
       up->push_back(nn::Conv2d(nn::Conv2dOptions(widths[3], kBevTargets, 1)));
       bev_decoder = register_module("bev_decoder", up);
     }
+    // the radar's values come normalised (MeasurementRow)
+    if (c.radar) measurement_scale = torch::cat({measurement_scale, torch::ones({kRadarValues})});
     if (!c.speed_input) measurement_scale[0] = 0.0f;  // the speed's input is zero: the net never sees it
   }
 
@@ -84,8 +90,8 @@ struct StudentNetImpl : torch::nn::Module {
   /// uint8 images [B, 3F, H, W] to the network's input range, [-0.5, 0.5].
   static torch::Tensor Normalise(const torch::Tensor& images) { return images.to(torch::kFloat32).div(255.0).sub(0.5); }
 
-  /// images: uint8 [B, 3F, H, W]; measurements: float [B, 3 + kCommands]
-  /// (speed m/s, target x, y m, command one-hot). Returns waypoints [B, K, 2] in metres.
+  /// images: uint8 [B, 3F, H, W]; measurements: float [B, MeasurementSize] (speed m/s, target
+  /// x, y m, command one-hot, the radar's normalised values). Returns waypoints [B, K, 2] in metres.
   StudentOutput forward(const torch::Tensor& images, const torch::Tensor& measurements) {
     return FromNormalised(Normalise(images), measurements);
   }
@@ -116,12 +122,19 @@ struct StudentNetImpl : torch::nn::Module {
 };
 TORCH_MODULE(StudentNet);
 
-/// Measurements row: speed, target (clamped to +-60 m), command one-hot.
-inline void MeasurementRow(float speed, const float target[2], int command, float* row) {
+/// Measurements row: speed, target (clamped to +-60 m), command one-hot; with `radar` (null:
+/// the student has none), each sector's nearness 1 - range / 60 m (0: nothing) and closing speed
+/// / 10 m/s (clamped to +-3).
+inline void MeasurementRow(float speed, const float target[2], int command, const float* radar, float* row) {
   row[0] = speed;
   row[1] = std::clamp(target[0], -60.0f, 60.0f);
   row[2] = std::clamp(target[1], -60.0f, 60.0f);
   for (int k = 0; k < kCommands; ++k) row[3 + k] = k == command ? 1.0f : 0.0f;
+  if (!radar) return;
+  for (int k = 0; k < kRadarValues / 2; ++k) {
+    row[3 + kCommands + 2 * k] = 1.0f - std::clamp(radar[2 * k] / 60.0f, 0.0f, 1.0f);
+    row[3 + kCommands + 2 * k + 1] = std::clamp(radar[2 * k + 1] / 10.0f, -3.0f, 3.0f);
+  }
 }
 
 /// torch's and OpenBLAS's threads (student.h's SetThreads, inside the plugin).

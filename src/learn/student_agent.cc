@@ -12,11 +12,13 @@ namespace {
 
 class StudentAgent : public agents::Agent {
  public:
-  explicit StudentAgent(std::unique_ptr<Policy> policy) : policy_(std::move(policy)) {}
+  /// `aeb`: the radar's emergency braking (agents::RadarEmergency) overrides the waypoints' controls.
+  StudentAgent(std::unique_ptr<Policy> policy, bool aeb) : policy_(std::move(policy)), aeb_(aeb) {}
   agents::Track track() const override { return agents::Track::kSensors; }
   agents::SensorSpec sensors() const override {
     agents::SensorSpec s;
     s.cameras = 1;
+    s.radar = true;  // the network may see it (--radar 1), student-aeb brakes on it
     return s;
   }
   void Setup(const agents::AgentConfig&) override {
@@ -55,6 +57,11 @@ class StudentAgent : public agents::Agent {
     in.command = static_cast<int>(m.command);
     in.target_point[0] = static_cast<float>(m.target_point.x);
     in.target_point[1] = static_cast<float>(m.target_point.y);
+    static_assert(kRadarValues == 2 * agents::kRadarSectors);
+    for (int k = 0; k < agents::kRadarSectors; ++k) {
+      in.radar[2 * k] = static_cast<float>(m.radar[static_cast<size_t>(k)].range_m);
+      in.radar[2 * k + 1] = static_cast<float>(m.radar[static_cast<size_t>(k)].closing_mps);
+    }
     const PolicyOutput out = policy_->Predict(in);
     waypoints_ = out.waypoints;
     // the way out of a wait with no end (a student's "inertia": stopped, it predicts staying
@@ -63,24 +70,25 @@ class StudentAgent : public agents::Agent {
     last_time_s_ = obs.time_s;
     stopped_s_ = m.speed_mps < 0.1 ? stopped_s_ + dt : 0.0;
     if (stopped_s_ > kStuck_s) creep_s_ = kCreep_s, stopped_s_ = 0.0;
+    std::vector<Vec2> path = waypoints_;
     if (creep_s_ > 0.0) {
       creep_s_ -= dt;
-      std::vector<Vec2> ahead = waypoints_;
-      const double scale = std::max(1.0, kCreep_mps * 2.0 * kWaypointDt_s / std::max(0.1, Norm(ahead[1])));
-      for (Vec2& p : ahead) p = scale * p;
-      if (Norm(ahead.back()) < 1.0) ahead = {{1.0, 0.0}, {kCreep_mps, 0.0}};  // no direction: straight on
-      return follower_.Follow(ahead, kWaypointDt_s, m.speed_mps, *obs.vehicle, m.speed_limit_mps);
+      const double scale = std::max(1.0, kCreep_mps * 2.0 * kWaypointDt_s / std::max(0.1, Norm(path[1])));
+      for (Vec2& p : path) p = scale * p;
+      if (Norm(path.back()) < 1.0) path = {{1.0, 0.0}, {kCreep_mps, 0.0}};  // no direction: straight on
     }
     // the waypoints alone drive: the stop head shapes the features in training and decides nothing
-    // (braking on it too scored no better, docs/students.md). Both ways, never faster than the
-    // lane's limit (0: none known), as the teacher (a student that takes a wide arterial for a
-    // motorway would be)
-    return follower_.Follow(waypoints_, kWaypointDt_s, m.speed_mps, *obs.vehicle, m.speed_limit_mps);
+    // (braking on it too scored no better, docs/students.md). Never faster than the lane's limit (0:
+    // none known), as the teacher (a student that takes a wide arterial for a motorway would be)
+    vehicle::Controls u = follower_.Follow(path, kWaypointDt_s, m.speed_mps, *obs.vehicle, m.speed_limit_mps);
+    if (aeb_ && agents::RadarEmergency(m.radar, path, *obs.vehicle)) u.throttle = 0.0, u.brake = 1.0;
+    return u;
   }
   const std::vector<Vec2>& waypoints() const { return waypoints_; }
 
  private:
   std::unique_ptr<Policy> policy_;
+  bool aeb_;
   std::deque<std::vector<uint8_t>> history_;
   planner::WaypointFollower follower_;
   std::vector<Vec2> waypoints_;
@@ -92,11 +100,15 @@ class StudentAgent : public agents::Agent {
 
 void RegisterStudentAgents() {
   agents::RegisterAgentKind(
-      "student", [](const std::string& path) { return std::make_unique<StudentAgent>(LoadStudent(path)); },
+      "student", [](const std::string& path) { return std::make_unique<StudentAgent>(LoadStudent(path), false); },
       "student:MODEL.pt");
   agents::RegisterAgentKind(
+      "student-aeb",
+      [](const std::string& path) { return std::make_unique<StudentAgent>(LoadStudent(path), true); },
+      "student-aeb:MODEL.pt");
+  agents::RegisterAgentKind(
       "torchscript",
-      [](const std::string& path) { return std::make_unique<StudentAgent>(LoadTorchScript(path)); },
+      [](const std::string& path) { return std::make_unique<StudentAgent>(LoadTorchScript(path), false); },
       "torchscript:MODEL.pt");
 }
 

@@ -33,7 +33,8 @@ Batch MakeBatch(const FrameSet& d, const StudentConfig& c, const std::vector<int
   const size_t bytes = static_cast<size_t>(d.width) * d.height * 3;
   Batch out;
   torch::Tensor raw = torch::empty({b, f, d.height, d.width, 3}, torch::kUInt8);
-  out.measurements = torch::empty({b, 3 + kCommands});
+  const int row = MeasurementSize(c);
+  out.measurements = torch::empty({b, row});
   out.waypoints = torch::empty({b, kWaypoints, 2});
   out.light = torch::empty({b}, torch::kInt64);
   out.reason = torch::empty({b}, torch::kInt64);
@@ -48,7 +49,8 @@ Batch MakeBatch(const FrameSet& d, const StudentConfig& c, const std::vector<int
       const int64_t src = std::max(d.first[i], i - (f - 1 - j) * c.history_gap);
       std::memcpy(img + (k * f + j) * bytes, d.image(src), bytes);
     }
-    MeasurementRow(d.speed[i], &d.target[2 * i], d.command[i], m + k * (3 + kCommands));
+    MeasurementRow(d.speed[i], &d.target[2 * i], d.command[i], c.radar ? &d.radar[kRadarValues * i] : nullptr,
+                   m + k * row);
     std::memcpy(w + k * 2 * kWaypoints, &d.waypoints[2 * kWaypoints * i], sizeof(float) * 2 * kWaypoints);
     out.light.data_ptr<int64_t>()[k] = std::clamp<int64_t>(d.light[i], 0, kLights - 1);
     out.reason.data_ptr<int64_t>()[k] = std::clamp<int64_t>(d.reason[i], 0, kReasons - 1);
@@ -95,7 +97,8 @@ TrainResult TorchTrain(const TrainOptions& o, const TrainProgress& progress) {
   torch::manual_seed(o.seed);
   TrainResult r;
   const double t0 = Now();
-  const FrameSet d = LoadFrames(o.data, o.max_frames, o.student.width, o.student.height, o.student.bev_aux);
+  const FrameSet d =
+      LoadFrames(o.data, o.max_frames, o.student.width, o.student.height, o.student.bev_aux, o.student.radar);
   r.load_s = Now() - t0;
   r.episodes = static_cast<int64_t>(d.episode_files.size());
   r.dataset_mb = (d.images.size() + d.bev.size() + 4.0 * (d.speed.size() * 3 + d.waypoints.size())) / 1e6;
@@ -121,9 +124,9 @@ TrainResult TorchTrain(const TrainOptions& o, const TrainProgress& progress) {
     net = LoadStudentNet(o.init, &init);
     if (init.history != config.history || init.history_gap != config.history_gap ||
         init.channels != config.channels || init.speed_input != config.speed_input ||
-        init.bev_aux != config.bev_aux) {
+        init.bev_aux != config.bev_aux || init.radar != config.radar) {
       throw InputError(o.init + ": --init checkpoint has another architecture (history/channels/speed input/BEV "
-                       "decoder) than asked");
+                       "decoder/radar) than asked");
     }
   }
   torch::optim::AdamW opt(net->parameters(), torch::optim::AdamWOptions(o.lr).weight_decay(1e-4));

@@ -73,8 +73,12 @@ for e in m['episodes']:
     assert f['camera/front'][T - 1].std() > 5, 'a blank picture'
     assert f.attrs['route'].decode() == e['route']
     assert f['measurements/command'].dtype == np.int8
+    r = f['measurements/radar'][:]  # 9 sectors x (range m, closing m/s)
+    assert r.shape == (T, 9, 2) and r.dtype == np.float32 and (r[:, :, 0] > 0).all() and (r[:, :, 0] <= 60).all()
+    assert (r[:, :, 1][r[:, :, 0] == 60] == 0).all(), 'a closing speed without a return'
     g = h5py.File(sys.argv[2] + '/' + e['file'], 'r')
-    for k in ['camera/front', 'bev', 'teacher/controls', 'teacher/waypoints', 'measurements/target_point']:
+    for k in ['camera/front', 'bev', 'teacher/controls', 'teacher/waypoints', 'measurements/target_point',
+              'measurements/radar']:
         assert np.array_equal(f[k][:], g[k][:]), k + ' differs between 2 workers and 1'
 print('ok')
 )";

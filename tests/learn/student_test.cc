@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "learn/frames.h"
+#include "roadschool/agents/agent.h"
 #include "roadschool/learn/student.h"
 #include "test_util.h"
 
@@ -48,13 +49,16 @@ class Students : public ::testing::Test {
   }
 
   // a fixed input: a gradient picture, 4 m/s, a target ahead-left, command LEFT
-  static std::vector<Vec2> Probe(Policy& p, float speed_mps = 4.0f) {
+  static std::vector<Vec2> Probe(Policy& p, float speed_mps = 4.0f, float radar_range_m = 60.0f) {
     const StudentConfig& c = p.config();
     std::vector<uint8_t> img(static_cast<size_t>(c.width) * c.height * 3);
     for (size_t i = 0; i < img.size(); ++i) img[i] = static_cast<uint8_t>((i * 7) % 256);
     StudentInput in;
     for (int k = 0; k < c.frames(); ++k) in.frames.push_back(img.data());
     in.speed_mps = speed_mps, in.command = 1, in.target_point[0] = 20.0f, in.target_point[1] = 5.0f;
+    for (int k = 0; k < kRadarValues / 2; ++k) {  // every sector the same return (60 m: nothing)
+      in.radar[2 * k] = radar_range_m, in.radar[2 * k + 1] = radar_range_m < 60.0f ? speed_mps : 0.0f;
+    }
     return p.Predict(in).waypoints;
   }
 
@@ -141,6 +145,39 @@ TEST_F(Students, TrainVerbWritesLogCurveAndTheStudentDrives) {
   const auto& records = j["_checkpoint"]["records"];
   ASSERT_EQ(records.size(), 3u);
   for (const auto& rec : records) EXPECT_EQ(rec["status"].get<std::string>().find("crashed"), std::string::npos) << rec["status"];
+}
+
+// student-aeb: the same student, braking in full when the radar sees something in its path within
+// 1.5 s; student: the waypoints alone
+TEST_F(Students, TheEmergencyBrakeOverridesTheWaypointsForWhatTheRadarSees) {
+  TrainOptions o = Small("aeb.pt");
+  o.epochs = 1;
+  Train(o);
+  RegisterStudentAgents();
+  const std::unique_ptr<agents::Agent> plain = agents::MakeAgent("student:" + o.out),
+                                       aeb = agents::MakeAgent("student-aeb:" + o.out);
+  std::vector<render::Image> cameras(1);
+  cameras[0].width = kCameraWidth, cameras[0].height = kCameraHeight;
+  cameras[0].rgb.assign(static_cast<size_t>(kCameraWidth) * kCameraHeight * 3, 90);
+  const vehicle::VehicleParams car;
+  agents::Observation obs;
+  obs.cameras = &cameras;
+  obs.vehicle = &car;
+  obs.measurements.speed_mps = 8.0;
+  obs.measurements.target_point = {30.0, 0.0};
+  for (agents::Agent* a : {plain.get(), aeb.get()}) a->Setup({});
+  // a clear road: the two drive alike
+  const vehicle::Controls p0 = plain->RunStep(obs, 0.0), a0 = aeb->RunStep(obs, 0.0);
+  EXPECT_EQ(p0.throttle, a0.throttle);
+  EXPECT_EQ(p0.brake, a0.brake);
+  EXPECT_LT(a0.brake, 1.0);
+  // something 6 m dead ahead, closing at 8 m/s (0.75 s): full brake, and only with the radar's
+  obs.time_s = 0.05;
+  obs.measurements.radar[agents::kRadarSectors / 2] = {6.0, 0.0, 8.0};
+  const vehicle::Controls p1 = plain->RunStep(obs, 0.05), a1 = aeb->RunStep(obs, 0.05);
+  EXPECT_EQ(a1.brake, 1.0);
+  EXPECT_EQ(a1.throttle, 0.0);
+  EXPECT_EQ(p1.brake, p0.brake);  // the untrained-ish net's waypoints do not see the radar
 }
 
 // the camera as it is by default (256 x 144, a deeper encoder); --resolution half averages it 2 x 2
@@ -231,6 +268,38 @@ std::pair<bool, std::string> Python(const std::string& args) {
   std::string out;
   while (fgets(buf, sizeof buf, pipe)) out += buf;
   return {pclose(pipe) == 0, out};
+}
+
+TEST_F(Students, TheRadarStudentReadsTheRadarAndDataWithoutItIsRefused) {
+  TrainOptions with = Small("radar.pt"), without = Small("no_radar.pt");
+  with.epochs = without.epochs = 1;
+  with.student.radar = true;
+  Train(with), Train(without);
+  const std::unique_ptr<Policy> a = LoadStudent(with.out), b = LoadStudent(without.out);
+  EXPECT_TRUE(a->config().radar);
+  EXPECT_FALSE(b->config().radar);
+  const auto diff = [](const std::vector<Vec2>& p, const std::vector<Vec2>& q) {
+    double d = 0;
+    for (size_t i = 0; i < p.size(); ++i) d += std::abs(p[i].x - q[i].x) + std::abs(p[i].y - q[i].y);
+    return d;
+  };
+  EXPECT_GT(diff(Probe(*a, 4.0f, 60.0f), Probe(*a, 4.0f, 5.0f)), 1e-4);  // a return 5 m ahead changes its plan
+  EXPECT_EQ(diff(Probe(*b, 4.0f, 60.0f), Probe(*b, 4.0f, 5.0f)), 0.0);   // and no other student's
+  // an episode without the radar (collected before it): a one-line error naming the file
+  const fs::path old = dir_ / "old";
+  fs::create_directories(old);
+  fs::path episode;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir_ / "data")) {
+    if (e.path().extension() == ".h5") episode = e.path();
+  }
+  const auto [ok, out] = Python("-c \"import h5py, shutil, sys; shutil.copy(sys.argv[1], sys.argv[2]); "
+                                "del h5py.File(sys.argv[2], 'r+')['measurements/radar']\" " +
+                                episode.string() + " " + (old / "old.h5").string());
+  ASSERT_TRUE(ok) << out;
+  const auto r = RunCli("train --radar 1 --epochs 1 --data " + old.string() + " --out " + (dir_ / "r.pt").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("old.h5: no measurements/radar"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir_ / "r.pt"));
 }
 
 TEST_F(Students, TorchScriptFromPythonGivesPythonsOutputAndDrives) {

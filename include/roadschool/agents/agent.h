@@ -4,6 +4,7 @@
 // destroy(). An agent declares its track; the evaluator refuses an agent that
 // asks for privileged state on the sensors track, at setup.
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <stdexcept>
@@ -47,7 +48,31 @@ struct SensorSpec {
   bool privileged = false;  // the full WorldModel and WorldState (teacher only)
   bool bev = false;         // bird's-eye semantic view (renderer)
   int cameras = 0;          // cameras of the renderer's rig, the front one first
+  bool radar = false;       // the front radar's scan in Measurements::radar
 };
+
+/// A front radar, as a real car's adaptive cruise control and emergency braking have: the
+/// field ahead of the front bumper (kRadarFov_deg wide, kRadarRange_m deep) in kRadarSectors
+/// sectors, each giving its nearest return. A sensor of the sensors track, not privileged.
+inline constexpr int kRadarSectors = 9;
+inline constexpr double kRadarFov_deg = 72.0, kRadarRange_m = 60.0;
+struct RadarReturn {
+  double range_m = kRadarRange_m;  // [m] from the front bumper; kRadarRange_m: nothing
+  double bearing_rad = 0.0;        // [rad] of the return, left positive
+  double closing_mps = 0.0;        // [m/s] the speed at which it comes nearer (negative: it draws away)
+};
+/// Sectors from the right (bearing -kRadarFov_deg / 2) to the left, kRadarFov_deg / kRadarSectors each.
+using RadarScan = std::array<RadarReturn, kRadarSectors>;
+/// The radar's returns from the background actors' footprints (vehicles and pedestrians on the
+/// ego's level; the nearest edge of a footprint in a sector hides what is behind it).
+RadarScan ReadRadar(const sim::WorldModel& model, const sim::WorldState& state);
+
+/// Automatic emergency braking on the radar, as a real car's: true when a return lies in the
+/// corridor of `path` (ego frame from the car's centre: the points it means to drive through,
+/// straight on past the last; half the car's width + 0.4 m either side) and would be reached
+/// within `ttc_s` at its closing speed.
+bool RadarEmergency(const RadarScan& scan, const std::vector<Vec2>& path, const vehicle::VehicleParams& vehicle,
+                    double ttc_s = 1.5);
 
 /// A real car's measurements.
 struct Measurements {
@@ -58,6 +83,7 @@ struct Measurements {
   /// [m/s] the legal limit of the route's lane here, as a navigation map gives
   /// it (and Intelligent Speed Assistance uses it); 0: none known
   double speed_limit_mps = 0.0;
+  RadarScan radar;              // the front radar (empty unless the agent asked for it)
 };
 
 /// One step's observation. Privileged pointers are null unless the agent asked
@@ -121,7 +147,7 @@ class AgentDriver : public sim::Driver {
   Agent* agent_;
   std::vector<PlanPoint> plan_;
   Observation obs_;
-  bool privileged_;
+  bool privileged_, radar_;
   size_t next_ = 0;  // index of the next plan point ahead
   struct Views;      // the renderer, when the agent asks for cameras
   std::unique_ptr<Views> views_;

@@ -7,6 +7,8 @@
 #include <memory>
 #include <string>
 
+#include "roadschool/agents/agent.h"
+
 namespace roadschool::learn {
 
 /// What an episode file says of itself (HDF5 attributes of the root group).
@@ -28,6 +30,8 @@ struct Sample {
   float speed_mps = 0.0f;
   int8_t command = 0;               // agents::Command
   float target_point[2] = {0, 0};   // [m] ego frame
+  /// the front radar, a sector at a time from the right: range [m], closing speed [m/s]
+  float radar[2 * agents::kRadarSectors] = {};
   int8_t light_ahead = 0;           // 0 none, 1 red, 2 amber, 3 green (the next light of the route within 50 m)
   float controls[3] = {0, 0, 0};    // the teacher's steer, throttle, brake
   const float* waypoints = nullptr; // [waypoints, 2] ego frame

@@ -23,6 +23,7 @@ inline constexpr int kHalfWidth = kCameraWidth / 2, kHalfHeight = kCameraHeight 
 inline constexpr int kWaypoints = 8;
 inline constexpr double kWaypointDt_s = 0.5;
 inline constexpr int kCommands = 6;  // agents::Command
+inline constexpr int kRadarValues = 2 * 9;  // agents::kRadarSectors x (range, closing speed)
 
 /// 2 x 2 box average of an RGB image (H, W even) into out (H/2, W/2, 3).
 void Downsample2x(const uint8_t* rgb, int width, int height, uint8_t* out);
@@ -48,6 +49,9 @@ struct StudentConfig {
   /// never run when driving. Off by default: it did not help (docs/students.md). Checkpoints
   /// without the key had none.
   bool bev_aux = false;
+  /// The network sees the front radar (agents::ReadRadar: each sector's nearest range and closing
+  /// speed) beside speed, target point and command. Checkpoints without the key had none.
+  bool radar = false;
   /// The rest of the training record (data, epochs, losses, time), as text.
   std::map<std::string, std::string> info;
   int frames() const { return history + 1; }
@@ -60,6 +64,7 @@ struct StudentInput {
   float speed_mps = 0.0f;
   int command = 0;
   float target_point[2] = {0, 0};  // [m] ego frame
+  float radar[kRadarValues] = {};  // the front radar a sector at a time from the right: range [m], closing [m/s]
 };
 
 /// What a policy predicts for a step.
@@ -137,9 +142,10 @@ double MeasureTrainImagesPerSecond(const StudentConfig& config, int batch, int s
 /// the plumbing, never a result.
 void WriteUntrainedStudent(const StudentConfig& config, uint64_t seed, const std::string& path);
 
-/// Adds the agents "student:PATH.pt" (LoadStudent) and "torchscript:PATH.pt"
-/// (LoadTorchScript) to agents::MakeAgent. Both are sensors-track agents: the
-/// front camera, speed, the navigation command and target point, nothing more.
+/// Adds the agents "student:PATH.pt" (LoadStudent), "student-aeb:PATH.pt" (the same with the
+/// radar's emergency braking over its controls, agents::RadarEmergency) and "torchscript:PATH.pt"
+/// (LoadTorchScript) to agents::MakeAgent. All are sensors-track agents: the front camera and
+/// radar, speed, the navigation command and target point, nothing more.
 /// Each uses one torch thread (an evaluation worker a core).
 void RegisterStudentAgents();
 
