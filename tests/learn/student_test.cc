@@ -24,6 +24,13 @@ namespace fs = std::filesystem;
 using roadschool::testing::RunCli;
 using roadschool::testing::Source;
 
+// the L1 distance of two predictions [m]
+double L1(const std::vector<Vec2>& p, const std::vector<Vec2>& q) {
+  double d = 0;
+  for (size_t i = 0; i < p.size(); ++i) d += std::abs(p[i].x - q[i].x) + std::abs(p[i].y - q[i].y);
+  return d;
+}
+
 class Students : public ::testing::Test {
  protected:
   // one small dataset for every test: the smoke suite's first 150 steps of each route
@@ -73,13 +80,8 @@ TEST_F(Students, SameSeedGivesTheSameModelAnotherSeedAnother) {
   const std::vector<Vec2> pa = Probe(*LoadStudent(a.out)), pb = Probe(*LoadStudent(b.out)),
                           pc = Probe(*LoadStudent(c.out));
   ASSERT_EQ(pa.size(), static_cast<size_t>(kWaypoints));
-  double same = 0, other = 0;
-  for (size_t i = 0; i < pa.size(); ++i) {
-    same += std::abs(pa[i].x - pb[i].x) + std::abs(pa[i].y - pb[i].y);
-    other += std::abs(pa[i].x - pc[i].x) + std::abs(pa[i].y - pc[i].y);
-  }
-  EXPECT_EQ(same, 0.0);
-  EXPECT_GT(other, 1e-4);
+  EXPECT_EQ(L1(pa, pb), 0.0);
+  EXPECT_GT(L1(pa, pc), 1e-4);
 }
 
 TEST_F(Students, TheLossFallsAndTheCheckpointHoldsItsConfig) {
@@ -110,13 +112,8 @@ TEST_F(Students, WithoutSpeedInputThePredictionIgnoresTheSpeed) {
   const std::unique_ptr<Policy> b = LoadStudent(blind.out), s = LoadStudent(seeing.out);
   EXPECT_FALSE(b->config().speed_input);
   EXPECT_TRUE(s->config().speed_input);
-  const auto diff = [](const std::vector<Vec2>& p, const std::vector<Vec2>& q) {
-    double d = 0;
-    for (size_t i = 0; i < p.size(); ++i) d += std::abs(p[i].x - q[i].x) + std::abs(p[i].y - q[i].y);
-    return d;
-  };
-  EXPECT_EQ(diff(Probe(*b, 2.0f), Probe(*b, 12.0f)), 0.0);
-  EXPECT_GT(diff(Probe(*s, 2.0f), Probe(*s, 12.0f)), 1e-4);
+  EXPECT_EQ(L1(Probe(*b, 2.0f), Probe(*b, 12.0f)), 0.0);
+  EXPECT_GT(L1(Probe(*s, 2.0f), Probe(*s, 12.0f)), 1e-4);
 }
 
 TEST_F(Students, TrainVerbWritesLogCurveAndTheStudentDrives) {
@@ -278,13 +275,8 @@ TEST_F(Students, TheRadarStudentReadsTheRadarAndDataWithoutItIsRefused) {
   const std::unique_ptr<Policy> a = LoadStudent(with.out), b = LoadStudent(without.out);
   EXPECT_TRUE(a->config().radar);
   EXPECT_FALSE(b->config().radar);
-  const auto diff = [](const std::vector<Vec2>& p, const std::vector<Vec2>& q) {
-    double d = 0;
-    for (size_t i = 0; i < p.size(); ++i) d += std::abs(p[i].x - q[i].x) + std::abs(p[i].y - q[i].y);
-    return d;
-  };
-  EXPECT_GT(diff(Probe(*a, 4.0f, 60.0f), Probe(*a, 4.0f, 5.0f)), 1e-4);  // a return 5 m ahead changes its plan
-  EXPECT_EQ(diff(Probe(*b, 4.0f, 60.0f), Probe(*b, 4.0f, 5.0f)), 0.0);   // and no other student's
+  EXPECT_GT(L1(Probe(*a, 4.0f, 60.0f), Probe(*a, 4.0f, 5.0f)), 1e-4);  // a return 5 m ahead changes its plan
+  EXPECT_EQ(L1(Probe(*b, 4.0f, 60.0f), Probe(*b, 4.0f, 5.0f)), 0.0);   // and no other student's
   // an episode without the radar (collected before it): a one-line error naming the file
   const fs::path old = dir_ / "old";
   fs::create_directories(old);
