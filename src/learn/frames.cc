@@ -139,7 +139,6 @@ FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames,
       }
     }
     if (radar) {
-      H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
       if (H5Lexists(ep.file, "measurements/radar", H5P_DEFAULT) <= 0) {
         throw InputError(path + ": no measurements/radar (collected before the radar: collect it again, or train "
                                 "with --radar 0)");

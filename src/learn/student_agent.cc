@@ -70,18 +70,20 @@ class StudentAgent : public agents::Agent {
     last_time_s_ = obs.time_s;
     stopped_s_ = m.speed_mps < 0.1 ? stopped_s_ + dt : 0.0;
     if (stopped_s_ > kStuck_s) creep_s_ = kCreep_s, stopped_s_ = 0.0;
-    std::vector<Vec2> path = waypoints_;
+    const std::vector<Vec2>* path = &waypoints_;
     if (creep_s_ > 0.0) {
       creep_s_ -= dt;
-      const double scale = std::max(1.0, kCreep_mps * 2.0 * kWaypointDt_s / std::max(0.1, Norm(path[1])));
-      for (Vec2& p : path) p = scale * p;
-      if (Norm(path.back()) < 1.0) path = {{1.0, 0.0}, {kCreep_mps, 0.0}};  // no direction: straight on
+      creep_ = waypoints_;
+      const double scale = std::max(1.0, kCreep_mps * 2.0 * kWaypointDt_s / std::max(0.1, Norm(creep_[1])));
+      for (Vec2& p : creep_) p = scale * p;
+      if (Norm(creep_.back()) < 1.0) creep_ = {{1.0, 0.0}, {kCreep_mps, 0.0}};  // no direction: straight on
+      path = &creep_;
     }
     // the waypoints alone drive: the stop head shapes the features in training and decides nothing
     // (braking on it too scored no better, docs/students.md). Never faster than the lane's limit (0:
     // none known), as the teacher (a student that takes a wide arterial for a motorway would be)
-    vehicle::Controls u = follower_.Follow(path, kWaypointDt_s, m.speed_mps, *obs.vehicle, m.speed_limit_mps);
-    if (aeb_ && agents::RadarEmergency(m.radar, path, *obs.vehicle)) u.throttle = 0.0, u.brake = 1.0;
+    vehicle::Controls u = follower_.Follow(*path, kWaypointDt_s, m.speed_mps, *obs.vehicle, m.speed_limit_mps);
+    if (aeb_ && agents::RadarEmergency(m.radar, *path, *obs.vehicle)) u.throttle = 0.0, u.brake = 1.0;
     return u;
   }
   const std::vector<Vec2>& waypoints() const { return waypoints_; }
@@ -91,7 +93,7 @@ class StudentAgent : public agents::Agent {
   bool aeb_;
   std::deque<std::vector<uint8_t>> history_;
   planner::WaypointFollower follower_;
-  std::vector<Vec2> waypoints_;
+  std::vector<Vec2> waypoints_, creep_;  // the network's; scaled to the creep's speed while creeping
   static constexpr double kStuck_s = 30.0, kCreep_s = 1.5, kCreep_mps = 2.0;
   double stopped_s_ = 0.0, creep_s_ = 0.0, last_time_s_ = -1.0;  // [s] stopped so far; creeping still due
 };

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <iterator>
 #include <string>
@@ -53,6 +54,16 @@ class Students : public ::testing::Test {
     o.frame_stride = 3;
     o.threads = 2;
     return o;
+  }
+
+  // two students of one epoch, the first with `change` to its config, the second without
+  static std::pair<std::unique_ptr<Policy>, std::unique_ptr<Policy>> TrainPair(
+      const std::string& name, const std::function<void(StudentConfig&)>& change) {
+    TrainOptions with = Small(name + ".pt"), without = Small(name + "_not.pt");
+    with.epochs = without.epochs = 1;
+    change(with.student);
+    Train(with), Train(without);
+    return {LoadStudent(with.out), LoadStudent(without.out)};
   }
 
   // a fixed input: a gradient picture, 4 m/s, a target ahead-left, command LEFT
@@ -105,11 +116,7 @@ TEST_F(Students, TheLossFallsAndTheCheckpointHoldsItsConfig) {
 }
 
 TEST_F(Students, WithoutSpeedInputThePredictionIgnoresTheSpeed) {
-  TrainOptions blind = Small("blind.pt"), seeing = Small("seeing.pt");
-  blind.epochs = seeing.epochs = 1;
-  blind.student.speed_input = false;
-  Train(blind), Train(seeing);
-  const std::unique_ptr<Policy> b = LoadStudent(blind.out), s = LoadStudent(seeing.out);
+  const auto [b, s] = TrainPair("blind", [](StudentConfig& c) { c.speed_input = false; });
   EXPECT_FALSE(b->config().speed_input);
   EXPECT_TRUE(s->config().speed_input);
   EXPECT_EQ(L1(Probe(*b, 2.0f), Probe(*b, 12.0f)), 0.0);
@@ -268,11 +275,7 @@ std::pair<bool, std::string> Python(const std::string& args) {
 }
 
 TEST_F(Students, TheRadarStudentReadsTheRadarAndDataWithoutItIsRefused) {
-  TrainOptions with = Small("radar.pt"), without = Small("no_radar.pt");
-  with.epochs = without.epochs = 1;
-  with.student.radar = true;
-  Train(with), Train(without);
-  const std::unique_ptr<Policy> a = LoadStudent(with.out), b = LoadStudent(without.out);
+  const auto [a, b] = TrainPair("radar", [](StudentConfig& c) { c.radar = true; });
   EXPECT_TRUE(a->config().radar);
   EXPECT_FALSE(b->config().radar);
   EXPECT_GT(L1(Probe(*a, 4.0f, 60.0f), Probe(*a, 4.0f, 5.0f)), 1e-4);  // a return 5 m ahead changes its plan
