@@ -225,11 +225,7 @@ class Recorder : public sim::Driver {
     x.command = static_cast<int8_t>(m.command);
     x.target_point[0] = static_cast<float>(m.target_point.x);
     x.target_point[1] = static_cast<float>(m.target_point.y);
-    const agents::RadarScan radar = agents::ReadRadar(model, s);  // the student's sensor, recorded
-    for (int k = 0; k < agents::kRadarSectors; ++k) {
-      x.radar[2 * k] = static_cast<float>(radar[static_cast<size_t>(k)].range_m);
-      x.radar[2 * k + 1] = static_cast<float>(radar[static_cast<size_t>(k)].closing_mps);
-    }
+    agents::RadarValues(agents::ReadRadar(model, s), x.radar);  // the students' sensor, recorded
     x.light_ahead = LightAhead(model_, s);
     x.controls[0] = static_cast<float>(c.steer);
     x.controls[1] = static_cast<float>(c.throttle);

@@ -89,6 +89,12 @@ void Attr(hid_t obj, const char* name, double value) {
 struct EpisodeWriter::Impl {
   hid_t file = -1;
   Column camera, bev, speed, command, target, radar, light, controls, waypoints, reason, noise, driver;
+  void CloseColumns() {
+    for (Column* c : {&camera, &bev, &speed, &command, &target, &radar, &light, &controls, &waypoints, &reason,
+                      &noise, &driver}) {
+      c->Close();
+    }
+  }
 };
 
 EpisodeWriter::EpisodeWriter(const std::string& path, const EpisodeMeta& m)
@@ -133,10 +139,7 @@ EpisodeWriter::EpisodeWriter(const std::string& path, const EpisodeMeta& m)
 EpisodeWriter::~EpisodeWriter() {
   Impl& d = *impl_;
   if (d.file >= 0) {  // never closed: the temporary goes, nothing half-written is left
-    for (Column* c : {&d.camera, &d.bev, &d.speed, &d.command, &d.target, &d.radar, &d.light, &d.controls, &d.waypoints,
-                      &d.reason, &d.noise, &d.driver}) {
-      c->Close();
-    }
+    d.CloseColumns();
     H5Fclose(d.file);
     std::error_code ec;
     std::filesystem::remove(tmp_, ec);
@@ -147,7 +150,8 @@ void EpisodeWriter::Append(const Sample& s) {
   Impl& d = *impl_;
   const hsize_t n = static_cast<hsize_t>(steps_);
   const bool ok = d.camera.Append(n, s.camera) && d.bev.Append(n, s.bev) && d.speed.Append(n, &s.speed_mps) &&
-                  d.command.Append(n, &s.command) && d.target.Append(n, s.target_point) && d.radar.Append(n, s.radar) &&
+                  d.command.Append(n, &s.command) && d.target.Append(n, s.target_point) &&
+                  d.radar.Append(n, s.radar) &&
                   d.light.Append(n, &s.light_ahead) && d.controls.Append(n, s.controls) &&
                   d.waypoints.Append(n, s.waypoints) && d.reason.Append(n, &s.reason) &&
                   d.noise.Append(n, &s.noise) && d.driver.Append(n, &s.driver);
@@ -158,10 +162,7 @@ void EpisodeWriter::Append(const Sample& s) {
 void EpisodeWriter::Close() {
   Impl& d = *impl_;
   if (d.file < 0) return;
-  for (Column* c : {&d.camera, &d.bev, &d.speed, &d.command, &d.target, &d.radar, &d.light, &d.controls, &d.waypoints,
-                    &d.reason, &d.noise, &d.driver}) {
-    c->Close();
-  }
+  d.CloseColumns();
   const herr_t err = H5Fclose(d.file);
   d.file = -1;
   if (err < 0) throw InputError(path_ + ": closing the episode file failed");

@@ -58,10 +58,7 @@ class StudentAgent : public agents::Agent {
     in.target_point[0] = static_cast<float>(m.target_point.x);
     in.target_point[1] = static_cast<float>(m.target_point.y);
     static_assert(kRadarValues == 2 * agents::kRadarSectors);
-    for (int k = 0; k < agents::kRadarSectors; ++k) {
-      in.radar[2 * k] = static_cast<float>(m.radar[static_cast<size_t>(k)].range_m);
-      in.radar[2 * k + 1] = static_cast<float>(m.radar[static_cast<size_t>(k)].closing_mps);
-    }
+    agents::RadarValues(m.radar, in.radar);
     const PolicyOutput out = policy_->Predict(in);
     waypoints_ = out.waypoints;
     // the way out of a wait with no end (a student's "inertia": stopped, it predicts staying

@@ -66,6 +66,9 @@ using RadarScan = std::array<RadarReturn, kRadarSectors>;
 /// The radar's returns from the background actors' footprints (vehicles and pedestrians on the
 /// ego's level; the nearest edge of a footprint in a sector hides what is behind it).
 RadarScan ReadRadar(const sim::WorldModel& model, const sim::WorldState& state);
+/// The scan as the datasets and the students keep it: 2 * kRadarSectors floats, a sector at a
+/// time from the right, range [m] and closing speed [m/s].
+void RadarValues(const RadarScan& scan, float* out);
 
 /// Automatic emergency braking on the radar, as a real car's: true when a return lies in the
 /// corridor of `path` (ego frame from the car's centre: the points it means to drive through,
