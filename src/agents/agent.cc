@@ -159,8 +159,9 @@ void CheckTrack(const Agent& agent, Track run_track, const std::string& agent_na
 struct AgentDriver::Views {
   render::Renderer renderer;
   std::vector<render::Image> cameras;
-  Views(const sim::WorldModel& model, int count) : renderer(model, Rig(count)), cameras(count) {}
-  static render::RenderConfig Rig(int count) {
+  Views(const sim::WorldModel& model, int count, bool tele)
+      : renderer(model, Rig(count, tele)), cameras(static_cast<size_t>(count + (tele ? 1 : 0))) {}
+  static render::RenderConfig Rig(int count, bool tele) {
     // the standard rig in order: front, left, right, rear, front_wide
     const std::vector<std::string> names = render::CameraNames();
     if (count > static_cast<int>(names.size())) {
@@ -170,6 +171,7 @@ struct AgentDriver::Views {
     render::RenderConfig c;
     c.cameras.clear();
     for (int i = 0; i < count; ++i) c.cameras.push_back(render::NamedCamera(names[static_cast<size_t>(i)]));
+    if (tele) c.cameras.push_back(render::NamedCamera("tele"));
     return c;
   }
 };
@@ -180,11 +182,14 @@ AgentDriver::AgentDriver(Agent* agent, const sim::WorldModel& model, const std::
   obs_.plan = &plan_;
   obs_.vehicle = &model.vehicle;
   const int cameras = agent->sensors().cameras;
+  const bool tele = agent->sensors().tele;
   if (given) {
-    if (static_cast<int>(given->size()) < cameras) throw InputError("the agent asks for more cameras than given");
+    if (static_cast<int>(given->size()) < cameras + (tele ? 1 : 0)) {
+      throw InputError("the agent asks for more cameras than given");
+    }
     obs_.cameras = given;
-  } else if (cameras > 0) {
-    views_ = std::make_unique<Views>(model, cameras);
+  } else if (cameras > 0 || tele) {
+    views_ = std::make_unique<Views>(model, cameras, tele);
     obs_.cameras = &views_->cameras;
   }
 }

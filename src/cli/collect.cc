@@ -200,12 +200,13 @@ class Recorder : public sim::Driver {
            learn::EpisodeWriter* writer, std::unique_ptr<agents::Agent> student = nullptr, double beta = 1.0,
            uint64_t mix_seed = 0)
       : model_(model), renderer_(model, views), driver_(&teacher_, model), perturber_(perturber),
-        writer_(writer), cameras_(1), student_(std::move(student)), beta_(beta), mix_(mix_seed) {
+        writer_(writer), cameras_(2), student_(std::move(student)), beta_(beta), mix_(mix_seed) {
     if (student_) student_driver_ = std::make_unique<agents::AgentDriver>(student_.get(), model, &cameras_);
   }
   vehicle::Controls Act(const sim::WorldModel& model, const sim::WorldState& s) override {
     render::Image& camera = cameras_.front();
     renderer_.RenderCamera(s, 0, &camera);
+    renderer_.RenderCamera(s, 1, &cameras_[1]);  // the tele
     renderer_.RenderBev(s, &bev_);
     const vehicle::Controls c = driver_.Act(model, s);  // the label: the teacher's, from this state
     vehicle::Controls executed = perturber_.Apply(c, s.ego.speed_mps);
@@ -220,6 +221,7 @@ class Recorder : public sim::Driver {
     const agents::Measurements& m = driver_.last_measurements();
     learn::Sample x;
     x.camera = camera.rgb.data();
+    x.tele = cameras_[1].rgb.data();
     x.bev = bev_.data.data();
     x.speed_mps = static_cast<float>(m.speed_mps);
     x.command = static_cast<int8_t>(m.command);
@@ -256,7 +258,7 @@ class Recorder : public sim::Driver {
   Perturber perturber_;
   learn::EpisodeWriter* writer_;
   int64_t noise_steps_ = 0, student_steps_ = 0;
-  std::vector<render::Image> cameras_;
+  std::vector<render::Image> cameras_;  // the front camera and the tele (which a student may ask for)
   render::BevImage bev_;
   std::unique_ptr<agents::Agent> student_;
   std::unique_ptr<agents::AgentDriver> student_driver_;
@@ -292,7 +294,9 @@ EpisodeResult CollectEpisode(const io::Suite& suite, size_t route_index, int rep
   meta.repetition = rep;
   meta.dt_s = model.dt_s;
   // the sizes are the renderer's defaults (the Recorder renders with them)
+  views.cameras.push_back(render::NamedCamera("tele"));
   meta.camera_width = views.cameras.front().width_px, meta.camera_height = views.cameras.front().height_px;
+  meta.tele_width = views.cameras[1].width_px, meta.tele_height = views.cameras[1].height_px;
   meta.bev_channels = render::kBevChannelCount;
   meta.bev_height = views.bev.height_px, meta.bev_width = views.bev.width_px;
   meta.config_json = config.Json();

@@ -51,6 +51,7 @@ struct Column {
     return err >= 0;
   }
 
+  bool open() const { return set >= 0; }
   void Close() {
     if (set >= 0) H5Dclose(set);
     set = -1;
@@ -88,9 +89,9 @@ void Attr(hid_t obj, const char* name, double value) {
 
 struct EpisodeWriter::Impl {
   hid_t file = -1;
-  Column camera, bev, speed, command, target, radar, light, controls, waypoints, reason, noise, driver;
+  Column camera, tele, bev, speed, command, target, radar, light, controls, waypoints, reason, noise, driver;
   void CloseColumns() {
-    for (Column* c : {&camera, &bev, &speed, &command, &target, &radar, &light, &controls, &waypoints, &reason,
+    for (Column* c : {&camera, &tele, &bev, &speed, &command, &target, &radar, &light, &controls, &waypoints, &reason,
                       &noise, &driver}) {
       c->Close();
     }
@@ -108,6 +109,10 @@ EpisodeWriter::EpisodeWriter(const std::string& path, const EpisodeMeta& m)
   if (d.file < 0) throw InputError(path + ": cannot create the episode file (is the folder writable?)");
   const hsize_t ch = m.camera_height, cw = m.camera_width;
   d.camera.Create(d.file, "camera/front", H5T_NATIVE_UINT8, {ch, cw, 3}, true);
+  if (m.tele_width > 0) {
+    const hsize_t th = m.tele_height, tw = m.tele_width;
+    d.tele.Create(d.file, "camera/tele", H5T_NATIVE_UINT8, {th, tw, 3}, true);
+  }
   d.bev.Create(d.file, "bev", H5T_NATIVE_UINT8,
                {static_cast<hsize_t>(m.bev_channels), static_cast<hsize_t>(m.bev_height),
                 static_cast<hsize_t>(m.bev_width)},
@@ -149,7 +154,9 @@ EpisodeWriter::~EpisodeWriter() {
 void EpisodeWriter::Append(const Sample& s) {
   Impl& d = *impl_;
   const hsize_t n = static_cast<hsize_t>(steps_);
-  const bool ok = d.camera.Append(n, s.camera) && d.bev.Append(n, s.bev) && d.speed.Append(n, &s.speed_mps) &&
+  if (d.tele.open() && !s.tele) throw InputError(path_ + ": the episode records the tele camera; no image given");
+  const bool ok = d.camera.Append(n, s.camera) && (!d.tele.open() || d.tele.Append(n, s.tele)) &&
+                  d.bev.Append(n, s.bev) && d.speed.Append(n, &s.speed_mps) &&
                   d.command.Append(n, &s.command) && d.target.Append(n, s.target_point) &&
                   d.radar.Append(n, s.radar) &&
                   d.light.Append(n, &s.light_ahead) && d.controls.Append(n, s.controls) &&

@@ -93,7 +93,7 @@ void PoolBev(const uint8_t* bev, uint8_t* out) {
 }  // namespace
 
 FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames, int width, int height,
-                    bool bev, bool radar) {
+                    bool bev, bool radar, bool tele) {
   const bool half = width == kCameraWidth / 2 && height == kCameraHeight / 2;
   if (!half && (width != kCameraWidth || height != kCameraHeight)) {
     throw InputError("student frames of " + std::to_string(width) + "x" + std::to_string(height) + ": the camera is " +
@@ -148,6 +148,17 @@ FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames,
         throw InputError(path + ": measurements/radar must be [N, " + std::to_string(kRadarValues / 2) + ", 2]");
       }
     }
+    if (tele) {
+      if (H5Lexists(ep.file, "camera/tele", H5P_DEFAULT) <= 0) {
+        throw InputError(path + ": no camera/tele (collected before the tele camera: collect it again, or train "
+                                "with --tele 0)");
+      }
+      const std::vector<hsize_t> t = ep.Shape("camera/tele");
+      if (t.size() != 4 || t[0] != cam[0] || t[1] != kTeleHeight || t[2] != kTeleWidth || t[3] != 3) {
+        throw InputError(path + ": camera/tele must be [N, " + std::to_string(kTeleHeight) + ", " +
+                         std::to_string(kTeleWidth) + ", 3]");
+      }
+    }
     hsize_t n = cam[0];
     if (max_frames > 0) n = std::min<hsize_t>(n, static_cast<hsize_t>(max_frames) - total);
     if (n == 0) continue;
@@ -167,6 +178,7 @@ FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames,
   set.controls.resize(3 * total);
   set.images.resize(total * frame_bytes);
   if (bev) set.bev.resize(total * kBevTargetBytes);
+  if (tele) set.tele.resize(total * kTeleBytes);
   set.episode.reserve(total);
   set.first.reserve(total);
   std::vector<uint8_t> block;
@@ -180,6 +192,7 @@ FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames,
     ep.Read("measurements/target_point", H5T_NATIVE_FLOAT, 0, n, set.target.data() + 2 * base);
     ep.Read("teacher/waypoints", H5T_NATIVE_FLOAT, 0, n, set.waypoints.data() + 2 * kWaypoints * base);
     if (radar) ep.Read("measurements/radar", H5T_NATIVE_FLOAT, 0, n, set.radar.data() + kRadarValues * base);
+    if (tele) ep.Read("camera/tele", H5T_NATIVE_UINT8, 0, n, set.tele.data() + kTeleBytes * base);
     ep.Read("measurements/light_ahead", H5T_NATIVE_INT8, 0, n, set.light.data() + base);
     ep.Read("teacher/reason", H5T_NATIVE_INT8, 0, n, set.reason.data() + base);
     ep.Read("teacher/controls", H5T_NATIVE_FLOAT, 0, n, set.controls.data() + 3 * base);

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "roadschool/learn/student.h"
+
 namespace roadschool::learn {
 
 /// The BEV channels (docs/rendering.md) a student's auxiliary decoder paints: road, stop_line,
@@ -14,6 +16,7 @@ namespace roadschool::learn {
 inline constexpr int kBevTargets = 7, kBevSize = 48, kBevPool = 4;
 inline constexpr size_t kBevTargetBytes = static_cast<size_t>(kBevTargets) * kBevSize * kBevSize;  // a frame's
 inline constexpr int kBevChannels[kBevTargets] = {0, 5, 6, 7, 9, 10, 11};
+inline constexpr size_t kTeleBytes = static_cast<size_t>(kTeleWidth) * kTeleHeight * 3;  // a tele frame's
 
 struct FrameSet {
   int width = 0, height = 0;      // [px] of the stored student frames
@@ -23,6 +26,7 @@ struct FrameSet {
   std::vector<float> target;      // [N, 2]
   std::vector<float> waypoints;   // [N, kWaypoints, 2]
   std::vector<float> radar;       // [N, kRadarValues] measurements/radar (only when asked for)
+  std::vector<uint8_t> tele;      // [N, kTeleHeight, kTeleWidth, 3] camera/tele (only when asked for)
   std::vector<int8_t> light;      // [N] measurements/light_ahead
   std::vector<int8_t> reason;     // [N] teacher/reason
   std::vector<float> controls;    // [N, 3] teacher/controls
@@ -32,6 +36,7 @@ struct FrameSet {
   std::vector<std::string> episode_files;
   int64_t size() const { return static_cast<int64_t>(speed.size()); }
   const uint8_t* image(int64_t i) const { return images.data() + i * width * height * 3; }
+  const uint8_t* tele_image(int64_t i) const { return tele.data() + i * kTeleBytes; }
   const uint8_t* bev_target(int64_t i) const { return bev.data() + i * kBevTargetBytes; }
 };
 
@@ -39,9 +44,9 @@ struct FrameSet {
 /// the same on every machine); an entry may also be one .h5 file. At most
 /// max_frames frames when > 0. Frames are stored at width x height: the camera's size
 /// (copied) or half of it (Downsample2x). With `bev`, also the BEV targets of the auxiliary
-/// decoder; with `radar`, the front radar's returns. InputError naming the folder or file when one
+/// decoder; with `radar`, the front radar's returns; with `tele`, the tele camera. InputError naming the folder or file when one
 /// is missing or malformed.
 FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames, int width, int height,
-                    bool bev = false, bool radar = false);
+                    bool bev = false, bool radar = false, bool tele = false);
 
 }  // namespace roadschool::learn

@@ -43,6 +43,7 @@ std::map<std::string, std::string> ConfigStrings(const StudentConfig& c) {
   m["speed_input"] = c.speed_input ? "1" : "0";
   m["bev_aux"] = c.bev_aux ? "1" : "0";
   m["radar"] = c.radar ? "1" : "0";
+  m["tele"] = c.tele ? "1" : "0";
   return m;
 }
 
@@ -78,7 +79,13 @@ class StudentPolicy : public Policy {
     float row[3 + kCommands + kRadarValues];
     MeasurementRow(in.speed_mps, in.target_point, in.command, config_.radar ? in.radar : nullptr, row);
     const torch::Tensor m = torch::from_blob(row, {1, MeasurementSize(config_)}, torch::kFloat32);
-    const StudentOutput o = net_->forward(Frames(in, config_.width, config_.height), m);
+    torch::Tensor tele;
+    if (config_.tele) {
+      if (!in.tele) throw InputError("student: a tele student needs the tele camera's image");
+      tele = torch::from_blob(const_cast<uint8_t*>(in.tele), {1, kTeleHeight, kTeleWidth, 3}, torch::kUInt8)
+                 .permute({0, 3, 1, 2});
+    }
+    const StudentOutput o = net_->forward(Frames(in, config_.width, config_.height), m, tele);
     PolicyOutput out;
     out.waypoints = ToWaypoints(o.waypoints, "student");
     return out;
@@ -177,8 +184,9 @@ StudentNet LoadStudentNet(const std::string& path, StudentConfig* config) {
   c.speed_input = !m.count("speed_input") || IntKey(m, "speed_input", path) != 0;
   c.bev_aux = m.count("bev_aux") && IntKey(m, "bev_aux", path) != 0;
   c.radar = m.count("radar") && IntKey(m, "radar", path) != 0;
+  c.tele = m.count("tele") && IntKey(m, "tele", path) != 0;
   for (const char* k : {"format", "method", "history", "history_gap", "width", "height", "channels", "aux",
-                        "speed_input", "bev_aux", "radar"}) {
+                        "speed_input", "bev_aux", "radar", "tele"}) {
     m.erase(k);
   }
   c.info = m;

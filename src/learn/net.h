@@ -2,8 +2,8 @@
 // The student network (learn/ internal; includes torch: keep it to model.cc
 // and train.cc). An encoder in the style of the Nature DQN (8x8/4, 4x4/2,
 // 3x3/2 convolutions with batch norm, and one more 3x3/2 on the full camera) over the frames, a small MLP
-// over speed, target point and command, and a head that regresses the
-// waypoints. Inputs are normalised inside forward(), so callers pass raw
+// over speed, target point and command, with the tele camera an encoder of its own (finer: the
+// lights are a few pixels), and a head that regresses the waypoints. Inputs are normalised inside forward(), so callers pass raw
 // uint8 images and SI measurements.
 
 #include <torch/torch.h>
@@ -52,12 +52,26 @@ struct StudentNetImpl : torch::nn::Module {
     image_fc = register_module("image_fc", nn::Linear(features, 256));
     register_module("dropout", dropout);
     measurement_fc = register_module("measurement_fc", nn::Linear(MeasurementSize(c), 64));
-    head = register_module("head", nn::Sequential(nn::Linear(256 + 64, 256), nn::ReLU(),
+    int64_t joint = 256 + 64;
+    if (c.tele) {
+      // 128 x 72: 5x5/2 (a light's few pixels survive the first layer), then 3x3/2 three times: 8 x 5
+      nn::Sequential t(nn::Conv2d(nn::Conv2dOptions(3, w / 2, 5).stride(2).padding(2)), nn::BatchNorm2d(w / 2),
+                       nn::ReLU(), nn::Conv2d(nn::Conv2dOptions(w / 2, w, 3).stride(2).padding(1)),
+                       nn::BatchNorm2d(w), nn::ReLU(), nn::Conv2d(nn::Conv2dOptions(w, 2 * w, 3).stride(2).padding(1)),
+                       nn::BatchNorm2d(2 * w), nn::ReLU(),
+                       nn::Conv2d(nn::Conv2dOptions(2 * w, 2 * w, 3).stride(2).padding(1)), nn::BatchNorm2d(2 * w),
+                       nn::ReLU(), nn::Flatten());
+      tele_encoder = register_module("tele_encoder", t);
+      const int64_t tele_features = tele_encoder->forward(torch::zeros({1, 3, kTeleHeight, kTeleWidth})).size(1);
+      tele_fc = register_module("tele_fc", nn::Linear(tele_features, 128));
+      joint += 128;
+    }
+    head = register_module("head", nn::Sequential(nn::Linear(joint, 256), nn::ReLU(),
                                                   nn::Linear(256, 2 * kWaypoints)));
-    if (c.aux) aux = register_module("aux", nn::Linear(256 + 64, kLights + kReasons + 1));
+    if (c.aux) aux = register_module("aux", nn::Linear(joint, kLights + kReasons + 1));
     if (c.bev_aux) {
       // joint features -> 32 x 6 x 6 -> three times (2x nearest upsampling, 3x3 conv) -> 48 x 48
-      bev_fc = register_module("bev_fc", nn::Linear(256 + 64, 32 * 6 * 6));
+      bev_fc = register_module("bev_fc", nn::Linear(joint, 32 * 6 * 6));
       nn::Sequential up;
       const int widths[] = {32, 16, 16, 8};
       for (int i = 0; i < 3; ++i) {
@@ -91,14 +105,21 @@ struct StudentNetImpl : torch::nn::Module {
   static torch::Tensor Normalise(const torch::Tensor& images) { return images.to(torch::kFloat32).div(255.0).sub(0.5); }
 
   /// images: uint8 [B, 3F, H, W]; measurements: float [B, MeasurementSize] (speed m/s, target
-  /// x, y m, command one-hot, the radar's normalised values). Returns waypoints [B, K, 2] in metres.
-  StudentOutput forward(const torch::Tensor& images, const torch::Tensor& measurements) {
-    return FromNormalised(Normalise(images), measurements);
+  /// x, y m, command one-hot, the radar's normalised values); tele: uint8 [B, 3, kTeleHeight,
+  /// kTeleWidth] (a tele student's; undefined otherwise). Returns waypoints [B, K, 2] in metres.
+  StudentOutput forward(const torch::Tensor& images, const torch::Tensor& measurements,
+                        const torch::Tensor& tele = {}) {
+    return FromNormalised(Normalise(images), measurements, tele.defined() ? Normalise(tele) : tele);
   }
-  StudentOutput FromNormalised(const torch::Tensor& x, const torch::Tensor& measurements) {
+  StudentOutput FromNormalised(const torch::Tensor& x, const torch::Tensor& measurements,
+                               const torch::Tensor& tele = {}) {
     const torch::Tensor f = dropout->forward(torch::relu(image_fc->forward(Encode(x))));
     const torch::Tensor m = torch::relu(measurement_fc->forward(measurements * measurement_scale));
-    const torch::Tensor joint = torch::cat({f, m}, 1);
+    torch::Tensor joint = torch::cat({f, m}, 1);
+    if (tele_encoder) {
+      TORCH_CHECK(tele.defined(), "a tele student needs the tele camera");
+      joint = torch::cat({joint, dropout->forward(torch::relu(tele_fc->forward(tele_encoder->forward(tele))))}, 1);
+    }
     StudentOutput out;
     out.waypoints = head->forward(joint).mul(10.0).view({-1, kWaypoints, 2});
     if (aux) {
@@ -113,11 +134,11 @@ struct StudentNetImpl : torch::nn::Module {
     return out;
   }
 
-  torch::nn::Sequential encoder{nullptr}, head{nullptr}, bev_decoder{nullptr};
+  torch::nn::Sequential encoder{nullptr}, head{nullptr}, bev_decoder{nullptr}, tele_encoder{nullptr};
   int64_t frames = 1;
   // speed /10, target /20, command one-hot as is (a constant, not a parameter: not in checkpoints)
   torch::Tensor measurement_scale = torch::tensor({0.1f, 0.05f, 0.05f, 1.f, 1.f, 1.f, 1.f, 1.f, 1.f});
-  torch::nn::Linear image_fc{nullptr}, measurement_fc{nullptr}, aux{nullptr}, bev_fc{nullptr};
+  torch::nn::Linear image_fc{nullptr}, measurement_fc{nullptr}, aux{nullptr}, bev_fc{nullptr}, tele_fc{nullptr};
   torch::nn::Dropout dropout{torch::nn::DropoutOptions(0.3)};  // no parameters: old checkpoints load
 };
 TORCH_MODULE(StudentNet);

@@ -19,6 +19,7 @@ class StudentAgent : public agents::Agent {
     agents::SensorSpec s;
     s.cameras = 1;
     s.radar = true;  // the network may see it (--radar 1), student-aeb brakes on it
+    s.tele = policy_->config().tele;
     return s;
   }
   void Setup(const agents::AgentConfig&) override {
@@ -57,6 +58,14 @@ class StudentAgent : public agents::Agent {
     in.command = static_cast<int>(m.command);
     in.target_point[0] = static_cast<float>(m.target_point.x);
     in.target_point[1] = static_cast<float>(m.target_point.y);
+    if (c.tele) {
+      const render::Image* tele = obs.cameras->size() > 1 ? &(*obs.cameras)[1] : nullptr;
+      if (!tele || tele->width != kTeleWidth || tele->height != kTeleHeight) {
+        throw agents::AgentError("student: the tele camera is missing or not " + std::to_string(kTeleWidth) + "x" +
+                                 std::to_string(kTeleHeight));
+      }
+      in.tele = tele->rgb.data();
+    }
     static_assert(kRadarValues == 2 * agents::kRadarSectors);
     agents::RadarValues(m.radar, in.radar);
     const PolicyOutput out = policy_->Predict(in);

@@ -17,9 +17,10 @@ double Now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-// a batch of samples as tensors: images uint8 [B, 3F, H, W], measurements, and the labels
+// a batch of samples as tensors: images uint8 [B, 3F, H, W], measurements, the tele's uint8
+// [B, 3, h, w] (a tele student's), and the labels
 struct Batch {
-  torch::Tensor images, measurements, waypoints, light, reason, stop, bev;
+  torch::Tensor images, measurements, tele, waypoints, light, reason, stop, bev;
 };
 
 // the teacher means to stop: its mean speed to the second waypoint is below the follower's stop speed
@@ -64,6 +65,13 @@ Batch MakeBatch(const FrameSet& d, const StudentConfig& c, const std::vector<int
     out.bev = bev.to(torch::kFloat32);
   }
   out.images = raw.permute({0, 1, 4, 2, 3}).reshape({b, 3 * f, d.height, d.width}).contiguous();
+  if (c.tele) {
+    torch::Tensor tele = torch::empty({b, kTeleHeight, kTeleWidth, 3}, torch::kUInt8);
+    for (int64_t k = 0; k < b; ++k) {
+      std::memcpy(tele.data_ptr<uint8_t>() + k * kTeleBytes, d.tele_image(idx[begin + k]), kTeleBytes);
+    }
+    out.tele = tele.permute({0, 3, 1, 2}).contiguous();
+  }
   return out;
 }
 
@@ -88,20 +96,21 @@ torch::Tensor Loss(const StudentOutput& y, const Batch& x) {
 TrainResult TorchTrain(const TrainOptions& o, const TrainProgress& progress) {
   if (o.data.empty()) throw InputError("train: give at least one --data folder");
   if (o.out.empty()) throw InputError("train: --out is required (e.g. models/bc.pt)");
-  if (o.epochs < 1 || o.batch < 1 || !(o.lr > 0) || o.frame_stride < 1 || o.student.history < 0 ||
-      o.student.history_gap < 1 || o.val_fraction < 0 || o.val_fraction >= 1) {
-    throw InputError("train: --epochs, --batch, --frame-stride, --history-gap must be >= 1, --lr > 0, "
-                     "--history >= 0, --val-fraction in [0, 1)");
+  if (o.epochs < 1 || o.batch < 1 || !(o.lr > 0) || o.frame_stride < 1 || o.light_oversample < 1 ||
+      o.student.history < 0 || o.student.history_gap < 1 || o.val_fraction < 0 || o.val_fraction >= 1) {
+    throw InputError("train: --epochs, --batch, --frame-stride, --history-gap, --light-oversample must be >= 1, "
+                     "--lr > 0, --history >= 0, --val-fraction in [0, 1)");
   }
   TorchSetThreads(o.threads);
   torch::manual_seed(o.seed);
   TrainResult r;
   const double t0 = Now();
   const FrameSet d =
-      LoadFrames(o.data, o.max_frames, o.student.width, o.student.height, o.student.bev_aux, o.student.radar);
+      LoadFrames(o.data, o.max_frames, o.student.width, o.student.height, o.student.bev_aux, o.student.radar,
+                 o.student.tele);
   r.load_s = Now() - t0;
   r.episodes = static_cast<int64_t>(d.episode_files.size());
-  r.dataset_mb = (d.images.size() + d.bev.size() + 4.0 * (d.speed.size() * 3 + d.waypoints.size())) / 1e6;
+  r.dataset_mb = (d.images.size() + d.tele.size() + d.bev.size() + 4.0 * (d.speed.size() * 3 + d.waypoints.size())) / 1e6;
 
   // every k-th episode is held out (k = 1 / val_fraction; at least one episode of two or more)
   const int k = o.val_fraction > 0 ? std::max(2, std::min(static_cast<int>(std::lround(1.0 / o.val_fraction)),
@@ -112,6 +121,8 @@ TrainResult TorchTrain(const TrainOptions& o, const TrainProgress& progress) {
     if ((i - d.first[i]) % o.frame_stride) continue;
     const bool held = k > 0 && r.episodes >= k && d.episode[i] % k == k - 1;
     (held ? val : train).push_back(i);
+    const bool to_light = (d.light[i] == 1 || d.light[i] == 2) && d.speed[i] > 2.0f;
+    if (!held && to_light) train.insert(train.end(), static_cast<size_t>(o.light_oversample - 1), i);
   }
   if (train.empty()) throw InputError("train: no training frames in " + o.data.front());
   r.train_samples = static_cast<int64_t>(train.size());
@@ -124,9 +135,9 @@ TrainResult TorchTrain(const TrainOptions& o, const TrainProgress& progress) {
     net = LoadStudentNet(o.init, &init);
     if (init.history != config.history || init.history_gap != config.history_gap ||
         init.channels != config.channels || init.speed_input != config.speed_input ||
-        init.bev_aux != config.bev_aux || init.radar != config.radar) {
+        init.bev_aux != config.bev_aux || init.radar != config.radar || init.tele != config.tele) {
       throw InputError(o.init + ": --init checkpoint has another architecture (history/channels/speed input/BEV "
-                       "decoder/radar) than asked");
+                       "decoder/radar/tele) than asked");
     }
   }
   torch::optim::AdamW opt(net->parameters(), torch::optim::AdamWOptions(o.lr).weight_decay(1e-4));
@@ -156,7 +167,10 @@ TrainResult TorchTrain(const TrainOptions& o, const TrainProgress& progress) {
       const torch::Tensor bias = torch::empty({n, 1, 1, 1}).uniform_(-0.25, 0.15) +
                                  torch::empty({n, 3, 1, 1}).uniform_(-0.05, 0.05).repeat({1, config.frames(), 1, 1});
       const torch::Tensor input = StudentNetImpl::Normalise(x.images).mul(gain).add(bias);
-      const StudentOutput y = net->FromNormalised(input, x.measurements);
+      // the tele sees the same light and air as the front camera
+      const torch::Tensor tele =
+          config.tele ? StudentNetImpl::Normalise(x.tele).mul(gain).add(bias.slice(1, 0, 3)) : torch::Tensor();
+      const StudentOutput y = net->FromNormalised(input, x.measurements, tele);
       const torch::Tensor loss = Loss(y, x);
       loss.backward();
       opt.step();
@@ -175,7 +189,7 @@ TrainResult TorchTrain(const TrainOptions& o, const TrainProgress& progress) {
       for (size_t b = 0; b < val.size(); b += 256) {
         const size_t end = std::min(val.size(), b + 256);
         const Batch x = MakeBatch(d, config, val, b, end);
-        const StudentOutput y = net->forward(x.images, x.measurements);
+        const StudentOutput y = net->forward(x.images, x.measurements, x.tele);
         vs += torch::l1_loss(y.waypoints, x.waypoints).item<double>() * static_cast<double>(end - b);
         if (y.stop.defined()) {
           stop_right += (y.stop.gt(0) == x.stop.gt(0.5)).sum().item<double>();
@@ -203,6 +217,7 @@ TrainResult TorchTrain(const TrainOptions& o, const TrainProgress& progress) {
   config.info["lr"] = std::to_string(o.lr);
   config.info["seed"] = std::to_string(o.seed);
   config.info["frame_stride"] = std::to_string(o.frame_stride);
+  config.info["light_oversample"] = std::to_string(o.light_oversample);
   config.info["init"] = o.init;
   config.info["train_loss"] = std::to_string(r.epochs.back().train_loss);
   config.info["val_loss"] = std::to_string(r.epochs.back().val_loss);
@@ -223,12 +238,14 @@ double TorchMeasureTrain(const StudentConfig& c, int batch, int steps, int threa
   net->train();
   torch::optim::AdamW opt(net->parameters(), torch::optim::AdamWOptions(1e-3));
   const torch::Tensor images = torch::randint(0, 256, {batch, 3 * c.frames(), c.height, c.width}).to(torch::kUInt8);
-  const torch::Tensor m = torch::rand({batch, 3 + kCommands}), w = torch::randn({batch, kWaypoints, 2});
+  const torch::Tensor m = torch::rand({batch, MeasurementSize(c)}), w = torch::randn({batch, kWaypoints, 2});
+  const torch::Tensor tele =
+      c.tele ? torch::randint(0, 256, {batch, 3, kTeleHeight, kTeleWidth}).to(torch::kUInt8) : torch::Tensor();
   double t0 = 0;
   for (int s = -2; s < steps; ++s) {  // two warm-up steps
     if (s == 0) t0 = Now();
     opt.zero_grad();
-    torch::l1_loss(net->forward(images, m).waypoints, w).backward();
+    torch::l1_loss(net->forward(images, m, tele).waypoints, w).backward();
     opt.step();
   }
   return static_cast<double>(batch) * steps / (Now() - t0);

@@ -40,6 +40,13 @@ std::vector<CameraConfig> StandardCameras() {
   c.name = "offset_right";
   c.y_m = -1.0;
   all.push_back(c);
+  c = {};
+  c.name = "tele";  // narrow, looking up: the traffic lights ahead, from ~18 m out to well past stopping distance
+  c.width_px = 128;
+  c.height_px = 72;
+  c.fov_deg = 24.0;
+  c.pitch_deg = 5.0;
+  all.push_back(c);
   return all;
 }
 

@@ -71,13 +71,15 @@ for e in m['episodes']:
     assert c.shape == (T, 3) and (c[:, 0] >= -1).all() and (c[:, 0] <= 1).all() and (c[:, 1:] >= 0).all()
     assert (f['measurements/speed'][:] >= -0.1).all()
     assert f['camera/front'][T - 1].std() > 5, 'a blank picture'
+    assert f['camera/tele'].shape == (T, 72, 128, 3) and f['camera/tele'].dtype == np.uint8
+    assert f['camera/tele'][T - 1].std() > 5, 'a blank tele picture'
     assert f.attrs['route'].decode() == e['route']
     assert f['measurements/command'].dtype == np.int8
     r = f['measurements/radar'][:]  # 9 sectors x (range m, closing m/s)
     assert r.shape == (T, 9, 2) and r.dtype == np.float32 and (r[:, :, 0] > 0).all() and (r[:, :, 0] <= 60).all()
     assert (r[:, :, 1][r[:, :, 0] == 60] == 0).all(), 'a closing speed without a return'
     g = h5py.File(sys.argv[2] + '/' + e['file'], 'r')
-    for k in ['camera/front', 'bev', 'teacher/controls', 'teacher/waypoints', 'measurements/target_point',
+    for k in ['camera/front', 'camera/tele', 'bev', 'teacher/controls', 'teacher/waypoints', 'measurements/target_point',
               'measurements/radar']:
         assert np.array_equal(f[k][:], g[k][:]), k + ' differs between 2 workers and 1'
 print('ok')

@@ -66,12 +66,16 @@ class Students : public ::testing::Test {
     return {LoadStudent(with.out), LoadStudent(without.out)};
   }
 
-  // a fixed input: a gradient picture, 4 m/s, a target ahead-left, command LEFT
-  static std::vector<Vec2> Probe(Policy& p, float speed_mps = 4.0f, float radar_range_m = 60.0f) {
+  // a fixed input: a gradient picture, 4 m/s, a target ahead-left, command LEFT; a tele student's
+  // tele picture all `tele_value`
+  static std::vector<Vec2> Probe(Policy& p, float speed_mps = 4.0f, float radar_range_m = 60.0f,
+                                 uint8_t tele_value = 128) {
     const StudentConfig& c = p.config();
     std::vector<uint8_t> img(static_cast<size_t>(c.width) * c.height * 3);
     for (size_t i = 0; i < img.size(); ++i) img[i] = static_cast<uint8_t>((i * 7) % 256);
+    const std::vector<uint8_t> tele(kTeleBytes, tele_value);
     StudentInput in;
+    if (c.tele) in.tele = tele.data();
     for (int k = 0; k < c.frames(); ++k) in.frames.push_back(img.data());
     in.speed_mps = speed_mps, in.command = 1, in.target_point[0] = 20.0f, in.target_point[1] = 5.0f;
     for (int k = 0; k < kRadarValues / 2; ++k) {  // every sector the same return (60 m: nothing)
@@ -274,27 +278,71 @@ std::pair<bool, std::string> Python(const std::string& args) {
   return {pclose(pipe) == 0, out};
 }
 
+// `train OPTION` on an episode of dir/data without its dataset `key` (as collected before that
+// column was): a one-line error naming the file and the key, and no model
+void ExpectTrainRefusesDataWithout(const fs::path& dir, const std::string& key, const std::string& option) {
+  const fs::path old = dir / ("without_" + fs::path(key).filename().string());
+  fs::create_directories(old);
+  fs::path episode;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir / "data")) {
+    if (e.path().extension() == ".h5") episode = e.path();
+  }
+  const auto [ok, out] = Python("-c \"import h5py, shutil, sys; shutil.copy(sys.argv[1], sys.argv[2]); "
+                                "del h5py.File(sys.argv[2], 'r+')[sys.argv[3]]\" " +
+                                episode.string() + " " + (old / "old.h5").string() + " " + key);
+  ASSERT_TRUE(ok) << out;
+  const fs::path model = old / "m.pt";
+  const auto r = RunCli("train " + option + " --epochs 1 --data " + old.string() + " --out " + model.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("old.h5: no " + key), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(model));
+}
+
 TEST_F(Students, TheRadarStudentReadsTheRadarAndDataWithoutItIsRefused) {
   const auto [a, b] = TrainPair("radar", [](StudentConfig& c) { c.radar = true; });
   EXPECT_TRUE(a->config().radar);
   EXPECT_FALSE(b->config().radar);
   EXPECT_GT(L1(Probe(*a, 4.0f, 60.0f), Probe(*a, 4.0f, 5.0f)), 1e-4);  // a return 5 m ahead changes its plan
   EXPECT_EQ(L1(Probe(*b, 4.0f, 60.0f), Probe(*b, 4.0f, 5.0f)), 0.0);   // and no other student's
-  // an episode without the radar (collected before it): a one-line error naming the file
-  const fs::path old = dir_ / "old";
-  fs::create_directories(old);
-  fs::path episode;
-  for (const fs::directory_entry& e : fs::directory_iterator(dir_ / "data")) {
-    if (e.path().extension() == ".h5") episode = e.path();
+  ExpectTrainRefusesDataWithout(dir_, "measurements/radar", "--radar 1");
+}
+
+// --tele 1: the network also sees the tele camera (an encoder of its own), in training and driving
+TEST_F(Students, TheTeleStudentSeesTheTeleCameraAndDataWithoutItIsRefused) {
+  const FrameSet d = LoadFrames({(dir_ / "data").string()}, 0, kCameraWidth, kCameraHeight, false, false, true);
+  ASSERT_EQ(d.tele.size(), static_cast<size_t>(d.size()) * kTeleBytes);
+  const auto [a, b] = TrainPair("tele", [](StudentConfig& c) { c.tele = true; });
+  EXPECT_TRUE(a->config().tele);
+  EXPECT_FALSE(b->config().tele);
+  EXPECT_GT(L1(Probe(*a, 4.0f, 60.0f, 20), Probe(*a, 4.0f, 60.0f, 230)), 1e-4);  // its picture changes the plan
+  EXPECT_EQ(L1(Probe(*b, 4.0f, 60.0f, 20), Probe(*b, 4.0f, 60.0f, 230)), 0.0);   // and no other student's
+  // closed loop: the driver renders the tele beside the front camera for it
+  const auto drive = RunCli("drive --suite " + Source("scenarios/smoke.yaml") + " --route grid_left --agent student:" +
+                            (dir_ / "tele.pt").string() + " --max-steps 40");
+  EXPECT_EQ(drive.code, 0) << drive.out;
+  ExpectTrainRefusesDataWithout(dir_, "camera/tele", "--tele 1");
+}
+
+// --light-oversample K: each training frame driving toward a red or amber light (above 2 m/s) is
+// drawn K times an epoch; the held-out frames stay as they are
+TEST_F(Students, LightOversamplingDrawsTheFramesTowardALightMoreOften) {
+  const FrameSet d = LoadFrames({(dir_ / "data").string()}, 0, kCameraWidth, kCameraHeight);
+  TrainOptions once = Small("light1.pt"), four = Small("light4.pt");
+  once.epochs = four.epochs = 1;
+  four.light_oversample = 4;
+  // the training frames toward a light, as train picks them (every frame_stride-th of an episode;
+  // of the 3 episodes the last is held out)
+  int64_t toward = 0;
+  for (int64_t i = 0; i < d.size(); ++i) {
+    const bool light = d.light[i] == 1 || d.light[i] == 2;
+    toward += (i - d.first[i]) % once.frame_stride == 0 && d.episode[i] != 2 && light && d.speed[i] > 2.0f;
   }
-  const auto [ok, out] = Python("-c \"import h5py, shutil, sys; shutil.copy(sys.argv[1], sys.argv[2]); "
-                                "del h5py.File(sys.argv[2], 'r+')['measurements/radar']\" " +
-                                episode.string() + " " + (old / "old.h5").string());
-  ASSERT_TRUE(ok) << out;
-  const auto r = RunCli("train --radar 1 --epochs 1 --data " + old.string() + " --out " + (dir_ / "r.pt").string());
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.out.find("old.h5: no measurements/radar"), std::string::npos) << r.out;
-  EXPECT_FALSE(fs::exists(dir_ / "r.pt"));
+  ASSERT_GT(toward, 0) << "the smoke data's grid route meets no light";
+  const TrainResult a = Train(once), b = Train(four);
+  EXPECT_EQ(b.train_samples, a.train_samples + 3 * toward);
+  EXPECT_EQ(b.val_samples, a.val_samples);
+  four.light_oversample = 0;
+  EXPECT_THROW(Train(four), InputError);
 }
 
 TEST_F(Students, TorchScriptFromPythonGivesPythonsOutputAndDrives) {

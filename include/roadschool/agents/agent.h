@@ -49,6 +49,7 @@ struct SensorSpec {
   bool bev = false;         // bird's-eye semantic view (renderer)
   int cameras = 0;          // cameras of the renderer's rig, the front one first
   bool radar = false;       // the front radar's scan in Measurements::radar
+  bool tele = false;        // also the rig's narrow "tele" camera (traffic lights), after the others
 };
 
 /// A front radar, as a real car's adaptive cruise control and emergency braking have: the
@@ -96,8 +97,9 @@ struct Observation {
   Measurements measurements;
   const std::vector<PlanPoint>* plan = nullptr;  // the route plan (every agent has it)
   const vehicle::VehicleParams* vehicle = nullptr;  // the ego car's own specification (every agent)
-  /// The first SensorSpec::cameras cameras of the rig (front 256 x 144 first),
-  /// rendered from the state the agent acts on; null if it asked for none.
+  /// The first SensorSpec::cameras cameras of the rig (front 256 x 144 first), then with
+  /// SensorSpec::tele the tele camera (128 x 72), rendered from the state the agent acts on;
+  /// null if it asked for none.
   const std::vector<render::Image>* cameras = nullptr;
   const sim::WorldModel* model = nullptr;        // privileged
   const sim::WorldState* world = nullptr;        // privileged
@@ -139,7 +141,8 @@ void CheckTrack(const Agent& agent, Track run_track, const std::string& agent_na
 class AgentDriver : public sim::Driver {
  public:
   /// `cameras`: images the caller renders each step before Act (the rig's
-  /// first cameras); null: the driver renders what the agent asks for.
+  /// first cameras, then the tele if the agent asks for it, as Observation::cameras);
+  /// null: the driver renders what the agent asks for.
   AgentDriver(Agent* agent, const sim::WorldModel& model, const std::vector<render::Image>* cameras = nullptr);
   ~AgentDriver() override;
   vehicle::Controls Act(const sim::WorldModel& model, const sim::WorldState& state) override;

@@ -18,6 +18,7 @@ struct EpisodeMeta {
   int repetition = 0;                                 // which run of the route (collect --repetitions)
   double dt_s = 0.05;
   int camera_width = 0, camera_height = 0;           // [px]
+  int tele_width = 0, tele_height = 0;               // [px] of camera/tele (0: none recorded)
   int bev_channels = 0, bev_height = 0, bev_width = 0;
   int waypoints = 8;                                  // planned points per step
   std::string config_json;                           // the resolved collect config
@@ -26,6 +27,7 @@ struct EpisodeMeta {
 /// One step's sample. Pointers must hold the sizes the meta declares.
 struct Sample {
   const uint8_t* camera = nullptr;  // [H, W, 3] RGB
+  const uint8_t* tele = nullptr;    // [tele H, W, 3] RGB, the tele camera (when the meta has one)
   const uint8_t* bev = nullptr;     // [C, H, W]
   float speed_mps = 0.0f;
   int8_t command = 0;               // agents::Command

@@ -19,6 +19,9 @@ namespace roadschool::learn {
 /// default) or averaged 2 x 2 (`half`).
 inline constexpr int kCameraWidth = 256, kCameraHeight = 144;
 inline constexpr int kHalfWidth = kCameraWidth / 2, kHalfHeight = kCameraHeight / 2;
+/// The tele camera (render's "tele": 24 deg wide, looking 5 deg up from the front camera's place):
+/// the traffic lights ahead, which the front camera shows 1-2 px wide at 35 m.
+inline constexpr int kTeleWidth = 128, kTeleHeight = 72;
 /// Waypoints a student predicts, 0.5 s apart (the teacher's labels).
 inline constexpr int kWaypoints = 8;
 inline constexpr double kWaypointDt_s = 0.5;
@@ -52,6 +55,9 @@ struct StudentConfig {
   /// The network sees the front radar (agents::ReadRadar: each sector's nearest range and closing
   /// speed) beside speed, target point and command. Checkpoints without the key had none.
   bool radar = false;
+  /// The network also sees the tele camera (the current frame, through an encoder of its own).
+  /// Checkpoints without the key had none.
+  bool tele = false;
   /// The rest of the training record (data, epochs, losses, time), as text.
   std::map<std::string, std::string> info;
   int frames() const { return history + 1; }
@@ -65,6 +71,7 @@ struct StudentInput {
   int command = 0;
   float target_point[2] = {0, 0};  // [m] ego frame
   float radar[kRadarValues] = {};  // the front radar a sector at a time from the right: range [m], closing [m/s]
+  const uint8_t* tele = nullptr;   // kTeleHeight x kTeleWidth x 3 RGB, now (config.tele only)
 };
 
 /// What a policy predicts for a step.
@@ -105,6 +112,9 @@ struct TrainOptions {
   double val_fraction = 0.1;      // episodes held out for validation
   int threads = 2;
   int64_t max_frames = 0;         // 0: all frames
+  /// Each training frame that drives toward a red or amber light (measurements/light_ahead, above
+  /// 2 m/s: 4% of the teacher's frames) is drawn this many times an epoch.
+  int light_oversample = 1;
   std::string init;               // start from this checkpoint (DAgger rounds)
 };
 
