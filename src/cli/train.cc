@@ -49,9 +49,6 @@ void AddTrainOptions(CLI::App* c, learn::TrainOptions* o) {
       ->check(CLI::IsMember({"half", "full"}))
       ->default_str("full");
   c->add_option("--frame-stride", o->frame_stride, "train on every n-th frame")->capture_default_str();
-  c->add_option("--light-oversample", o->light_oversample,
-                "draw each frame that drives toward a red or amber light this many times an epoch")
-      ->capture_default_str();
   c->add_option("--val-fraction", o->val_fraction, "episodes held out for validation")->capture_default_str();
   c->add_option("--max-frames", o->max_frames, "at most this many frames (0: all)")->capture_default_str();
   c->add_option("--threads", o->threads, "torch threads")->capture_default_str();

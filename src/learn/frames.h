@@ -44,8 +44,8 @@ struct FrameSet {
 /// the same on every machine); an entry may also be one .h5 file. At most
 /// max_frames frames when > 0. Frames are stored at width x height: the camera's size
 /// (copied) or half of it (Downsample2x). With `bev`, also the BEV targets of the auxiliary
-/// decoder; with `radar`, the front radar's returns; with `tele`, the tele camera. InputError naming the folder or file when one
-/// is missing or malformed.
+/// decoder; with `radar`, the front radar's returns; with `tele`, the tele camera. InputError
+/// naming the folder or file when one is missing or malformed.
 FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames, int width, int height,
                     bool bev = false, bool radar = false, bool tele = false);
 

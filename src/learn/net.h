@@ -3,8 +3,8 @@
 // and train.cc). An encoder in the style of the Nature DQN (8x8/4, 4x4/2,
 // 3x3/2 convolutions with batch norm, and one more 3x3/2 on the full camera) over the frames, a small MLP
 // over speed, target point and command, with the tele camera an encoder of its own (finer: the
-// lights are a few pixels), and a head that regresses the waypoints. Inputs are normalised inside forward(), so callers pass raw
-// uint8 images and SI measurements.
+// lights are a few pixels), and a head that regresses the waypoints. Inputs are normalised
+// inside forward(), so callers pass raw uint8 images and SI measurements.
 
 #include <torch/torch.h>
 

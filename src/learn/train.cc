@@ -96,10 +96,10 @@ torch::Tensor Loss(const StudentOutput& y, const Batch& x) {
 TrainResult TorchTrain(const TrainOptions& o, const TrainProgress& progress) {
   if (o.data.empty()) throw InputError("train: give at least one --data folder");
   if (o.out.empty()) throw InputError("train: --out is required (e.g. models/bc.pt)");
-  if (o.epochs < 1 || o.batch < 1 || !(o.lr > 0) || o.frame_stride < 1 || o.light_oversample < 1 ||
-      o.student.history < 0 || o.student.history_gap < 1 || o.val_fraction < 0 || o.val_fraction >= 1) {
-    throw InputError("train: --epochs, --batch, --frame-stride, --history-gap, --light-oversample must be >= 1, "
-                     "--lr > 0, --history >= 0, --val-fraction in [0, 1)");
+  if (o.epochs < 1 || o.batch < 1 || !(o.lr > 0) || o.frame_stride < 1 || o.student.history < 0 ||
+      o.student.history_gap < 1 || o.val_fraction < 0 || o.val_fraction >= 1) {
+    throw InputError("train: --epochs, --batch, --frame-stride, --history-gap must be >= 1, --lr > 0, "
+                     "--history >= 0, --val-fraction in [0, 1)");
   }
   TorchSetThreads(o.threads);
   torch::manual_seed(o.seed);
@@ -110,7 +110,8 @@ TrainResult TorchTrain(const TrainOptions& o, const TrainProgress& progress) {
                  o.student.tele);
   r.load_s = Now() - t0;
   r.episodes = static_cast<int64_t>(d.episode_files.size());
-  r.dataset_mb = (d.images.size() + d.tele.size() + d.bev.size() + 4.0 * (d.speed.size() * 3 + d.waypoints.size())) / 1e6;
+  r.dataset_mb =
+      (d.images.size() + d.tele.size() + d.bev.size() + 4.0 * (d.speed.size() * 3 + d.waypoints.size())) / 1e6;
 
   // every k-th episode is held out (k = 1 / val_fraction; at least one episode of two or more)
   const int k = o.val_fraction > 0 ? std::max(2, std::min(static_cast<int>(std::lround(1.0 / o.val_fraction)),
@@ -121,8 +122,6 @@ TrainResult TorchTrain(const TrainOptions& o, const TrainProgress& progress) {
     if ((i - d.first[i]) % o.frame_stride) continue;
     const bool held = k > 0 && r.episodes >= k && d.episode[i] % k == k - 1;
     (held ? val : train).push_back(i);
-    const bool to_light = (d.light[i] == 1 || d.light[i] == 2) && d.speed[i] > 2.0f;
-    if (!held && to_light) train.insert(train.end(), static_cast<size_t>(o.light_oversample - 1), i);
   }
   if (train.empty()) throw InputError("train: no training frames in " + o.data.front());
   r.train_samples = static_cast<int64_t>(train.size());
@@ -217,7 +216,6 @@ TrainResult TorchTrain(const TrainOptions& o, const TrainProgress& progress) {
   config.info["lr"] = std::to_string(o.lr);
   config.info["seed"] = std::to_string(o.seed);
   config.info["frame_stride"] = std::to_string(o.frame_stride);
-  config.info["light_oversample"] = std::to_string(o.light_oversample);
   config.info["init"] = o.init;
   config.info["train_loss"] = std::to_string(r.epochs.back().train_loss);
   config.info["val_loss"] = std::to_string(r.epochs.back().val_loss);

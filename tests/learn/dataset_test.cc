@@ -79,8 +79,8 @@ for e in m['episodes']:
     assert r.shape == (T, 9, 2) and r.dtype == np.float32 and (r[:, :, 0] > 0).all() and (r[:, :, 0] <= 60).all()
     assert (r[:, :, 1][r[:, :, 0] == 60] == 0).all(), 'a closing speed without a return'
     g = h5py.File(sys.argv[2] + '/' + e['file'], 'r')
-    for k in ['camera/front', 'camera/tele', 'bev', 'teacher/controls', 'teacher/waypoints', 'measurements/target_point',
-              'measurements/radar']:
+    for k in ['camera/front', 'camera/tele', 'bev', 'teacher/controls', 'teacher/waypoints',
+              'measurements/target_point', 'measurements/radar']:
         assert np.array_equal(f[k][:], g[k][:]), k + ' differs between 2 workers and 1'
 print('ok')
 )";

@@ -323,28 +323,6 @@ TEST_F(Students, TheTeleStudentSeesTheTeleCameraAndDataWithoutItIsRefused) {
   ExpectTrainRefusesDataWithout(dir_, "camera/tele", "--tele 1");
 }
 
-// --light-oversample K: each training frame driving toward a red or amber light (above 2 m/s) is
-// drawn K times an epoch; the held-out frames stay as they are
-TEST_F(Students, LightOversamplingDrawsTheFramesTowardALightMoreOften) {
-  const FrameSet d = LoadFrames({(dir_ / "data").string()}, 0, kCameraWidth, kCameraHeight);
-  TrainOptions once = Small("light1.pt"), four = Small("light4.pt");
-  once.epochs = four.epochs = 1;
-  four.light_oversample = 4;
-  // the training frames toward a light, as train picks them (every frame_stride-th of an episode;
-  // of the 3 episodes the last is held out)
-  int64_t toward = 0;
-  for (int64_t i = 0; i < d.size(); ++i) {
-    const bool light = d.light[i] == 1 || d.light[i] == 2;
-    toward += (i - d.first[i]) % once.frame_stride == 0 && d.episode[i] != 2 && light && d.speed[i] > 2.0f;
-  }
-  ASSERT_GT(toward, 0) << "the smoke data's grid route meets no light";
-  const TrainResult a = Train(once), b = Train(four);
-  EXPECT_EQ(b.train_samples, a.train_samples + 3 * toward);
-  EXPECT_EQ(b.val_samples, a.val_samples);
-  four.light_oversample = 0;
-  EXPECT_THROW(Train(four), InputError);
-}
-
 TEST_F(Students, TorchScriptFromPythonGivesPythonsOutputAndDrives) {
   const std::string model = (dir_ / "ts.pt").string(), check = (dir_ / "ts.json").string();
   const auto [ok, out] = Python(Source("examples/export_torchscript.py") + " --out " + model + " --check " + check);

@@ -112,9 +112,6 @@ struct TrainOptions {
   double val_fraction = 0.1;      // episodes held out for validation
   int threads = 2;
   int64_t max_frames = 0;         // 0: all frames
-  /// Each training frame that drives toward a red or amber light (measurements/light_ahead, above
-  /// 2 m/s: 4% of the teacher's frames) is drawn this many times an epoch.
-  int light_oversample = 1;
   std::string init;               // start from this checkpoint (DAgger rounds)
 };
 
