@@ -55,12 +55,15 @@ struct StudentNetImpl : torch::nn::Module {
     int64_t joint = 256 + 64;
     if (c.tele) {
       // 128 x 72: 5x5/2 (a light's few pixels survive the first layer), then 3x3/2 three times: 8 x 5
-      nn::Sequential t(nn::Conv2d(nn::Conv2dOptions(3, w / 2, 5).stride(2).padding(2)), nn::BatchNorm2d(w / 2),
-                       nn::ReLU(), nn::Conv2d(nn::Conv2dOptions(w / 2, w, 3).stride(2).padding(1)),
-                       nn::BatchNorm2d(w), nn::ReLU(), nn::Conv2d(nn::Conv2dOptions(w, 2 * w, 3).stride(2).padding(1)),
-                       nn::BatchNorm2d(2 * w), nn::ReLU(),
-                       nn::Conv2d(nn::Conv2dOptions(2 * w, 2 * w, 3).stride(2).padding(1)), nn::BatchNorm2d(2 * w),
-                       nn::ReLU(), nn::Flatten());
+      nn::Sequential t;
+      const int in[] = {3, w / 2, w, 2 * w}, out[] = {w / 2, w, 2 * w, 2 * w};
+      for (int i = 0; i < 4; ++i) {
+        const int k = i == 0 ? 5 : 3;
+        t->push_back(nn::Conv2d(nn::Conv2dOptions(in[i], out[i], k).stride(2).padding(k / 2)));
+        t->push_back(nn::BatchNorm2d(out[i]));
+        t->push_back(nn::ReLU());
+      }
+      t->push_back(nn::Flatten());
       tele_encoder = register_module("tele_encoder", t);
       const int64_t tele_features = tele_encoder->forward(torch::zeros({1, 3, kTeleHeight, kTeleWidth})).size(1);
       tele_fc = register_module("tele_fc", nn::Linear(tele_features, 128));
