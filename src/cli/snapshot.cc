@@ -138,10 +138,9 @@ Verb AddSnapshot(CLI::App& app) {
       ->capture_default_str();
   v.command->add_option("--views", o->views, "bev, camera, bev_tensor (a [C,H,W] .npy)")
       ->capture_default_str();
-  v.command
-      ->add_option("--cameras", o->cameras,
-                   "camera rig: front, left, right, rear, front_wide, offset_left, offset_right")
-      ->capture_default_str();
+  std::string rig;
+  for (const std::string& name : render::CameraNames()) rig += (rig.empty() ? "" : ", ") + name;
+  v.command->add_option("--cameras", o->cameras, "camera rig: " + rig)->capture_default_str();
   v.command->add_option("--condition", o->condition, "visual condition (default: the route's)");
   v.command->add_option("--agent", o->agent, "idle | scripted:STEER,THROTTLE,BRAKE@SECONDS;...")
       ->capture_default_str();
