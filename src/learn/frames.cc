@@ -53,6 +53,20 @@ struct Episode {
     H5Dclose(set);
     return dims;
   }
+  // a column a student option needs: there (else the data is older than it) and [frames, row...]
+  void RequireColumn(const char* name, hsize_t frames, const std::vector<hsize_t>& row, const char* option) const {
+    if (H5Lexists(file, name, H5P_DEFAULT) <= 0) {
+      throw InputError(path + ": no " + name + " (collected before it: collect it again, or train with " + option +
+                       " 0)");
+    }
+    std::vector<hsize_t> want = {frames};
+    want.insert(want.end(), row.begin(), row.end());
+    if (Shape(name) != want) {
+      std::string dims;
+      for (hsize_t d : row) dims += ", " + std::to_string(d);
+      throw InputError(path + ": " + name + " must be [N" + dims + "]");
+    }
+  }
   // rows [start, start + count) of `name` into out (as `type`)
   void Read(const char* name, hid_t type, hsize_t start, hsize_t count, void* out) const {
     const hid_t set = H5Dopen2(file, name, H5P_DEFAULT);
@@ -138,27 +152,8 @@ FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames,
         throw InputError(path + ": bev must be [N, 13, 192, 192] for --bev-aux 1 (or train without it)");
       }
     }
-    if (radar) {
-      if (H5Lexists(ep.file, "measurements/radar", H5P_DEFAULT) <= 0) {
-        throw InputError(path + ": no measurements/radar (collected before the radar: collect it again, or train "
-                                "with --radar 0)");
-      }
-      const std::vector<hsize_t> r = ep.Shape("measurements/radar");
-      if (r.size() != 3 || r[0] != cam[0] || r[1] * r[2] != kRadarValues || r[2] != 2) {
-        throw InputError(path + ": measurements/radar must be [N, " + std::to_string(kRadarValues / 2) + ", 2]");
-      }
-    }
-    if (tele) {
-      if (H5Lexists(ep.file, "camera/tele", H5P_DEFAULT) <= 0) {
-        throw InputError(path + ": no camera/tele (collected before the tele camera: collect it again, or train "
-                                "with --tele 0)");
-      }
-      const std::vector<hsize_t> t = ep.Shape("camera/tele");
-      if (t.size() != 4 || t[0] != cam[0] || t[1] != kTeleHeight || t[2] != kTeleWidth || t[3] != 3) {
-        throw InputError(path + ": camera/tele must be [N, " + std::to_string(kTeleHeight) + ", " +
-                         std::to_string(kTeleWidth) + ", 3]");
-      }
-    }
+    if (radar) ep.RequireColumn("measurements/radar", cam[0], {kRadarValues / 2, 2}, "--radar");
+    if (tele) ep.RequireColumn("camera/tele", cam[0], {kTeleHeight, kTeleWidth, 3}, "--tele");
     hsize_t n = cam[0];
     if (max_frames > 0) n = std::min<hsize_t>(n, static_cast<hsize_t>(max_frames) - total);
     if (n == 0) continue;
