@@ -37,6 +37,9 @@ void AddTrainOptions(CLI::App* c, learn::TrainOptions* o) {
   c->add_option("--tele", o->student.tele,
                 "the network also sees the narrow tele camera, for the traffic lights ahead (1) or not (0)")
       ->capture_default_str();
+  c->add_option("--modes", o->student.modes,
+                "trajectories the head proposes, each with a probability (1: a single regression)")
+      ->capture_default_str();
   c->add_option("--channels", o->student.channels, "width of the first convolution")->capture_default_str();
   c->add_option_function<std::string>(
        "--resolution",

@@ -44,6 +44,7 @@ std::map<std::string, std::string> ConfigStrings(const StudentConfig& c) {
   m["bev_aux"] = c.bev_aux ? "1" : "0";
   m["radar"] = c.radar ? "1" : "0";
   m["tele"] = c.tele ? "1" : "0";
+  m["modes"] = std::to_string(c.modes);
   return m;
 }
 
@@ -88,6 +89,13 @@ class StudentPolicy : public Policy {
     const StudentOutput o = net_->forward(Frames(in, config_.width, config_.height), m, tele);
     PolicyOutput out;
     out.waypoints = ToWaypoints(o.waypoints, "student");
+    if (o.modes.defined()) {
+      const torch::Tensor p = torch::softmax(o.mode_logits, 1).to(torch::kFloat64).contiguous();
+      for (int64_t k = 0; k < o.modes.size(1); ++k) {
+        out.modes.push_back(ToWaypoints(o.modes.select(1, k), "student"));
+        out.probabilities.push_back(p.data_ptr<double>()[k]);
+      }
+    }
     return out;
   }
 
@@ -185,8 +193,12 @@ StudentNet LoadStudentNet(const std::string& path, StudentConfig* config) {
   c.bev_aux = m.count("bev_aux") && IntKey(m, "bev_aux", path) != 0;
   c.radar = m.count("radar") && IntKey(m, "radar", path) != 0;
   c.tele = m.count("tele") && IntKey(m, "tele", path) != 0;
+  c.modes = m.count("modes") ? IntKey(m, "modes", path) : 1;
+  if (c.modes < 1 || c.modes > 16) {
+    throw InputError(path + ": the checkpoint's 'modes' is not in 1..16 (corrupt file?)");
+  }
   for (const char* k : {"format", "method", "history", "history_gap", "width", "height", "channels", "aux",
-                        "speed_input", "bev_aux", "radar", "tele"}) {
+                        "speed_input", "bev_aux", "radar", "tele", "modes"}) {
     m.erase(k);
   }
   c.info = m;

@@ -3,8 +3,9 @@
 // and train.cc). An encoder in the style of the Nature DQN (8x8/4, 4x4/2,
 // 3x3/2 convolutions with batch norm, and one more 3x3/2 on the full camera) over the frames, a small MLP
 // over speed, target point and command, with the tele camera an encoder of its own (finer: the
-// lights are a few pixels), and a head that regresses the waypoints. Inputs are normalised
-// inside forward(), so callers pass raw uint8 images and SI measurements.
+// lights are a few pixels), and a head that regresses the waypoints (or proposes several, each
+// with a logit). Inputs are normalised inside forward(), so callers pass raw uint8 images and SI
+// measurements.
 
 #include <torch/torch.h>
 
@@ -17,8 +18,10 @@ namespace roadschool::learn {
 /// logits of the light ahead (4: none, red, amber, green), the teacher's reason
 /// (kReasons) and whether the teacher means to stop (1).
 /// And, in training with the BEV decoder, its logits [B, kBevTargets, kBevSize, kBevSize].
+/// A multimodal head's proposals [B, M, K, 2] and their logits [B, M] (undefined with one mode);
+/// then `waypoints` is the most probable proposal.
 struct StudentOutput {
-  torch::Tensor waypoints, light, reason, stop, bev;
+  torch::Tensor waypoints, light, reason, stop, bev, modes, mode_logits;
 };
 inline constexpr int kLights = 4, kReasons = 8;
 
@@ -69,8 +72,10 @@ struct StudentNetImpl : torch::nn::Module {
       tele_fc = register_module("tele_fc", nn::Linear(tele_features, 128));
       joint += 128;
     }
-    head = register_module("head", nn::Sequential(nn::Linear(joint, 256), nn::ReLU(),
-                                                  nn::Linear(256, 2 * kWaypoints)));
+    // M proposals of K waypoints, and with more than one, a logit each
+    modes = c.modes;
+    const int64_t outputs = modes * 2 * kWaypoints + (modes > 1 ? modes : 0);
+    head = register_module("head", nn::Sequential(nn::Linear(joint, 256), nn::ReLU(), nn::Linear(256, outputs)));
     if (c.aux) aux = register_module("aux", nn::Linear(joint, kLights + kReasons + 1));
     if (c.bev_aux) {
       // joint features -> 32 x 6 x 6 -> three times (2x nearest upsampling, 3x3 conv) -> 48 x 48
@@ -124,7 +129,15 @@ struct StudentNetImpl : torch::nn::Module {
       joint = torch::cat({joint, dropout->forward(torch::relu(tele_fc->forward(tele_encoder->forward(tele))))}, 1);
     }
     StudentOutput out;
-    out.waypoints = head->forward(joint).mul(10.0).view({-1, kWaypoints, 2});
+    const torch::Tensor h = head->forward(joint);
+    if (modes == 1) {
+      out.waypoints = h.mul(10.0).view({-1, kWaypoints, 2});
+    } else {
+      out.modes = h.slice(1, 0, modes * 2 * kWaypoints).mul(10.0).view({-1, modes, kWaypoints, 2});
+      out.mode_logits = h.slice(1, modes * 2 * kWaypoints);
+      const torch::Tensor best = out.mode_logits.argmax(1).view({-1, 1, 1, 1}).expand({-1, 1, kWaypoints, 2});
+      out.waypoints = out.modes.gather(1, best).squeeze(1);
+    }
     if (aux) {
       const torch::Tensor a = aux->forward(joint);
       out.light = a.slice(1, 0, kLights);
@@ -138,7 +151,7 @@ struct StudentNetImpl : torch::nn::Module {
   }
 
   torch::nn::Sequential encoder{nullptr}, head{nullptr}, bev_decoder{nullptr}, tele_encoder{nullptr};
-  int64_t frames = 1;
+  int64_t frames = 1, modes = 1;
   // speed /10, target /20, command one-hot as is (a constant, not a parameter: not in checkpoints)
   torch::Tensor measurement_scale = torch::tensor({0.1f, 0.05f, 0.05f, 1.f, 1.f, 1.f, 1.f, 1.f, 1.f});
   torch::nn::Linear image_fc{nullptr}, measurement_fc{nullptr}, aux{nullptr}, bev_fc{nullptr}, tele_fc{nullptr};

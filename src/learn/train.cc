@@ -75,9 +75,23 @@ Batch MakeBatch(const FrameSet& d, const StudentConfig& c, const std::vector<int
   return out;
 }
 
-// L1 of the waypoints [m], plus the auxiliary heads' cross-entropies when the net has them
+// Winner-takes-all over a multimodal head's proposals (multiple-choice learning, as MultiPath's):
+// the proposal nearest the teacher's waypoints (L1) takes the loss, the others a share of
+// kRelax (so that none is left never learning), and the logits learn which proposal won
+torch::Tensor MultimodalLoss(const StudentOutput& y, const Batch& x) {
+  constexpr double kRelax = 0.05;
+  const torch::Tensor d = (y.modes - x.waypoints.unsqueeze(1)).abs().mean({2, 3});  // [B, M]
+  const int64_t m = d.size(1);
+  const torch::Tensor winner = d.detach().argmin(1);
+  const torch::Tensor weight =
+      torch::one_hot(winner, m).to(torch::kFloat32) * (1.0 - kRelax - kRelax / (m - 1)) + kRelax / (m - 1);
+  return (d * weight).sum(1).mean() + 0.5 * torch::cross_entropy_loss(y.mode_logits, winner);
+}
+
+// L1 of the waypoints [m] (or the multimodal head's loss), plus the auxiliary heads'
+// cross-entropies when the net has them
 torch::Tensor Loss(const StudentOutput& y, const Batch& x) {
-  torch::Tensor loss = torch::l1_loss(y.waypoints, x.waypoints);
+  torch::Tensor loss = y.modes.defined() ? MultimodalLoss(y, x) : torch::l1_loss(y.waypoints, x.waypoints);
   if (y.stop.defined()) {
     loss = loss + 0.2 * torch::cross_entropy_loss(y.light, x.light) +
            0.2 * torch::cross_entropy_loss(y.reason, x.reason) +
@@ -97,9 +111,10 @@ TrainResult TorchTrain(const TrainOptions& o, const TrainProgress& progress) {
   if (o.data.empty()) throw InputError("train: give at least one --data folder");
   if (o.out.empty()) throw InputError("train: --out is required (e.g. models/bc.pt)");
   if (o.epochs < 1 || o.batch < 1 || !(o.lr > 0) || o.frame_stride < 1 || o.student.history < 0 ||
-      o.student.history_gap < 1 || o.val_fraction < 0 || o.val_fraction >= 1) {
+      o.student.history_gap < 1 || o.val_fraction < 0 || o.val_fraction >= 1 || o.student.modes < 1 ||
+      o.student.modes > 16) {
     throw InputError("train: --epochs, --batch, --frame-stride, --history-gap must be >= 1, --lr > 0, "
-                     "--history >= 0, --val-fraction in [0, 1)");
+                     "--history >= 0, --val-fraction in [0, 1), --modes in 1..16");
   }
   TorchSetThreads(o.threads);
   torch::manual_seed(o.seed);
@@ -134,9 +149,10 @@ TrainResult TorchTrain(const TrainOptions& o, const TrainProgress& progress) {
     net = LoadStudentNet(o.init, &init);
     if (init.history != config.history || init.history_gap != config.history_gap ||
         init.channels != config.channels || init.speed_input != config.speed_input ||
-        init.bev_aux != config.bev_aux || init.radar != config.radar || init.tele != config.tele) {
+        init.bev_aux != config.bev_aux || init.radar != config.radar || init.tele != config.tele ||
+        init.modes != config.modes) {
       throw InputError(o.init + ": --init checkpoint has another architecture (history/channels/speed input/BEV "
-                       "decoder/radar/tele) than asked");
+                       "decoder/radar/tele/modes) than asked");
     }
   }
   torch::optim::AdamW opt(net->parameters(), torch::optim::AdamWOptions(o.lr).weight_decay(1e-4));

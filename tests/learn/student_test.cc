@@ -246,6 +246,10 @@ TEST_F(Students, BadModelsAndDataAreOneLineErrors) {
   auto r = RunCli("train --data " + (dir_ / "nothing").string() + " --out " + (dir_ / "x.pt").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("no such dataset folder"), std::string::npos) << r.out;
+  r = RunCli("train --modes 0 --data " + (dir_ / "data").string() + " --out " + (dir_ / "x.pt").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--modes in 1..16"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir_ / "x.pt"));
   r = RunCli("drive --suite " + Source("scenarios/smoke.yaml") + " --route grid_left --agent student:" +
              (dir_ / "missing.pt").string());
   EXPECT_EQ(r.code, 2);
@@ -321,6 +325,44 @@ TEST_F(Students, TheTeleStudentSeesTheTeleCameraAndDataWithoutItIsRefused) {
                             (dir_ / "tele.pt").string() + " --max-steps 40");
   EXPECT_EQ(drive.code, 0) << drive.out;
   ExpectTrainRefusesDataWithout(dir_, "camera/tele", "--tele 1");
+}
+
+// --modes M: M proposals with probabilities; the most probable one drives, and they stay apart
+TEST_F(Students, TheMultimodalStudentProposesTrajectoriesWithProbabilities) {
+  TrainOptions o = Small("modes.pt");
+  o.epochs = 3;
+  o.student.modes = 3;
+  const TrainResult r = Train(o);
+  EXPECT_LT(r.epochs.back().train_loss, r.epochs.front().train_loss);
+  const std::unique_ptr<Policy> p = LoadStudent(o.out);
+  ASSERT_EQ(p->config().modes, 3);
+  std::vector<uint8_t> img(static_cast<size_t>(kCameraWidth) * kCameraHeight * 3, 90);
+  StudentInput in;
+  in.frames = {img.data()};
+  in.speed_mps = 5.0f, in.target_point[0] = 30.0f;
+  const PolicyOutput out = p->Predict(in);
+  ASSERT_EQ(out.modes.size(), 3u);
+  ASSERT_EQ(out.probabilities.size(), 3u);
+  double sum = 0;
+  size_t best = 0;
+  for (size_t k = 0; k < 3; ++k) {
+    EXPECT_GE(out.probabilities[k], 0.0);
+    sum += out.probabilities[k];
+    if (out.probabilities[k] > out.probabilities[best]) best = k;
+    ASSERT_EQ(out.modes[k].size(), static_cast<size_t>(kWaypoints));
+  }
+  EXPECT_NEAR(sum, 1.0, 1e-6);
+  EXPECT_NEAR(L1(out.waypoints, out.modes[best]), 0.0, 1e-5);
+  EXPECT_GT(L1(out.modes[0], out.modes[1]), 0.1);  // winner-takes-all keeps them apart
+  EXPECT_GT(L1(out.modes[1], out.modes[2]), 0.1);
+  // a one-mode student has no proposals
+  StudentConfig single;
+  single.channels = 8;
+  WriteUntrainedStudent(single, 1, (dir_ / "single.pt").string());
+  EXPECT_TRUE(LoadStudent((dir_ / "single.pt").string())->Predict(in).modes.empty());
+  const auto drive = RunCli("drive --suite " + Source("scenarios/smoke.yaml") + " --route grid_left --agent student:" +
+                            o.out + " --max-steps 40");
+  EXPECT_EQ(drive.code, 0) << drive.out;
 }
 
 TEST_F(Students, TorchScriptFromPythonGivesPythonsOutputAndDrives) {

@@ -58,6 +58,11 @@ struct StudentConfig {
   /// The network also sees the tele camera (the current frame, through an encoder of its own).
   /// Checkpoints without the key had none.
   bool tele = false;
+  /// Trajectories the head proposes (1: a single regression). With more, each comes with a
+  /// probability; training is winner-takes-all (the proposal nearest the teacher's learns, the
+  /// probabilities learn which one that was), so stopping and going stay apart instead of
+  /// meeting in the middle. Checkpoints without the key had one.
+  int modes = 1;
   /// The rest of the training record (data, epochs, losses, time), as text.
   std::map<std::string, std::string> info;
   int frames() const { return history + 1; }
@@ -76,7 +81,11 @@ struct StudentInput {
 
 /// What a policy predicts for a step.
 struct PolicyOutput {
-  std::vector<Vec2> waypoints;     // [m] ego frame, kWaypointDt_s apart
+  std::vector<Vec2> waypoints;     // [m] ego frame, kWaypointDt_s apart: the most probable proposal
+  /// A multimodal student's proposals (config().modes of them) and their probabilities (sum 1);
+  /// empty for a single regression.
+  std::vector<std::vector<Vec2>> modes;
+  std::vector<double> probabilities;
 };
 
 /// A loaded policy.
