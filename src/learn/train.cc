@@ -75,7 +75,7 @@ Batch MakeBatch(const FrameSet& d, const StudentConfig& c, const std::vector<int
   return out;
 }
 
-// Winner-takes-all over a multimodal head's proposals (multiple-choice learning, as MultiPath's):
+// Winner-takes-all over a multimodal head's proposals (multiple-choice learning):
 // the proposal nearest the teacher's waypoints (L1) takes the loss, the others a share of
 // kRelax (so that none is left never learning), and the logits learn which proposal won
 torch::Tensor MultimodalLoss(const StudentOutput& y, const Batch& x) {
