@@ -194,8 +194,8 @@ StudentNet LoadStudentNet(const std::string& path, StudentConfig* config) {
   c.radar = m.count("radar") && IntKey(m, "radar", path) != 0;
   c.tele = m.count("tele") && IntKey(m, "tele", path) != 0;
   c.modes = m.count("modes") ? IntKey(m, "modes", path) : 1;
-  if (c.modes < 1 || c.modes > 16) {
-    throw InputError(path + ": the checkpoint's 'modes' is not in 1..16 (corrupt file?)");
+  if (c.modes < 1 || c.modes > kMaxModes) {
+    throw InputError(path + ": the checkpoint's 'modes' is not in 1.." + std::to_string(kMaxModes) + " (corrupt file?)");
   }
   for (const char* k : {"format", "method", "history", "history_gap", "width", "height", "channels", "aux",
                         "speed_input", "bev_aux", "radar", "tele", "modes"}) {

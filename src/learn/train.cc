@@ -112,9 +112,9 @@ TrainResult TorchTrain(const TrainOptions& o, const TrainProgress& progress) {
   if (o.out.empty()) throw InputError("train: --out is required (e.g. models/bc.pt)");
   if (o.epochs < 1 || o.batch < 1 || !(o.lr > 0) || o.frame_stride < 1 || o.student.history < 0 ||
       o.student.history_gap < 1 || o.val_fraction < 0 || o.val_fraction >= 1 || o.student.modes < 1 ||
-      o.student.modes > 16) {
+      o.student.modes > kMaxModes) {
     throw InputError("train: --epochs, --batch, --frame-stride, --history-gap must be >= 1, --lr > 0, "
-                     "--history >= 0, --val-fraction in [0, 1), --modes in 1..16");
+                     "--history >= 0, --val-fraction in [0, 1), --modes in 1.." + std::to_string(kMaxModes));
   }
   TorchSetThreads(o.threads);
   torch::manual_seed(o.seed);

@@ -27,6 +27,7 @@ inline constexpr int kWaypoints = 8;
 inline constexpr double kWaypointDt_s = 0.5;
 inline constexpr int kCommands = 6;  // agents::Command
 inline constexpr int kRadarValues = 2 * 9;  // agents::kRadarSectors x (range, closing speed)
+inline constexpr int kMaxModes = 16;        // StudentConfig::modes at most
 
 /// 2 x 2 box average of an RGB image (H, W even) into out (H/2, W/2, 3).
 void Downsample2x(const uint8_t* rgb, int width, int height, uint8_t* out);
@@ -58,10 +59,10 @@ struct StudentConfig {
   /// The network also sees the tele camera (the current frame, through an encoder of its own).
   /// Checkpoints without the key had none.
   bool tele = false;
-  /// Trajectories the head proposes (1: a single regression). With more, each comes with a
-  /// probability; training is winner-takes-all (the proposal nearest the teacher's learns, the
-  /// probabilities learn which one that was), so stopping and going stay apart instead of
-  /// meeting in the middle. Checkpoints without the key had one.
+  /// Trajectories the head proposes (1 .. kMaxModes; 1: a single regression). With more, each
+  /// comes with a probability; training is winner-takes-all (the proposal nearest the teacher's
+  /// learns, the probabilities learn which one that was), so that different manoeuvres stay
+  /// apart instead of meeting in the middle. Checkpoints without the key had one.
   int modes = 1;
   /// The rest of the training record (data, epochs, losses, time), as text.
   std::map<std::string, std::string> info;
