@@ -194,6 +194,8 @@ int8_t LightAhead(const sim::WorldModel& m, const sim::WorldState& s) {
 // renders what the teacher sees, lets it act, and records the pair
 class Recorder : public sim::Driver {
  public:
+  /// the rig it renders (RenderConfig::cameras): the front camera, then the tele (a student may ask for it)
+  static constexpr size_t kFront = 0, kTele = 1;
   /// `student`: DAgger's other driver (null: the teacher alone); it drives
   /// a second at a time unless a draw with probability beta gives the teacher that second.
   Recorder(const sim::WorldModel& model, const render::RenderConfig& views, Perturber perturber,
@@ -204,9 +206,9 @@ class Recorder : public sim::Driver {
     if (student_) student_driver_ = std::make_unique<agents::AgentDriver>(student_.get(), model, &cameras_);
   }
   vehicle::Controls Act(const sim::WorldModel& model, const sim::WorldState& s) override {
-    render::Image& camera = cameras_.front();
-    renderer_.RenderCamera(s, 0, &camera);
-    renderer_.RenderCamera(s, 1, &cameras_[1]);  // the tele
+    render::Image& camera = cameras_[kFront];
+    renderer_.RenderCamera(s, kFront, &camera);
+    renderer_.RenderCamera(s, kTele, &cameras_[kTele]);
     renderer_.RenderBev(s, &bev_);
     const vehicle::Controls c = driver_.Act(model, s);  // the label: the teacher's, from this state
     vehicle::Controls executed = perturber_.Apply(c, s.ego.speed_mps);
@@ -221,7 +223,7 @@ class Recorder : public sim::Driver {
     const agents::Measurements& m = driver_.last_measurements();
     learn::Sample x;
     x.camera = camera.rgb.data();
-    x.tele = cameras_[1].rgb.data();
+    x.tele = cameras_[kTele].rgb.data();
     x.bev = bev_.data.data();
     x.speed_mps = static_cast<float>(m.speed_mps);
     x.command = static_cast<int8_t>(m.command);
@@ -294,9 +296,11 @@ EpisodeResult CollectEpisode(const io::Suite& suite, size_t route_index, int rep
   meta.repetition = rep;
   meta.dt_s = model.dt_s;
   // the sizes are the renderer's defaults (the Recorder renders with them)
+  views.cameras.resize(Recorder::kTele);  // the front camera (the default rig), then the tele
   views.cameras.push_back(render::NamedCamera("tele"));
-  meta.camera_width = views.cameras.front().width_px, meta.camera_height = views.cameras.front().height_px;
-  meta.tele_width = views.cameras[1].width_px, meta.tele_height = views.cameras[1].height_px;
+  const render::CameraConfig &front = views.cameras[Recorder::kFront], &tele = views.cameras[Recorder::kTele];
+  meta.camera_width = front.width_px, meta.camera_height = front.height_px;
+  meta.tele_width = tele.width_px, meta.tele_height = tele.height_px;
   meta.bev_channels = render::kBevChannelCount;
   meta.bev_height = views.bev.height_px, meta.bev_width = views.bev.width_px;
   meta.config_json = config.Json();
