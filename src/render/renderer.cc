@@ -348,6 +348,10 @@ int LightColour(char state) {
   }
 }
 
+// a signal lamp seen off its axis: full colour within 30 deg, dark beyond 50 (its visor)
+const double kBeamCos = std::cos(30.0 * kPi / 180.0);
+const double kVisorCos = std::cos(50.0 * kPi / 180.0);
+
 // car paints: whites, silvers, greys, black, reds, blues, greens, beige, yellow, orange
 constexpr uint8_t kPaints[][3] = {{232, 232, 228}, {200, 202, 205}, {150, 152, 156}, {92, 94, 98},
                                   {34, 34, 38},    {170, 28, 30},   {120, 20, 26},   {30, 60, 140},
@@ -1122,15 +1126,21 @@ struct Renderer::Impl {
         best = std::max(best, LightColour(LinkState(state.lights, link)));
       const float cf = std::cos(head.facing), sf = std::sin(head.facing);
       const double dist = std::hypot(head.x - at.x, head.y - at.y);
+      // a lamp shows its colour only to those in front of its head: the visor over it and the
+      // lens's beam (signal standards specify the intensity out to ~27.5 deg either side) hide it
+      // from the side, so the heads of the cross streets, seen obliquely, look dark
+      const double off_axis = (cf * (at.x - head.x) + sf * (at.y - head.y)) / std::max(dist, 1e-6);
+      const double beam = std::clamp((off_axis - kVisorCos) / (kBeamCos - kVisorCos), 0.0, 1.0);
       for (int lamp = 1; lamp <= 3; ++lamp) {
         static constexpr uint8_t kLit[4][3] = {{0, 0, 0}, {255, 40, 30}, {255, 170, 20}, {40, 255, 120}};
-        const bool lit = lamp == best;
-        const float k = lit ? 1.0f : 0.1f;
+        const bool lit = lamp == best && beam > 0.0;
+        const float k = lit ? static_cast<float>(0.1 + 0.9 * beam) : 0.1f;
         const uint8_t rgb[3] = {static_cast<uint8_t>(kLit[lamp][0] * k),
                                 static_cast<uint8_t>(kLit[lamp][1] * k),
                                 static_cast<uint8_t>(kLit[lamp][2] * k)};
         // a lit lamp never shrinks below ~1.5 px, as its glow would not
-        const float size = lit ? std::max(0.28f, static_cast<float>(1.5 * dist / focal_px)) : 0.26f;
+        const float size =
+            lit ? static_cast<float>(0.26 + beam * (std::max(0.28, 1.5 * dist / focal_px) - 0.26)) : 0.26f;
         const float z = head.z + (lamp == 1 ? 0.36f : lamp == 2 ? 0.0f : -0.36f);
         inst.push_back(Place(head.x + 0.19f * cf, head.y + 0.19f * sf, z, head.facing, 1, size, size, rgb));
       }

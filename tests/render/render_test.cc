@@ -282,6 +282,49 @@ TEST(Camera, SeesACarTwentyMetresAheadInTheMiddle) {
   EXPECT_GT(0.5 * (min_r + max_r), empty.height * 0.4);  // below the horizon-ish middle: on the road
 }
 
+// A signal head's lamps show their colour to the approach they face and not to the side (the
+// visor): the route's first signal seen from 20 m at angles off the heads' axis.
+TEST(Camera, ALitLampIsSeenFromInFrontOfItsHeadAndNotFromTheSide) {
+  const sim::WorldModel& m = GridModel();
+  const map::RoadNetwork& net = *m.net;
+  const map::JunctionEntry* first = nullptr;
+  StateBeforeFirstSignal(m, 22.0, &first);
+  ASSERT_NE(first, nullptr);
+  const map::Lane& lane = net.lanes()[net.connections()[first->connection].from_lane];
+  // only the links of the route's approach lit red; every other light off
+  std::vector<LightState> off = AllLights(net, 'O'), red = off;
+  for (auto& l : red) {
+    for (const auto& c : net.connections()) {
+      if (c.tl == l.id && net.lanes()[c.from_lane].edge == lane.edge) l.state[c.link_index] = 'r';
+    }
+  }
+  // the head over the route's lane, where the scene places it (beyond the junction, facing back)
+  double heading = 0.0;
+  const Vec2 end = lane.PointAt(lane.shape_s.back(), &heading);
+  const Vec2 dir{std::cos(heading), std::sin(heading)};
+  const Vec2 centre = net.junctions()[net.FindJunction(first->junction)].position;
+  const Vec2 head = end + (std::clamp(2.0 * Dot(centre - end, dir), 8.0, 60.0) + 1.5) * dir;
+  const auto red_pixels = [&](double off_axis_deg) {
+    const double a = heading + kPi + off_axis_deg * kPi / 180.0;
+    sim::WorldState s;
+    const Vec2 cam = head + 20.0 * Vec2{std::cos(a), std::sin(a)};
+    s.ego.pose = {cam.x, cam.y, a + kPi};
+    Image dark, lit;
+    s.lights = off;
+    GridRenderer().RenderCamera(s, 0, &dark);
+    s.lights = red;
+    GridRenderer().RenderCamera(s, 0, &lit);
+    int n = 0;
+    for (size_t i = 0; i < lit.rgb.size(); i += 3) n += lit.rgb[i] - dark.rgb[i] > 60;
+    return n;
+  };
+  EXPECT_GT(red_pixels(0.0), 0);
+  EXPECT_GT(red_pixels(20.0), 0);
+  EXPECT_GT(red_pixels(-20.0), 0);
+  EXPECT_EQ(red_pixels(60.0), 0);
+  EXPECT_EQ(red_pixels(-60.0), 0);
+}
+
 TEST(Camera, TheRigRendersEveryCameraAtItsSize) {
   RenderConfig rc;
   rc.cameras = ParseCameraRig("front,left,right,rear");
