@@ -96,6 +96,8 @@ class StudentPolicy : public Policy {
         out.probabilities.push_back(p.data_ptr<double>()[k]);
       }
     }
+    const torch::Tensor light = torch::softmax(o.light, 1).to(torch::kFloat64).contiguous();
+    out.light.assign(light.data_ptr<double>(), light.data_ptr<double>() + light.numel());
     return out;
   }
 

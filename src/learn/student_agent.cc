@@ -71,11 +71,14 @@ class StudentAgent : public agents::Agent {
     const PolicyOutput out = policy_->Predict(in);
     waypoints_ = out.waypoints;
     // the way out of a wait with no end (a student's "inertia": stopped, it predicts staying
-    // stopped), as TransFuser's agents: stopped for kStuck_s, it creeps for kCreep_s
+    // stopped), as TransFuser's agents: stopped for kStuck_s, it creeps for kCreep_s; but not
+    // while its own light head sees the light ahead red or amber (reds outlast 30 s), up to
+    // kStuckAtRed_s
     const double dt = last_time_s_ < 0.0 ? 0.0 : obs.time_s - last_time_s_;
     last_time_s_ = obs.time_s;
     stopped_s_ = m.speed_mps < 0.1 ? stopped_s_ + dt : 0.0;
-    if (stopped_s_ > kStuck_s) creep_s_ = kCreep_s, stopped_s_ = 0.0;
+    const bool sees_red = out.light.size() == 4 && out.light[1] + out.light[2] > 0.5;
+    if (stopped_s_ > (sees_red ? kStuckAtRed_s : kStuck_s)) creep_s_ = kCreep_s, stopped_s_ = 0.0;
     const std::vector<Vec2>* path = &waypoints_;
     if (creep_s_ > 0.0) {
       creep_s_ -= dt;
@@ -100,23 +103,25 @@ class StudentAgent : public agents::Agent {
   std::deque<std::vector<uint8_t>> history_;
   planner::WaypointFollower follower_;
   std::vector<Vec2> waypoints_, creep_;  // the network's; scaled to the creep's speed while creeping
-  static constexpr double kStuck_s = 30.0, kCreep_s = 1.5, kCreep_mps = 2.0;
+  static constexpr double kStuck_s = 30.0, kStuckAtRed_s = 60.0, kCreep_s = 1.5, kCreep_mps = 2.0;
   double stopped_s_ = 0.0, creep_s_ = 0.0, last_time_s_ = -1.0;  // [s] stopped so far; creeping still due
 };
 
 }  // namespace
 
+std::unique_ptr<agents::Agent> MakeStudentAgent(std::unique_ptr<Policy> policy, bool aeb) {
+  return std::make_unique<StudentAgent>(std::move(policy), aeb);
+}
+
 void RegisterStudentAgents() {
   agents::RegisterAgentKind(
-      "student", [](const std::string& path) { return std::make_unique<StudentAgent>(LoadStudent(path), false); },
+      "student", [](const std::string& path) { return MakeStudentAgent(LoadStudent(path), false); },
       "student:MODEL.pt");
   agents::RegisterAgentKind(
-      "student-aeb",
-      [](const std::string& path) { return std::make_unique<StudentAgent>(LoadStudent(path), true); },
+      "student-aeb", [](const std::string& path) { return MakeStudentAgent(LoadStudent(path), true); },
       "student-aeb:MODEL.pt");
   agents::RegisterAgentKind(
-      "torchscript",
-      [](const std::string& path) { return std::make_unique<StudentAgent>(LoadTorchScript(path), false); },
+      "torchscript", [](const std::string& path) { return MakeStudentAgent(LoadTorchScript(path), false); },
       "torchscript:MODEL.pt");
 }
 

@@ -188,6 +188,49 @@ TEST_F(Students, TheEmergencyBrakeOverridesTheWaypointsForWhatTheRadarSees) {
   EXPECT_EQ(p1.brake, p0.brake);  // the untrained-ish net's waypoints do not see the radar
 }
 
+// A policy that always says stop, its light head `light` (none, red, amber, green; empty: none)
+class StandingPolicy : public Policy {
+ public:
+  explicit StandingPolicy(std::vector<double> light) : light_(std::move(light)) {}
+  const StudentConfig& config() const override { return config_; }
+  PolicyOutput Predict(const StudentInput&) override {
+    PolicyOutput out;
+    out.waypoints.assign(kWaypoints, Vec2{0.0, 0.0});
+    out.light = light_;
+    return out;
+  }
+
+ private:
+  StudentConfig config_;
+  std::vector<double> light_;
+};
+
+// when a student stopped for good moves off again: after 30 s (its creep), after 60 s if its own
+// light head sees a red or amber
+TEST(StudentAgent, CreepsOutOfAWaitUnlessItSeesARed) {
+  const auto moves_off_s = [](std::vector<double> light) {
+    const std::unique_ptr<agents::Agent> a = MakeStudentAgent(std::make_unique<StandingPolicy>(light), false);
+    std::vector<render::Image> cameras(1);
+    cameras[0].width = kCameraWidth, cameras[0].height = kCameraHeight;
+    cameras[0].rgb.assign(static_cast<size_t>(kCameraWidth) * kCameraHeight * 3, 90);
+    const vehicle::VehicleParams car;
+    agents::Observation obs;
+    obs.cameras = &cameras;
+    obs.vehicle = &car;
+    obs.measurements.target_point = {30.0, 0.0};
+    a->Setup({});
+    for (int k = 0; k < 20 * 200; ++k) {
+      obs.time_s = 0.05 * k;
+      if (a->RunStep(obs, obs.time_s).throttle > 0.0) return obs.time_s;
+    }
+    return -1.0;
+  };
+  EXPECT_NEAR(moves_off_s({}), 30.0, 0.1);                    // no light head (TorchScript)
+  EXPECT_NEAR(moves_off_s({0.1, 0.0, 0.0, 0.9}), 30.0, 0.1);  // green
+  EXPECT_NEAR(moves_off_s({0.1, 0.8, 0.0, 0.1}), 60.0, 0.1);  // red
+  EXPECT_NEAR(moves_off_s({0.2, 0.2, 0.4, 0.2}), 60.0, 0.1);  // red or amber, more likely than not
+}
+
 // the camera as it is by default (256 x 144, a deeper encoder); --resolution half averages it 2 x 2
 // (128 x 72), in training and driving alike
 TEST_F(Students, TheResolutionOptionSetsTheInputSize) {

@@ -13,6 +13,10 @@
 
 #include "roadschool/core/types.h"
 
+namespace roadschool::agents {
+class Agent;
+}
+
 namespace roadschool::learn {
 
 /// The front camera of the sensors track: the student's input as it is (`--resolution full`, the
@@ -87,6 +91,9 @@ struct PolicyOutput {
   /// empty for a single regression.
   std::vector<std::vector<Vec2>> modes;
   std::vector<double> probabilities;
+  /// Its own light head's probabilities of the route's next light being none, red, amber, green
+  /// (the order of the datasets' `light_ahead`); empty for a model without one (TorchScript).
+  std::vector<double> light;
 };
 
 /// A loaded policy.
@@ -158,6 +165,12 @@ double MeasureTrainImagesPerSecond(const StudentConfig& config, int batch, int s
 /// Writes a student with random (seeded) parameters: benchmarks and tests of
 /// the plumbing, never a result.
 void WriteUntrainedStudent(const StudentConfig& config, uint64_t seed, const std::string& path);
+
+/// The agent that drives a policy: its waypoints through the students' controller, capped at the
+/// lane's speed limit, the way out of an endless wait (stopped 30 s, it creeps 1.5 s at 2 m/s;
+/// up to 60 s while its own light head sees a red or amber ahead), and with `aeb` the radar's
+/// emergency braking. What the agent kinds below make of a loaded policy.
+std::unique_ptr<agents::Agent> MakeStudentAgent(std::unique_ptr<Policy> policy, bool aeb);
 
 /// Adds the agents "student:PATH.pt" (LoadStudent), "student-aeb:PATH.pt" (the same with the
 /// radar's emergency braking over its controls, agents::RadarEmergency) and "torchscript:PATH.pt"
