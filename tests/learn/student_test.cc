@@ -157,6 +157,21 @@ TEST_F(Students, TrainVerbWritesLogCurveAndTheStudentDrives) {
 
 // student-aeb: the same student, braking in full when the radar sees something in its path within
 // 1.5 s; student: the waypoints alone
+// an agent's observation: a flat grey front camera, the default car, standing, the route 30 m ahead
+struct FlatObservation {
+  FlatObservation() : cameras(1) {
+    cameras[0].width = kCameraWidth, cameras[0].height = kCameraHeight;
+    cameras[0].rgb.assign(static_cast<size_t>(kCameraWidth) * kCameraHeight * 3, 90);
+    obs.cameras = &cameras;
+    obs.vehicle = &car;
+    obs.measurements.target_point = {30.0, 0.0};
+  }
+  FlatObservation(const FlatObservation&) = delete;
+  std::vector<render::Image> cameras;
+  const vehicle::VehicleParams car;
+  agents::Observation obs;
+};
+
 TEST_F(Students, TheEmergencyBrakeOverridesTheWaypointsForWhatTheRadarSees) {
   TrainOptions o = Small("aeb.pt");
   o.epochs = 1;
@@ -164,15 +179,9 @@ TEST_F(Students, TheEmergencyBrakeOverridesTheWaypointsForWhatTheRadarSees) {
   RegisterStudentAgents();
   const std::unique_ptr<agents::Agent> plain = agents::MakeAgent("student:" + o.out),
                                        aeb = agents::MakeAgent("student-aeb:" + o.out);
-  std::vector<render::Image> cameras(1);
-  cameras[0].width = kCameraWidth, cameras[0].height = kCameraHeight;
-  cameras[0].rgb.assign(static_cast<size_t>(kCameraWidth) * kCameraHeight * 3, 90);
-  const vehicle::VehicleParams car;
-  agents::Observation obs;
-  obs.cameras = &cameras;
-  obs.vehicle = &car;
+  FlatObservation flat;
+  agents::Observation& obs = flat.obs;
   obs.measurements.speed_mps = 8.0;
-  obs.measurements.target_point = {30.0, 0.0};
   for (agents::Agent* a : {plain.get(), aeb.get()}) a->Setup({});
   // a clear road: the two drive alike
   const vehicle::Controls p0 = plain->RunStep(obs, 0.0), a0 = aeb->RunStep(obs, 0.0);
@@ -210,14 +219,8 @@ class StandingPolicy : public Policy {
 TEST(StudentAgent, CreepsOutOfAWaitUnlessItSeesARed) {
   const auto moves_off_s = [](std::vector<double> light) {
     const std::unique_ptr<agents::Agent> a = MakeStudentAgent(std::make_unique<StandingPolicy>(light), false);
-    std::vector<render::Image> cameras(1);
-    cameras[0].width = kCameraWidth, cameras[0].height = kCameraHeight;
-    cameras[0].rgb.assign(static_cast<size_t>(kCameraWidth) * kCameraHeight * 3, 90);
-    const vehicle::VehicleParams car;
-    agents::Observation obs;
-    obs.cameras = &cameras;
-    obs.vehicle = &car;
-    obs.measurements.target_point = {30.0, 0.0};
+    FlatObservation flat;
+    agents::Observation& obs = flat.obs;
     a->Setup({});
     for (int k = 0; k < 20 * 200; ++k) {
       obs.time_s = 0.05 * k;
