@@ -186,7 +186,10 @@ int8_t LightAhead(const sim::WorldModel& m, const sim::WorldState& s) {
     if (j.control != map::Control::kTrafficLight || j.s_m < front - 0.5) continue;
     if (j.s_m - front > 50.0) return 0;
     const char c = sim::LinkState(s.lights, j.tl, j.link_index);
-    return c == 'r' || c == 'u' ? 1 : (c == 'y' || c == 'Y') ? 2 : (c == 'g' || c == 'G') ? 3 : 0;
+    return c == 'r' || c == 'u'   ? learn::kRedLight
+           : c == 'y' || c == 'Y' ? learn::kAmberLight
+           : c == 'g' || c == 'G' ? learn::kGreenLight
+                                  : learn::kNoLight;
   }
   return 0;
 }
@@ -296,7 +299,7 @@ EpisodeResult CollectEpisode(const io::Suite& suite, size_t route_index, int rep
   meta.repetition = rep;
   meta.dt_s = model.dt_s;
   // the sizes are the renderer's defaults (the Recorder renders with them)
-  views.cameras.resize(Recorder::kTele);  // the front camera (the default rig), then the tele
+  views.cameras.resize(Recorder::kFront + 1);  // the default rig's front camera, then the tele
   views.cameras.push_back(render::NamedCamera("tele"));
   const render::CameraConfig &front = views.cameras[Recorder::kFront], &tele = views.cameras[Recorder::kTele];
   meta.camera_width = front.width_px, meta.camera_height = front.height_px;

@@ -62,6 +62,12 @@ torch::Tensor Frames(const StudentInput& in, int width, int height) {
   return t.permute({0, 1, 4, 2, 3}).reshape({1, 3 * f, height, width}).contiguous();
 }
 
+// a batch of one's logits [1, N] as probabilities
+std::vector<double> Probabilities(const torch::Tensor& logits) {
+  const torch::Tensor p = torch::softmax(logits, 1).to(torch::kFloat64).contiguous();
+  return {p.data_ptr<double>(), p.data_ptr<double>() + p.numel()};
+}
+
 std::vector<Vec2> ToWaypoints(const torch::Tensor& out, const std::string& who) {
   const torch::Tensor w = out.to(torch::kFloat64).contiguous().view({-1});
   if (w.numel() < 2 || w.numel() % 2) throw InputError(who + ": the model must return waypoints [1, N, 2]");
@@ -90,14 +96,10 @@ class StudentPolicy : public Policy {
     PolicyOutput out;
     out.waypoints = ToWaypoints(o.waypoints, "student");
     if (o.modes.defined()) {
-      const torch::Tensor p = torch::softmax(o.mode_logits, 1).to(torch::kFloat64).contiguous();
-      for (int64_t k = 0; k < o.modes.size(1); ++k) {
-        out.modes.push_back(ToWaypoints(o.modes.select(1, k), "student"));
-        out.probabilities.push_back(p.data_ptr<double>()[k]);
-      }
+      for (int64_t k = 0; k < o.modes.size(1); ++k) out.modes.push_back(ToWaypoints(o.modes.select(1, k), "student"));
+      out.probabilities = Probabilities(o.mode_logits);
     }
-    const torch::Tensor light = torch::softmax(o.light, 1).to(torch::kFloat64).contiguous();
-    out.light.assign(light.data_ptr<double>(), light.data_ptr<double>() + light.numel());
+    if (o.light.defined()) out.light = Probabilities(o.light);
     return out;
   }
 

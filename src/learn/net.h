@@ -10,6 +10,7 @@
 #include <torch/torch.h>
 
 #include "frames.h"
+#include "roadschool/learn/dataset.h"
 #include "roadschool/learn/student.h"
 
 namespace roadschool::learn {
@@ -23,7 +24,7 @@ namespace roadschool::learn {
 struct StudentOutput {
   torch::Tensor waypoints, light, reason, stop, bev, modes, mode_logits;
 };
-inline constexpr int kLights = 4, kReasons = 8;
+inline constexpr int kReasons = 8;
 
 /// The measurements row's length: speed, target point, command one-hot, and the radar if the
 /// student sees it.

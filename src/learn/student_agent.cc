@@ -4,6 +4,7 @@
 #include <deque>
 
 #include "roadschool/agents/agent.h"
+#include "roadschool/learn/dataset.h"
 #include "roadschool/learn/student.h"
 #include "roadschool/planner/control.h"
 
@@ -77,7 +78,7 @@ class StudentAgent : public agents::Agent {
     const double dt = last_time_s_ < 0.0 ? 0.0 : obs.time_s - last_time_s_;
     last_time_s_ = obs.time_s;
     stopped_s_ = m.speed_mps < 0.1 ? stopped_s_ + dt : 0.0;
-    const bool sees_red = out.light.size() == 4 && out.light[1] + out.light[2] > 0.5;
+    const bool sees_red = out.light.size() == kLights && out.light[kRedLight] + out.light[kAmberLight] > 0.5;
     if (stopped_s_ > (sees_red ? kStuckAtRed_s : kStuck_s)) creep_s_ = kCreep_s, stopped_s_ = 0.0;
     const std::vector<Vec2>* path = &waypoints_;
     if (creep_s_ > 0.0) {

@@ -15,6 +15,7 @@
 
 #include "learn/frames.h"
 #include "roadschool/agents/agent.h"
+#include "roadschool/learn/dataset.h"
 #include "roadschool/learn/student.h"
 #include "test_util.h"
 
@@ -70,6 +71,10 @@ class Students : public ::testing::Test {
   // tele picture all `tele_value`
   static std::vector<Vec2> Probe(Policy& p, float speed_mps = 4.0f, float radar_range_m = 60.0f,
                                  uint8_t tele_value = 128) {
+    return ProbeOutput(p, speed_mps, radar_range_m, tele_value).waypoints;
+  }
+  static PolicyOutput ProbeOutput(Policy& p, float speed_mps = 4.0f, float radar_range_m = 60.0f,
+                                  uint8_t tele_value = 128) {
     const StudentConfig& c = p.config();
     std::vector<uint8_t> img(static_cast<size_t>(c.width) * c.height * 3);
     for (size_t i = 0; i < img.size(); ++i) img[i] = static_cast<uint8_t>((i * 7) % 256);
@@ -81,7 +86,7 @@ class Students : public ::testing::Test {
     for (int k = 0; k < kRadarValues / 2; ++k) {  // every sector the same return (60 m: nothing)
       in.radar[2 * k] = radar_range_m, in.radar[2 * k + 1] = radar_range_m < 60.0f ? speed_mps : 0.0f;
     }
-    return p.Predict(in).waypoints;
+    return p.Predict(in);
   }
 
   static fs::path dir_;
@@ -371,6 +376,22 @@ TEST_F(Students, TheTeleStudentSeesTheTeleCameraAndDataWithoutItIsRefused) {
                             (dir_ / "tele.pt").string() + " --max-steps 40");
   EXPECT_EQ(drive.code, 0) << drive.out;
   ExpectTrainRefusesDataWithout(dir_, "camera/tele", "--tele 1");
+}
+
+// the light head's probabilities come out beside the waypoints (the creep reads them); a student
+// without the auxiliary heads has none
+TEST_F(Students, TheLightHeadsProbabilitiesComeOutAndAStudentWithoutItHasNone) {
+  const auto [without, with] = TrainPair("no_aux", [](StudentConfig& c) { c.aux = false; });
+  EXPECT_TRUE(ProbeOutput(*without).light.empty());
+  EXPECT_EQ(ProbeOutput(*without).waypoints.size(), static_cast<size_t>(kWaypoints));
+  const std::vector<double> light = ProbeOutput(*with).light;
+  ASSERT_EQ(light.size(), static_cast<size_t>(kLights));
+  double sum = 0.0;
+  for (double q : light) {
+    EXPECT_GE(q, 0.0);
+    sum += q;
+  }
+  EXPECT_NEAR(sum, 1.0, 1e-6);
 }
 
 // --modes M: M proposals with probabilities; the most probable one drives, and they stay apart

@@ -11,6 +11,11 @@
 
 namespace roadschool::learn {
 
+/// The datasets' `light_ahead` (the route's next light within 50 m), which a student's light head
+/// also predicts, in this order.
+enum LightAhead : int8_t { kNoLight = 0, kRedLight = 1, kAmberLight = 2, kGreenLight = 3 };
+inline constexpr int kLights = 4;
+
 /// What an episode file says of itself (HDF5 attributes of the root group).
 struct EpisodeMeta {
   std::string suite, route, map, condition, agent;
@@ -34,7 +39,7 @@ struct Sample {
   float target_point[2] = {0, 0};   // [m] ego frame
   /// the front radar, a sector at a time from the right: range [m], closing speed [m/s]
   float radar[2 * agents::kRadarSectors] = {};
-  int8_t light_ahead = 0;           // 0 none, 1 red, 2 amber, 3 green (the next light of the route within 50 m)
+  int8_t light_ahead = kNoLight;    // LightAhead
   float controls[3] = {0, 0, 0};    // the teacher's steer, throttle, brake
   const float* waypoints = nullptr; // [waypoints, 2] ego frame
   int8_t reason = 0;                // planner::Reason

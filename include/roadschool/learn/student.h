@@ -91,8 +91,8 @@ struct PolicyOutput {
   /// empty for a single regression.
   std::vector<std::vector<Vec2>> modes;
   std::vector<double> probabilities;
-  /// Its own light head's probabilities of the route's next light being none, red, amber, green
-  /// (the order of the datasets' `light_ahead`); empty for a model without one (TorchScript).
+  /// Its own light head's probabilities of the route's next light, kLights of them in the order of
+  /// LightAhead (dataset.h); empty for a model without one (TorchScript, StudentConfig::aux off).
   std::vector<double> light;
 };
 
