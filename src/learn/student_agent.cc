@@ -108,7 +108,61 @@ class StudentAgent : public agents::Agent {
   double stopped_s_ = 0.0, creep_s_ = 0.0, last_time_s_ = -1.0;  // [s] stopped so far; creeping still due
 };
 
+class Ensemble : public Policy {
+ public:
+  explicit Ensemble(std::vector<std::unique_ptr<Policy>> members) : members_(std::move(members)) {}
+  const StudentConfig& config() const override { return members_.front()->config(); }
+  PolicyOutput Predict(const StudentInput& input) override {
+    PolicyOutput mean;
+    mean.waypoints.assign(kWaypoints, Vec2{0.0, 0.0});
+    mean.light.assign(kLights, 0.0);
+    const double w = 1.0 / static_cast<double>(members_.size());
+    for (const auto& m : members_) {
+      const PolicyOutput out = m->Predict(input);
+      for (size_t k = 0; k < mean.waypoints.size(); ++k)
+        mean.waypoints[k] = mean.waypoints[k] + w * out.waypoints.at(k);
+      if (out.light.size() != kLights) mean.light.clear();
+      for (size_t k = 0; k < mean.light.size(); ++k) mean.light[k] += w * out.light[k];
+    }
+    return mean;
+  }
+
+ private:
+  std::vector<std::unique_ptr<Policy>> members_;
+};
+
 }  // namespace
+
+std::unique_ptr<Policy> MakeEnsemble(std::vector<std::unique_ptr<Policy>> members,
+                                     const std::vector<std::string>& names) {
+  if (members.empty()) throw InputError("an ensemble needs at least one model");
+  const StudentConfig& a = members.front()->config();
+  for (size_t i = 1; i < members.size(); ++i) {
+    const StudentConfig& b = members[i]->config();
+    if (b.width != a.width || b.height != a.height || b.history != a.history || b.history_gap != a.history_gap ||
+        b.tele != a.tele) {
+      throw InputError(names.at(i) + ": its input (camera size, history, tele) is not that of " + names.front() +
+                       ": an ensemble's members must see the same input");
+    }
+  }
+  if (members.size() == 1) return std::move(members.front());
+  return std::make_unique<Ensemble>(std::move(members));
+}
+
+std::unique_ptr<Policy> LoadStudents(const std::string& paths) {
+  std::vector<std::unique_ptr<Policy>> members;
+  std::vector<std::string> names;
+  for (size_t from = 0;;) {
+    const size_t comma = paths.find(',', from);
+    const std::string path = paths.substr(from, comma == std::string::npos ? comma : comma - from);
+    if (path.empty()) throw InputError("student: '" + paths + "' has an empty model path (MODEL.pt[,MODEL2.pt...])");
+    names.push_back(path);
+    members.push_back(LoadStudent(path));
+    if (comma == std::string::npos) break;
+    from = comma + 1;
+  }
+  return MakeEnsemble(std::move(members), names);
+}
 
 std::unique_ptr<agents::Agent> MakeStudentAgent(std::unique_ptr<Policy> policy, bool aeb) {
   return std::make_unique<StudentAgent>(std::move(policy), aeb);
@@ -116,11 +170,11 @@ std::unique_ptr<agents::Agent> MakeStudentAgent(std::unique_ptr<Policy> policy, 
 
 void RegisterStudentAgents() {
   agents::RegisterAgentKind(
-      "student", [](const std::string& path) { return MakeStudentAgent(LoadStudent(path), false); },
-      "student:MODEL.pt");
+      "student", [](const std::string& paths) { return MakeStudentAgent(LoadStudents(paths), false); },
+      "student:MODEL.pt[,MODEL2.pt...]");
   agents::RegisterAgentKind(
-      "student-aeb", [](const std::string& path) { return MakeStudentAgent(LoadStudent(path), true); },
-      "student-aeb:MODEL.pt");
+      "student-aeb", [](const std::string& paths) { return MakeStudentAgent(LoadStudents(paths), true); },
+      "student-aeb:MODEL.pt[,MODEL2.pt...]");
   agents::RegisterAgentKind(
       "torchscript", [](const std::string& path) { return MakeStudentAgent(LoadTorchScript(path), false); },
       "torchscript:MODEL.pt");

@@ -183,39 +183,52 @@ TEST_F(Students, TheEmergencyBrakeOverridesTheWaypointsForWhatTheRadarSees) {
   Train(o);
   RegisterStudentAgents();
   const std::unique_ptr<agents::Agent> plain = agents::MakeAgent("student:" + o.out),
-                                       aeb = agents::MakeAgent("student-aeb:" + o.out);
+                                       aeb = agents::MakeAgent("student-aeb:" + o.out),
+                                       twice = agents::MakeAgent("student:" + o.out + "," + o.out);
   FlatObservation flat;
   agents::Observation& obs = flat.obs;
   obs.measurements.speed_mps = 8.0;
-  for (agents::Agent* a : {plain.get(), aeb.get()}) a->Setup({});
+  for (agents::Agent* a : {plain.get(), aeb.get(), twice.get()}) a->Setup({});
   // a clear road: the two drive alike
-  const vehicle::Controls p0 = plain->RunStep(obs, 0.0), a0 = aeb->RunStep(obs, 0.0);
+  const vehicle::Controls p0 = plain->RunStep(obs, 0.0), a0 = aeb->RunStep(obs, 0.0), t0 = twice->RunStep(obs, 0.0);
   EXPECT_EQ(p0.throttle, a0.throttle);
   EXPECT_EQ(p0.brake, a0.brake);
   EXPECT_LT(a0.brake, 1.0);
   // something 6 m dead ahead, closing at 8 m/s (0.75 s): full brake, and only with the radar's
   obs.time_s = 0.05;
   obs.measurements.radar[agents::kRadarSectors / 2] = {6.0, 0.0, 8.0};
-  const vehicle::Controls p1 = plain->RunStep(obs, 0.05), a1 = aeb->RunStep(obs, 0.05);
+  const vehicle::Controls p1 = plain->RunStep(obs, 0.05), a1 = aeb->RunStep(obs, 0.05),
+                          t1 = twice->RunStep(obs, 0.05);
   EXPECT_EQ(a1.brake, 1.0);
   EXPECT_EQ(a1.throttle, 0.0);
   EXPECT_EQ(p1.brake, p0.brake);  // the untrained-ish net's waypoints do not see the radar
+  // a model joined with itself (student:A,A, an ensemble of two) drives as it does alone
+  EXPECT_EQ(t0.steer, p0.steer);
+  EXPECT_EQ(t0.throttle, p0.throttle);
+  EXPECT_EQ(t1.steer, p1.steer);
+  EXPECT_EQ(t1.brake, p1.brake);
+  EXPECT_THROW(agents::MakeAgent("student:" + o.out + ","), InputError);
 }
 
-// A policy that always says stop, its light head `light` (none, red, amber, green; empty: none)
-class StandingPolicy : public Policy {
+// A policy whose waypoints are always k * step (k = 1 .. kWaypoints; {0, 0}: it stands), its light
+// head `light` (none, red, amber, green; empty: none)
+class ConstantPolicy : public Policy {
  public:
-  explicit StandingPolicy(std::vector<double> light) : light_(std::move(light)) {}
+  ConstantPolicy(Vec2 step, std::vector<double> light, int width = kCameraWidth)
+      : step_(step), light_(std::move(light)) {
+    config_.width = width;
+  }
   const StudentConfig& config() const override { return config_; }
   PolicyOutput Predict(const StudentInput&) override {
     PolicyOutput out;
-    out.waypoints.assign(kWaypoints, Vec2{0.0, 0.0});
+    for (int k = 1; k <= kWaypoints; ++k) out.waypoints.push_back(static_cast<double>(k) * step_);
     out.light = light_;
     return out;
   }
 
  private:
   StudentConfig config_;
+  Vec2 step_;
   std::vector<double> light_;
 };
 
@@ -223,7 +236,8 @@ class StandingPolicy : public Policy {
 // light head sees a red or amber
 TEST(StudentAgent, CreepsOutOfAWaitUnlessItSeesARed) {
   const auto moves_off_s = [](std::vector<double> light) {
-    const std::unique_ptr<agents::Agent> a = MakeStudentAgent(std::make_unique<StandingPolicy>(light), false);
+    const std::unique_ptr<agents::Agent> a =
+        MakeStudentAgent(std::make_unique<ConstantPolicy>(Vec2{0.0, 0.0}, light), false);
     FlatObservation flat;
     agents::Observation& obs = flat.obs;
     a->Setup({});
@@ -237,6 +251,30 @@ TEST(StudentAgent, CreepsOutOfAWaitUnlessItSeesARed) {
   EXPECT_NEAR(moves_off_s({0.1, 0.0, 0.0, 0.9}), 30.0, 0.1);  // green
   EXPECT_NEAR(moves_off_s({0.1, 0.8, 0.0, 0.1}), 60.0, 0.1);  // red
   EXPECT_NEAR(moves_off_s({0.2, 0.2, 0.4, 0.2}), 60.0, 0.1);  // red or amber, more likely than not
+}
+
+// an ensemble drives by its members' mean; members that see different inputs are refused
+TEST(Ensemble, PredictsTheMeanOfItsMembers) {
+  const auto ensemble = [](std::vector<double> light_b, int width_b) {
+    std::vector<std::unique_ptr<Policy>> m;
+    m.push_back(std::make_unique<ConstantPolicy>(Vec2{1.0, 0.0}, std::vector<double>{0.0, 1.0, 0.0, 0.0}));
+    m.push_back(std::make_unique<ConstantPolicy>(Vec2{3.0, 2.0}, light_b, width_b));
+    return MakeEnsemble(std::move(m), {"a.pt", "b.pt"});
+  };
+  const PolicyOutput out = ensemble({0.0, 0.0, 0.0, 1.0}, kCameraWidth)->Predict({});
+  ASSERT_EQ(out.waypoints.size(), static_cast<size_t>(kWaypoints));
+  for (size_t k = 0; k < out.waypoints.size(); ++k) {
+    EXPECT_DOUBLE_EQ(out.waypoints[k].x, 2.0 * static_cast<double>(k + 1));
+    EXPECT_DOUBLE_EQ(out.waypoints[k].y, 1.0 * static_cast<double>(k + 1));
+  }
+  EXPECT_EQ(out.light, (std::vector<double>{0.0, 0.5, 0.0, 0.5}));
+  EXPECT_TRUE(ensemble({}, kCameraWidth)->Predict({}).light.empty());  // a member without a light head
+  try {
+    ensemble({}, kHalfWidth);
+    ADD_FAILURE() << "members of different camera sizes were accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("b.pt: its input"), std::string::npos) << e.what();
+  }
 }
 
 // the camera as it is by default (256 x 144, a deeper encoder); --resolution half averages it 2 x 2

@@ -112,6 +112,15 @@ std::unique_ptr<Policy> LoadStudent(const std::string& path);
 /// A TorchScript module exported from Python (contract: docs/students.md).
 std::unique_ptr<Policy> LoadTorchScript(const std::string& path);
 
+/// An ensemble: every member sees the same input, the output is their mean (waypoints, and the
+/// light head's probabilities when every member has one); a multimodal member gives its most
+/// probable proposal. The members' inputs must agree (camera size, history, tele); InputError
+/// naming the first that differs otherwise. `names` (the members' files) go into the errors.
+std::unique_ptr<Policy> MakeEnsemble(std::vector<std::unique_ptr<Policy>> members,
+                                     const std::vector<std::string>& names);
+/// `student:` agents' models: one checkpoint, or several joined by commas (an ensemble).
+std::unique_ptr<Policy> LoadStudents(const std::string& paths);
+
 /// Threads of torch's intra-op pool and of OpenBLAS (1 BLAS thread under
 /// torch's threads: two of each oversubscribe two cores).
 void SetThreads(int n);
