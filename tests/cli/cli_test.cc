@@ -56,8 +56,8 @@ TEST(Cli, DriveOfAnEgoOffItsRouteEndsCleanly) {
 }
 
 TEST(Cli, BadInputExitsTwoWithOneLine) {
-  const auto dir = std::filesystem::temp_directory_path();
-  const std::string bad = (dir / "roadschool_cli_bad.yaml").string();
+  const roadschool::testing::ScratchDir dir("cli_bad");
+  const std::string bad = (dir / "bad.yaml").string();
   std::ofstream(bad) << "suite: x\nroutes:\n  - id: a\n    mapp: grid\n";
   for (const std::string& args :
        {"drive --suite " + bad + " --route a", "drive --suite " + Smoke() + " --route nope",

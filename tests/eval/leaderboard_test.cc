@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "roadschool/eval/results.h"
+#include "test_util.h"
 
 namespace roadschool::eval {
 namespace {
@@ -60,9 +61,7 @@ size_t Count(const std::string& text, const std::string& what) {
 }
 
 TEST(Leaderboard, RanksByDrivingScoreAndRendersInChromium) {
-  const fs::path dir = fs::temp_directory_path() / ("roadschool_lb_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const roadschool::testing::ScratchDir dir("lb");
   const std::string careful =
       Write(dir, "careful", {Record(0, "a", 100, {}), Record(1, "b", 100, {EventType::kStopSign})});
   const std::string reckless = Write(dir, "reckless", {Record(0, "a", 100, {EventType::kCollisionVehicle}),
@@ -102,7 +101,8 @@ TEST(Leaderboard, RanksByDrivingScoreAndRendersInChromium) {
 
 TEST(Leaderboard, RefusesNoFilesAndBadFiles) {
   EXPECT_THROW(WriteLeaderboard({}, "x", nullptr), InputError);
-  const fs::path bad = fs::temp_directory_path() / ("roadschool_lb_bad_" + std::to_string(::getpid()) + ".json");
+  const roadschool::testing::ScratchDir dir("lb_bad");
+  const fs::path bad = dir / "bad.json";
   std::ofstream(bad) << "{\"not\": \"results\"}";
   EXPECT_THROW(WriteLeaderboard({bad.string()}, "x", nullptr), InputError);
 }

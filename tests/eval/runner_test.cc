@@ -27,15 +27,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using roadschool::testing::ScratchDir;
 
 std::string Smoke() { return roadschool::testing::Source("scenarios/smoke.yaml"); }
-
-fs::path Fresh(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("roadschool_runner_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 int Roadschool(const std::vector<std::string>& args, bool quiet = true) {
   std::string cmd = ROADSCHOOL_BINARY;
@@ -66,7 +60,7 @@ std::string ShortSuite(const fs::path& dir) {
 constexpr const char* kAgent = "scripted:0,0.4,0@4;0,0,1@2";
 
 TEST(Eval, ResultsFollowTheLeaderboardSchema) {
-  const fs::path dir = Fresh("schema");
+  const ScratchDir dir("runner_schema");
   const std::string suite = ShortSuite(dir);
   ASSERT_EQ(Roadschool({"eval", "--suite", suite, "--agent", kAgent, "--out", (dir / "r.json").string(), "--jobs",
                         "2", "--repetitions", "2"}),
@@ -121,7 +115,7 @@ TEST(Eval, ResultsFollowTheLeaderboardSchema) {
 }
 
 TEST(Eval, AnExistingResultsFileIsNotOverwrittenWithoutResume) {
-  const fs::path dir = Fresh("exists");
+  const ScratchDir dir("runner_exists");
   const fs::path out = dir / "r.json";
   std::ofstream(out) << "{}";
   EXPECT_EQ(Roadschool({"eval", "--suite", ShortSuite(dir), "--agent", "idle", "--out", out.string()}), 2);
@@ -131,7 +125,7 @@ TEST(Eval, AnExistingResultsFileIsNotOverwrittenWithoutResume) {
 }
 
 TEST(Eval, ResumesAKilledRunWithoutRedoingFinishedRoutes) {
-  const fs::path dir = Fresh("resume");
+  const ScratchDir dir("runner_resume");
   const std::string suite = ShortSuite(dir);
   const std::string out = (dir / "r.json").string();
   // start a run of 6 routes, one at a time, and SIGKILL it after its first route
@@ -181,7 +175,7 @@ json WithoutWallTimes(json records) {
 }
 
 TEST(Eval, ShardsMergeIntoTheOneProcessRun) {
-  const fs::path dir = Fresh("merge");
+  const ScratchDir dir("runner_merge");
   const std::string suite = ShortSuite(dir);
   const std::string one = (dir / "one.json").string();
   ASSERT_EQ(Roadschool({"eval", "--suite", suite, "--agent", kAgent, "--out", one}), 0);
@@ -205,7 +199,7 @@ TEST(Eval, ShardsMergeIntoTheOneProcessRun) {
 }
 
 TEST(Eval, CrashingAndHangingAgentsAreRecordedAndTheRunGoesOn) {
-  const fs::path dir = Fresh("crash");
+  const ScratchDir dir("runner_crash");
   const std::string suite = ShortSuite(dir);
   const std::pair<std::string, std::string> cases[] = {
       {"fault:throw@1", "Failed - Agent crashed"},
@@ -226,7 +220,7 @@ TEST(Eval, CrashingAndHangingAgentsAreRecordedAndTheRunGoesOn) {
 }
 
 TEST(Eval, WritesAVideoOfEveryRouteAndRendersRunLogsAgain) {
-  const fs::path dir = Fresh("videos");
+  const ScratchDir dir("runner_videos");
   // three routes of 2 s each: 40 frames a video
   std::ifstream in(Smoke());
   std::stringstream ss;
@@ -261,14 +255,14 @@ TEST(Eval, WritesAVideoOfEveryRouteAndRendersRunLogsAgain) {
 }
 
 TEST(Eval, RefusesPrivilegedAgentsOnTheSensorsTrack) {
-  const fs::path dir = Fresh("track");
+  const ScratchDir dir("runner_track");
   EXPECT_EQ(Roadschool({"eval", "--suite", ShortSuite(dir), "--agent", "teacher", "--out", (dir / "t.json").string()}),
             2);
   EXPECT_FALSE(fs::exists(dir / "t.json"));
 }
 
 TEST(Eval, RefusesBadInputWithExitTwo) {
-  const fs::path dir = Fresh("bad");
+  const ScratchDir dir("runner_bad");
   const std::string suite = ShortSuite(dir);
   EXPECT_EQ(Roadschool({"eval", "--suite", suite, "--agent", "wizard", "--out", (dir / "a.json").string()}), 2);
   EXPECT_EQ(Roadschool({"eval", "--suite", suite, "--agent", "idle", "--out", (dir / "b.json").string(), "--shard",
@@ -284,7 +278,7 @@ TEST(Eval, RefusesBadInputWithExitTwo) {
 }
 
 TEST(Eval, RunsEveryRouteAtAChosenDensity) {
-  const fs::path dir = Fresh("density");
+  const ScratchDir dir("runner_density");
   const std::string out = (dir / "e.json").string();
   ASSERT_EQ(Roadschool({"eval", "--suite", ShortSuite(dir), "--agent", kAgent, "--out", out, "--traffic", "empty"}), 0);
   const json j = Load(out);

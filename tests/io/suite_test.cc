@@ -12,10 +12,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// writes a suite into a fresh temporary folder and returns its path
+// writes a suite into a temporary folder (removed when the tests end) and returns its path
 std::string Write(const std::string& name, const std::string& text) {
-  const fs::path dir = fs::temp_directory_path() / ("roadschool_suite_test_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  static const roadschool::testing::ScratchDir dir("suite_test");
   const fs::path file = dir / name;
   std::ofstream(file) << text;
   return file.string();

@@ -15,6 +15,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using roadschool::testing::RunCli;
+using roadschool::testing::ScratchDir;
 using roadschool::testing::Source;
 
 // runs `script` with Debian's python3 (h5py, numpy) and `args`; what it printed, and whether it exited 0
@@ -34,23 +35,13 @@ std::string Bytes(const fs::path& file) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
-// a fresh folder for a test's datasets
-fs::path Scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("roadschool_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
 TEST(Collect, WritesEpisodesThatH5pyReads) {
-  const fs::path dir = fs::temp_directory_path() / ("roadschool_collect_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  const ScratchDir scratch("collect");
+  const fs::path dir = scratch / "data", one = scratch / "one";
   const auto r = RunCli("collect --suite " + Source("scenarios/smoke.yaml") + " --out " + dir.string() +
                         " --max-steps 60 --jobs 2");
   ASSERT_EQ(r.code, 0) << r.out;
   // the same data, bit for bit, from one worker
-  const fs::path one = dir.string() + "_one";
-  fs::remove_all(one);
   const auto r1 = RunCli("collect --suite " + Source("scenarios/smoke.yaml") + " --out " + one.string() +
                          " --max-steps 60 --jobs 1");
   ASSERT_EQ(r1.code, 0) << r1.out;
@@ -98,7 +89,7 @@ print('ok')
 
 // --repetitions: ROUTE_rep{k}.h5 with eval's seeds (route seed + k); --conditions cycled in episode order
 TEST(Collect, RepetitionsAndConditionsAreEpisodesOfTheirOwn) {
-  const fs::path dir = Scratch("collect_reps");
+  const ScratchDir dir("collect_reps");
   const std::string smoke = Source("scenarios/smoke.yaml");
   const auto one = RunCli("collect --suite " + smoke + " --out " + (dir / "one").string() + " --max-steps 60 --jobs 2");
   ASSERT_EQ(one.code, 0) << one.out;
@@ -141,12 +132,11 @@ print('ok')
                                 dir.string());
   EXPECT_TRUE(ok) << out;
   EXPECT_EQ(out, "ok\n");
-  fs::remove_all(dir);
 }
 
 // --noise: perturbed execution, the teacher's labels; the same arguments give the same bytes
 TEST(Collect, NoiseInjectionPerturbsTheCarNotTheLabels) {
-  const fs::path dir = Scratch("collect_noise");
+  const ScratchDir dir("collect_noise");
   const std::string base = "collect --suite " + Source("scenarios/smoke.yaml") + " --max-steps 100 --jobs 2 --out ";
   for (const auto& [name, args] : std::vector<std::pair<std::string, std::string>>{
            {"plain", ""}, {"zero", " --noise 0"}, {"noisy", " --noise 1"}, {"again", " --noise 1"}}) {
@@ -191,12 +181,11 @@ print('ok')
                                 dir.string());
   EXPECT_TRUE(ok) << out;
   EXPECT_EQ(out, "ok\n");
-  fs::remove_all(dir);
 }
 
 TEST(EpisodeWriter, LeavesNothingWhenNotClosed) {
-  const fs::path dir = fs::temp_directory_path() / ("roadschool_episode_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  const ScratchDir scratch("episode");
+  const fs::path dir = scratch / "episodes";  // the writer makes its folder
   EpisodeMeta m;
   m.camera_width = 4, m.camera_height = 2, m.bev_channels = 1, m.bev_height = 2, m.bev_width = 2;
   const std::vector<uint8_t> cam(4 * 2 * 3, 7), bev(4, 1);

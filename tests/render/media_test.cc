@@ -21,14 +21,7 @@ namespace fs = std::filesystem;
 
 using roadschool::testing::RunCli;
 using Result = roadschool::testing::CliResult;
-
-fs::path TempDir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("roadschool_render_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+using roadschool::testing::ScratchDir;
 
 std::string Smoke() { return std::string(ROADSCHOOL_SOURCE_DIR) + "/scenarios/smoke.yaml"; }
 
@@ -47,7 +40,7 @@ render::Image Gradient(int w, int h, int shift) {
 }
 
 TEST(Image, PngRoundTripsExactly) {
-  const fs::path dir = TempDir("png");
+  const ScratchDir dir("render_png");
   const render::Image im = Gradient(64, 40, 0);
   WritePng((dir / "a.png").string(), im);
   const render::Image back = ReadImage((dir / "a.png").string());
@@ -59,11 +52,10 @@ TEST(Image, PngRoundTripsExactly) {
   EXPECT_THROW(WritePng((dir / "a.jpg").string(), im), InputError);
   EXPECT_THROW(WritePng((dir / "no/such/dir/a.png").string(), im), InputError);
   EXPECT_THROW(ReadImage((dir / "missing.png").string()), InputError);
-  fs::remove_all(dir);
 }
 
 TEST(Video, H264Mp4ReadsBackWithItsFramesAndSize) {
-  const fs::path dir = TempDir("video");
+  const ScratchDir dir("render_video");
   const std::string path = (dir / "v.mp4").string();
   {
     VideoWriter w(path, 20.0);
@@ -86,7 +78,6 @@ TEST(Video, H264Mp4ReadsBackWithItsFramesAndSize) {
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}), 1);
   EXPECT_THROW(VideoWriter((dir / "v.mkv").string(), 20.0), InputError);
   EXPECT_THROW(VideoWriter((dir / "none/v.mp4").string(), 20.0), InputError);
-  fs::remove_all(dir);
 }
 
 TEST(Video, FramesComposeCameraBevAndHud) {
@@ -101,7 +92,7 @@ TEST(Video, FramesComposeCameraBevAndHud) {
 }
 
 TEST(Cli, DriveWritesAVideoWithAFramePerStep) {
-  const fs::path dir = TempDir("drive");
+  const ScratchDir dir("render_drive");
   const std::string video = (dir / "run.mp4").string();
   const Result r =
       RunCli("drive --suite " + Smoke() +
@@ -119,11 +110,10 @@ TEST(Cli, DriveWritesAVideoWithAFramePerStep) {
     EXPECT_EQ(b.code, 2) << b.out;
     EXPECT_EQ(b.out.find('\n'), b.out.size() - 1) << b.out;
   }
-  fs::remove_all(dir);
 }
 
 TEST(Cli, SnapshotWritesTheViewsAtTheSteps) {
-  const fs::path dir = TempDir("snapshot");
+  const ScratchDir dir("render_snapshot");
   const Result r = RunCli("snapshot --suite " + Smoke() +
                           " --route grid_left --steps 0,5 --views bev,camera,bev_tensor "
                           "--cameras front,left --out " +
@@ -144,7 +134,6 @@ TEST(Cli, SnapshotWritesTheViewsAtTheSteps) {
   const Result bad =
       RunCli("snapshot --suite " + Smoke() + " --route grid_left --views radar --out " + dir.string());
   EXPECT_EQ(bad.code, 2) << bad.out;
-  fs::remove_all(dir);
 }
 
 }  // namespace
