@@ -89,9 +89,8 @@ std::vector<std::string> ParseConditions(const std::string& text) {
   if (text.empty()) return out;
   std::string known;
   for (const render::Condition& c : render::Conditions()) known += (known.empty() ? "" : ", ") + c.name;
-  std::stringstream in(text);
-  std::string name;
-  while (std::getline(in, name, ',')) {
+  for (const std::string& name : SplitCommas(text)) {
+    if (name.empty()) throw InputError("collect: --conditions: an empty name (one of: " + known + ")");
     const bool defined = std::any_of(render::Conditions().begin(), render::Conditions().end(),
                                      [&](const render::Condition& c) { return c.name == name; });
     if (!defined) {
@@ -99,7 +98,6 @@ std::vector<std::string> ParseConditions(const std::string& text) {
     }
     out.push_back(name);
   }
-  if (text.back() == ',') throw InputError("collect: --conditions: an empty name (one of: " + known + ")");
   return out;
 }
 
@@ -179,19 +177,19 @@ class Perturber {
   bool active_ = false;
 };
 
-// the state of the next light of the route within 50 m: 0 none, 1 red, 2 amber, 3 green
+// the state of the next light of the route within 50 m (learn::LightAhead)
 int8_t LightAhead(const sim::WorldModel& m, const sim::WorldState& s) {
   const double front = s.route_s_m + 0.5 * m.vehicle.length_m;
   for (const map::JunctionEntry& j : m.path.junctions()) {
     if (j.control != map::Control::kTrafficLight || j.s_m < front - 0.5) continue;
-    if (j.s_m - front > 50.0) return 0;
+    if (j.s_m - front > 50.0) return learn::kNoLight;
     const char c = sim::LinkState(s.lights, j.tl, j.link_index);
     return c == 'r' || c == 'u'   ? learn::kRedLight
            : c == 'y' || c == 'Y' ? learn::kAmberLight
            : c == 'g' || c == 'G' ? learn::kGreenLight
                                   : learn::kNoLight;
   }
-  return 0;
+  return learn::kNoLight;
 }
 
 // renders what the teacher sees, lets it act, and records the pair

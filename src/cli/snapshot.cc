@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <sstream>
 
 #include "roadschool/agents/builtin.h"
 #include "roadschool/io/image.h"
@@ -26,9 +25,8 @@ struct SnapshotOptions {
 
 std::vector<std::string> SplitList(const std::string& text) {
   std::vector<std::string> out;
-  std::stringstream in(text);
-  for (std::string item; std::getline(in, item, ',');) {
-    if (!item.empty()) out.push_back(item);
+  for (std::string& item : SplitCommas(text)) {
+    if (!item.empty()) out.push_back(std::move(item));
   }
   return out;
 }

@@ -152,14 +152,10 @@ std::unique_ptr<Policy> MakeEnsemble(std::vector<std::unique_ptr<Policy>> member
 std::unique_ptr<Policy> LoadStudents(const std::string& paths) {
   std::vector<std::unique_ptr<Policy>> members;
   std::vector<std::string> names;
-  for (size_t from = 0;;) {
-    const size_t comma = paths.find(',', from);
-    const std::string path = paths.substr(from, comma == std::string::npos ? comma : comma - from);
+  for (const std::string& path : SplitCommas(paths)) {
     if (path.empty()) throw InputError("student: '" + paths + "' has an empty model path (MODEL.pt[,MODEL2.pt...])");
     names.push_back(path);
     members.push_back(LoadStudent(path));
-    if (comma == std::string::npos) break;
-    from = comma + 1;
   }
   return MakeEnsemble(std::move(members), names);
 }

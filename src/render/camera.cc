@@ -1,6 +1,5 @@
 #include "roadschool/render/camera.h"
 
-#include <sstream>
 
 #include "roadschool/core/types.h"
 
@@ -69,8 +68,7 @@ CameraConfig NamedCamera(const std::string& name) {
 
 std::vector<CameraConfig> ParseCameraRig(const std::string& names) {
   std::vector<CameraConfig> rig;
-  std::stringstream in(names);
-  for (std::string name; std::getline(in, name, ',');) {
+  for (const std::string& name : SplitCommas(names)) {
     if (!name.empty()) rig.push_back(NamedCamera(name));
   }
   if (rig.empty())

@@ -20,6 +20,14 @@ std::string Write(const std::string& name, const std::string& text) {
   return file.string();
 }
 
+// comma lists (--conditions, --cameras, student:A,B): every field, empty ones too
+TEST(SplitCommas, GivesEveryFieldEmptyOnesToo) {
+  EXPECT_EQ(SplitCommas("a,b"), (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(SplitCommas("a"), (std::vector<std::string>{"a"}));
+  EXPECT_EQ(SplitCommas(""), (std::vector<std::string>{""}));
+  EXPECT_EQ(SplitCommas("a,,b,"), (std::vector<std::string>{"a", "", "b", ""}));
+}
+
 // the error of loading `text`, or "" if it loads
 std::string ErrorOf(const std::string& text) {
   const std::string file = Write("s.yaml", text);

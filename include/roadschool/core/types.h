@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace roadschool {
 
@@ -62,6 +63,18 @@ inline double YawToCompassDeg(double yaw_rad) {
   double deg = 90.0 - yaw_rad * 180.0 / kPi;
   deg = std::fmod(deg, 360.0);
   return deg < 0.0 ? deg + 360.0 : deg;
+}
+
+/// "a,b,,c" into its fields, empty ones kept ("" is one empty field): the caller says what an
+/// empty one means (skipped, or an error naming the option).
+inline std::vector<std::string> SplitCommas(std::string_view text) {
+  std::vector<std::string> fields;
+  for (size_t from = 0;;) {
+    const size_t comma = text.find(',', from);
+    fields.emplace_back(text.substr(from, comma == std::string_view::npos ? comma : comma - from));
+    if (comma == std::string_view::npos) return fields;
+    from = comma + 1;
+  }
 }
 
 /// An error a user can fix: bad input, a missing file, an unknown key.
