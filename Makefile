@@ -17,8 +17,12 @@ $(BUILD)/Makefile: CMakeLists.txt
 build: deps $(BUILD)/Makefile
 	cmake --build $(BUILD) -j $(JOBS)
 
+# the math kernels every roadschool process runs (src/core/kernels.cc, docs/determinism.md), set
+# here so that test programs start with them instead of restarting themselves to get them
+PINNED_KERNELS = OPENBLAS_CORETYPE=Haswell ONEDNN_MAX_CPU_ISA=AVX2 DNNL_MAX_CPU_ISA=AVX2 ATEN_CPU_CAPABILITY=avx2
+
 test: build
-	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	cd $(BUILD) && env $(PINNED_KERNELS) ctest --output-on-failure -j $(JOBS)
 
 demo: build
 	@scripts/demo $(BUILD)

@@ -3,14 +3,16 @@
 #include <iostream>
 #include <vector>
 
+#include "roadschool/core/kernels.h"
 #include "roadschool/core/types.h"
 #include "roadschool/learn/student.h"
 #include "verbs.h"
 
 int main(int argc, char** argv) {
   using namespace roadschool;
+  PinKernels();  // the same math kernels on every machine (core/kernels.h); may restart the program
   CLI::App app{"roadschool: a closed-loop driving benchmark for imitation learning (SUMO x Box2D)"};
-  app.set_version_flag("--version", ROADSCHOOL_VERSION);
+  app.set_version_flag("--version", std::string("roadschool ") + ROADSCHOOL_VERSION + ", math kernels " + KernelsDescription());
   app.require_subcommand(1);
   learn::RegisterStudentAgents();  // student:MODEL.pt, student-aeb:MODEL.pt, torchscript:MODEL.pt
   const std::vector<cli::Verb> verbs = {cli::AddMaps(app),       cli::AddSuites(app),

@@ -12,6 +12,8 @@
 #include <map>
 #include <sstream>
 
+#include "roadschool/core/kernels.h"
+
 namespace roadschool::eval {
 namespace {
 
@@ -337,7 +339,8 @@ std::string ToJson(const Results& in) {
                        {"infractions_per_km", Round(sum.infractions_per_km, kRound)},
                        {"km_driven", Round(sum.km_driven, kRound)},
                        {"config", config},
-                       {"versions", {{"roadschool", ROADSCHOOL_VERSION}, {"sumo", "1.15"}, {"box2d", "2.4"}}}};
+                       {"versions", {{"roadschool", ROADSCHOOL_VERSION}, {"sumo", "1.15"}, {"box2d", "2.4"},
+                                     {"kernels", KernelsDescription()}}}};
   return out.dump(2);
 }
 
