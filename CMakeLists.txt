@@ -43,7 +43,7 @@ function(roadschool_module name)
   target_link_libraries(roadschool_${name} PUBLIC ${M_DEPS} PRIVATE ${M_PRIVATE_DEPS} roadschool_warnings)
 endfunction()
 
-roadschool_module(core SOURCES src/core/core.cc)
+roadschool_module(core SOURCES src/core/core.cc src/core/process.cc)
 roadschool_module(map SOURCES src/map/network.cc src/map/lane_path.cc
                   DEPS roadschool_core PRIVATE_DEPS pugixml::pugixml)
 roadschool_module(traffic SOURCES src/traffic/traffic.cc

@@ -24,3 +24,8 @@ roadschool_test(learn_test learn/dataset_test.cc learn/student_test.cc)
 target_link_libraries(learn_test PRIVATE roadschool_learn)
 roadschool_test(eval_test eval/criteria_test.cc eval/runner_test.cc eval/leaderboard_test.cc)
 roadschool_test(render_test render/render_test.cc render/geometry_test.cc render/media_test.cc)
+
+# the worker pool: links the core module alone
+add_executable(process_test core/process_test.cc)
+target_link_libraries(process_test PRIVATE roadschool_core GTest::gtest_main roadschool_warnings)
+gtest_discover_tests(process_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
