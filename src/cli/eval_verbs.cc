@@ -45,6 +45,8 @@ Verb AddEval(CLI::App& app) {
   v.command->add_option("--out", a->o.out, "results file, e.g. results/idle.json")->required();
   v.command->add_option("--jobs", a->o.jobs, "worker processes at once")->capture_default_str();
   v.command->add_flag("--resume", a->o.resume, "continue the results file, skipping finished routes");
+  v.command->add_flag("--retry-crashed", a->o.retry_crashed,
+                      "with --resume: run again the routes that crashed (Simulation crashed, Agent crashed)");
   v.command->add_option("--shard", a->shard, "run the slice i/N of the routes (merge joins shards)");
   v.command->add_option("--repetitions", a->o.repetitions, "runs of every route (seed + repetition)")
       ->capture_default_str();
@@ -137,6 +139,13 @@ Verb AddMerge(CLI::App& app) {
     const eval::Results merged = eval::MergeResults(a->files);
     eval::WriteResults(a->out, merged);
     const eval::Summary s = eval::Summarize(merged);
+    const std::string incomplete = eval::Incompleteness(merged);
+    if (!incomplete.empty()) {
+      // the file is written (entry_status Started), and the exit code says it is not the whole run
+      std::printf("merge: %s: %s, entry_status Started, DS %.2f over the whole run\n", a->out.c_str(),
+                  incomplete.c_str(), s.driving_score);
+      return 3;
+    }
     std::printf("merge: %s: %d of %d routes, DS %.2f\n", a->out.c_str(), s.records, merged.total,
                 s.driving_score);
     return 0;

@@ -6,7 +6,9 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/prctl.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -227,7 +229,8 @@ void WorkerPool::ReadStderr(Running* r) {
       if (settings_.forward_stderr) {
         [[maybe_unused]] const ssize_t w = write(STDERR_FILENO, line.data(), line.size());
       }
-      if (line.find_first_not_of(" \t\r\n") != std::string::npos) r->last_line = line.substr(0, line.size() - 1);
+      if (line.find_first_not_of(" \t\r\n") != std::string::npos)
+        r->last_line = line.substr(0, line.size() - 1);
     }
   }
 }
@@ -253,7 +256,8 @@ void WorkerPool::Finish(Running* r, int status, TaskEnd* end) {
   } else if (WIFSIGNALED(status)) {
     end->signal = WTERMSIG(status);
   }
-  while (!r->last_line.empty() && (r->last_line.back() == '\r' || r->last_line.back() == ' ')) r->last_line.pop_back();
+  while (!r->last_line.empty() && (r->last_line.back() == '\r' || r->last_line.back() == ' '))
+    r->last_line.pop_back();
   end->stderr_tail = r->last_line.substr(0, 400);
   if (!end->ok()) {
     for (const std::string& out : r->task.outputs) {
@@ -278,7 +282,8 @@ std::vector<TaskEnd> WorkerPool::Poll() {
     ReadStderr(&r);
     siginfo_t info{};
     // peek without reaping, so that the signal handler never kills a pid already given back
-    if (waitid(P_PID, static_cast<id_t>(r.pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0 && info.si_pid == r.pid) {
+    if (waitid(P_PID, static_cast<id_t>(r.pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0 &&
+        info.si_pid == r.pid) {
       Unregister(r.pid);
       int status = 0;
       waitpid(r.pid, &status, 0);
@@ -333,5 +338,42 @@ DeferTermination::DeferTermination() {
 }
 
 DeferTermination::~DeferTermination() { pthread_sigmask(SIG_SETMASK, &saved_, nullptr); }
+
+FileLock::FileLock(const std::string& path) : path_(path) {
+  for (int attempt = 0; attempt < 10; ++attempt) {
+    const int fd = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd < 0) {
+      why_not_ = std::string("cannot create ") + path + ": " + std::strerror(errno);
+      return;
+    }
+    if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      char buf[32] = {};
+      const ssize_t n = pread(fd, buf, sizeof buf - 1, 0);
+      const std::string holder = n > 0 ? std::string(buf, static_cast<size_t>(n)) : "";
+      why_not_ = holder.empty() ? "another process holds " + path : "process " + holder + " holds " + path;
+      close(fd);
+      return;
+    }
+    // the file may have been removed by its previous holder between our open and our lock: retry
+    struct stat ours {
+    }, now{};
+    if (fstat(fd, &ours) == 0 && stat(path.c_str(), &now) == 0 && ours.st_ino == now.st_ino &&
+        ours.st_dev == now.st_dev) {
+      const std::string pid = std::to_string(getpid());
+      if (ftruncate(fd, 0) == 0) [[maybe_unused]]
+        auto w = pwrite(fd, pid.data(), pid.size(), 0);
+      fd_ = fd;
+      return;
+    }
+    close(fd);
+  }
+  why_not_ = "cannot lock " + path;
+}
+
+FileLock::~FileLock() {
+  if (fd_ < 0) return;
+  unlink(path_.c_str());  // while still holding it, so that no one locks a file about to go
+  close(fd_);
+}
 
 }  // namespace roadschool

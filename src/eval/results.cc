@@ -5,12 +5,16 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
+
+#include "roadschool/core/process.h"
 
 namespace roadschool::eval {
 namespace {
@@ -96,6 +100,7 @@ json RecordJson(const RouteRecord& r) {
         {"run_log", r.run_log},
         {"video", r.video},
         {"events", events}}}};
+  if (!r.failure_message.empty()) j["roadschool"]["failure_message"] = r.failure_message;
   return j;
 }
 
@@ -129,6 +134,7 @@ RouteRecord RecordOf(const json& j, const std::string& source) {
     r.steps = x.value("steps", int64_t{0});
     r.run_log = x.value("run_log", "");
     r.video = x.value("video", "");
+    r.failure_message = x.value("failure_message", "");
     for (const json& e : x.at("events")) {
       r.events.push_back({TypeOf(e.at("type").get<std::string>(), source), e.at("t").get<double>(),
                           {e.at("x").get<double>(), e.at("y").get<double>()}, e.at("actor").get<ActorHandle>(),
@@ -138,6 +144,27 @@ RouteRecord RecordOf(const json& j, const std::string& source) {
     throw InputError(source + ": not a roadschool route record (" + e.what() + ")");
   }
   return r;
+}
+
+// the file's own keys: what was run, its figures, the whole run it is part of, and what decides it
+json FileBlockJson(const Results& results, const Summary& sum, int total) {
+  json config = json::object();
+  if (!results.config_json.empty()) config = json::parse(results.config_json);
+  return {{"suite", results.suite},
+          {"suite_file", results.suite_file},
+          {"agent", results.agent},
+          {"track", results.track},
+          {"success_rate", Round(sum.success_rate, kRound)},
+          {"infractions_per_km", Round(sum.infractions_per_km, kRound)},
+          {"km_driven", Round(sum.km_driven, kRound)},
+          {"config", config},
+          {"shards",
+           {{"count", results.shard_count},
+            {"present", results.shards},
+            {"run_total", results.run_total > 0 ? results.run_total : total}}},
+          {"fingerprint", results.fingerprint_json.empty() ? json(nullptr)
+                                                           : json::parse(results.fingerprint_json)},
+          {"versions", {{"roadschool", ROADSCHOOL_VERSION}, {"sumo", "1.15"}, {"box2d", "2.4"}}}};
 }
 
 }  // namespace
@@ -327,17 +354,7 @@ std::string ToJson(const Results& in) {
                    "Red lights infractions", "Stop sign infractions", "Off-road infractions",
                    "Route deviations", "Route timeouts", "Agent blocked",
                    "Yield emergency vehicles infractions", "Scenario timeouts", "Min speed infractions"};
-  json config = json::object();
-  if (!results.config_json.empty()) config = json::parse(results.config_json);
-  out["roadschool"] = {{"suite", results.suite},
-                       {"suite_file", results.suite_file},
-                       {"agent", results.agent},
-                       {"track", results.track},
-                       {"success_rate", Round(sum.success_rate, kRound)},
-                       {"infractions_per_km", Round(sum.infractions_per_km, kRound)},
-                       {"km_driven", Round(sum.km_driven, kRound)},
-                       {"config", config},
-                       {"versions", {{"roadschool", ROADSCHOOL_VERSION}, {"sumo", "1.15"}, {"box2d", "2.4"}}}};
+  out["roadschool"] = FileBlockJson(results, sum, total);
   return out.dump(2);
 }
 
@@ -361,6 +378,14 @@ Results ReadResults(const std::string& path) {
     r.track = x.at("track").get<std::string>();
     r.config_json = x.value("config", json::object()).dump();
     r.total = j.at("_checkpoint").at("progress").at(1).get<int>();
+    r.run_total = r.total;
+    if (x.contains("shards")) {
+      const json& sh = x.at("shards");
+      r.shard_count = sh.at("count").get<int>();
+      r.shards = sh.at("present").get<std::vector<int>>();
+      r.run_total = sh.at("run_total").get<int>();
+    }
+    if (x.contains("fingerprint") && !x.at("fingerprint").is_null()) r.fingerprint_json = x.at("fingerprint").dump();
     for (const json& rec : j.at("_checkpoint").at("records")) r.records.push_back(RecordOf(rec, path));
   } catch (const json::exception& e) {
     throw InputError(path + ": not a roadschool results file (" + e.what() + ")");
@@ -369,17 +394,29 @@ Results ReadResults(const std::string& path) {
 }
 
 void WriteFileAtomic(const std::string& path, const std::string& text) {
+  if (path.empty()) throw InputError("an empty file name: give a path, e.g. results/run.json");
   const fs::path p(path);
-  if (p.has_parent_path()) fs::create_directories(p.parent_path());
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path + ": cannot write here (check the folder exists and is writable)");
-    out << text;
-    out.flush();
-    if (!out) throw InputError(path + ": writing failed (disk full?)");
+  std::error_code ec;
+  if (p.has_parent_path()) {
+    fs::create_directories(p.parent_path(), ec);
+    if (ec || !fs::is_directory(p.parent_path())) {
+      throw InputError(path + ": cannot make the folder " + p.parent_path().string() +
+                       (ec ? " (" + ec.message() + ")" : " (a file of that name is in the way)"));
+    }
   }
-  fs::rename(tmp, path);
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  const DeferTermination defer;  // a SIGTERM waits for the rename (or the clean-up)
+  const auto fail = [&](const std::string& why) {
+    fs::remove(tmp, ec);
+    throw InputError(path + ": " + why);
+  };
+  FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) throw InputError(path + ": cannot write here (" + std::strerror(errno) + "; check the folder is writable)");
+  const bool written = std::fwrite(text.data(), 1, text.size(), f) == text.size() && std::fflush(f) == 0;
+  const int write_errno = errno;
+  if (std::fclose(f) != 0 || !written) fail(std::string("writing failed (") + std::strerror(written ? errno : write_errno) + ")");
+  fs::rename(tmp, path, ec);
+  if (ec) fail("cannot replace it (" + ec.message() + ")");
 }
 
 void WriteResults(const std::string& path, const Results& results) { WriteFileAtomic(path, ToJson(results) + "\n"); }

@@ -1,23 +1,23 @@
 #include "roadschool/eval/runner.h"
 
-#include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <ostream>
 #include <sstream>
-#include <thread>
 
 #include "roadschool/core/process.h"
 #include "roadschool/core/timer.h"
+#include "roadschool/core/types.h"
 #include "roadschool/eval/runlog.h"
 
 namespace roadschool::eval {
@@ -56,11 +56,14 @@ RouteRecord RunRoute(const io::Suite& suite, const RouteRun& run, const StepHook
     agents::CheckTrack(*agent, run.track, run.agent);
     agent->Setup({run.agent, spec.id, spec.seed});
   } catch (const std::exception& e) {
-    return FailedRecord(r.index, r.route_id, r.route_name, r.repetition, r.town, r.weather, r.route_length_m,
-                        "Agent couldn't be set up", wall.Seconds());
+    RouteRecord failed = FailedRecord(r.index, r.route_id, r.route_name, r.repetition, r.town, r.weather,
+                                      r.route_length_m, "Agent couldn't be set up", wall.Seconds());
+    failed.seed = r.seed;
+    failed.failure_message = e.what();
+    return failed;
   }
 
-  std::string failure;
+  std::string failure, failure_message;
   sim::Simulation sim(model);
   agents::AgentDriver driver(agent.get(), model);
   Criteria criteria(model);
@@ -91,10 +94,12 @@ RouteRecord RunRoute(const io::Suite& suite, const RouteRun& run, const StepHook
     }
   } catch (const agents::AgentError& e) {
     failure = "Agent crashed";
+    failure_message = e.what();
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {
     failure = "Simulation crashed";
+    failure_message = e.what();
   }
   if (log) log->Close();
   agent->Destroy();
@@ -110,6 +115,7 @@ RouteRecord RunRoute(const io::Suite& suite, const RouteRun& run, const StepHook
   r.min_ttc_s = std::isfinite(criteria.min_ttc_s()) ? criteria.min_ttc_s() : -1.0;
   r.end_reason = failure.empty() ? sim::EndReasonName(s.end) : failure;
   r.steps = s.step;
+  r.failure_message = failure_message;
   Finalize(&r, failure);
   return r;
 }
@@ -130,6 +136,9 @@ std::vector<RouteRun> PlanRuns(int routes, int repetitions, int shard_index, int
 
 namespace {
 
+// a route's wall-clock limit never exceeds this, whatever the suite says
+constexpr double kMaxRouteWall_s = 6 * 3600.0;
+
 std::string Clock(double seconds) {
   const long s = std::lround(std::max(0.0, seconds));
   char buf[32];
@@ -138,24 +147,37 @@ std::string Clock(double seconds) {
 }
 
 std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
 }
 
-struct Worker {
-  pid_t pid = -1;
-  RouteRun run;
-  std::string record_file;
-  Timer started;
-  double limit_s = 0.0;
+std::string Hex(uint64_t v) {
+  char buf[20];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+
+std::string HashFile(const std::string& path) {
+  Hasher h;
+  h.Add(std::string_view(ReadFile(path)));
+  return Hex(h.value());
+}
+
+// what one RunEval shares between its steps
+struct EvalRun {
+  const EvalOptions& o;
+  io::Suite suite;
+  std::string logs_dir;
+  Results results;
+  std::vector<RouteRun> todo;
+  Timer clock;
+  int finished_here = 0;
 };
 
-}  // namespace
-
-int RunEval(const EvalOptions& o, std::ostream& log) {
-  const io::Suite suite = io::LoadSuite(o.suite_file);
+// step 1: the options, before any work
+void CheckOptions(const EvalOptions& o) {
   if (o.jobs < 1 || o.jobs > 256) throw InputError("--jobs must be in [1, 256]");
   if (!o.traffic.empty() && o.traffic != "empty" && o.traffic != "regular" && o.traffic != "dense") {
     throw InputError("--traffic: unknown density '" + o.traffic + "' (empty, regular or dense)");
@@ -164,24 +186,59 @@ int RunEval(const EvalOptions& o, std::ostream& log) {
   if (o.shard_count < 1 || o.shard_index < 0 || o.shard_index >= o.shard_count) {
     throw InputError("--shard i/N needs 0 <= i < N");
   }
+  if (o.retry_crashed && !o.resume) throw InputError("--retry-crashed goes with --resume");
   // refuse the agent before any work (unknown name, privileged on the sensors track)
-  {
-    auto agent = agents::MakeAgent(o.agent);
-    agents::CheckTrack(*agent, o.track, o.agent);
-  }
-  const std::vector<RouteRun> plan = PlanRuns(static_cast<int>(suite.routes.size()), o.repetitions,
-                                              o.shard_index, o.shard_count);
-  const std::string stem = o.out.size() > 5 && o.out.substr(o.out.size() - 5) == ".json"
-                               ? o.out.substr(0, o.out.size() - 5)
-                               : o.out;
-  const std::string logs_dir = stem + ".logs";
+  auto agent = agents::MakeAgent(o.agent);
+  agents::CheckTrack(*agent, o.track, o.agent);
+}
 
+// the results file's path: a file name in a folder that is (or can be made) a writable folder
+void CheckOut(const std::string& out) {
+  if (out.empty()) throw InputError("--out: give a results file, e.g. --out results/run.json");
+  std::error_code ec;
+  if (fs::is_directory(out, ec)) throw InputError("--out " + out + ": is a folder; give a file, e.g. " + out + "/run.json");
+  const fs::path parent = fs::path(out).parent_path();
+  if (parent.empty()) return;
+  for (fs::path p = parent; !p.empty(); p = p.parent_path()) {
+    if (fs::exists(p, ec) && !fs::is_directory(p, ec)) {
+      throw InputError("--out " + out + ": " + p.string() + " is a file, not a folder");
+    }
+    if (p == p.parent_path()) break;
+  }
+  fs::create_directories(parent, ec);
+  if (ec) throw InputError("--out " + out + ": cannot make the folder " + parent.string() + " (" + ec.message() + ")");
+  if (access(parent.c_str(), W_OK) != 0) {
+    throw InputError("--out " + out + ": cannot write in " + parent.string() + " (" + std::strerror(errno) + ")");
+  }
+}
+
+// temporary files a killed run left (this run holds the lock: nobody else writes them)
+void RemoveStaleTemps(const std::string& out, const std::string& logs_dir) {
+  std::error_code ec;
+  const fs::path p(out);
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  const std::string prefix = p.filename().string() + ".tmp.";
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (e.path().filename().string().rfind(prefix, 0) == 0) fs::remove(e.path(), ec);
+  }
+  for (const auto& e : fs::directory_iterator(logs_dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.find(".tmp.") != std::string::npos || name.ends_with(".record.json")) fs::remove(e.path(), ec);
+  }
+}
+
+// step 2: the run's results, empty
+Results NewResults(const EvalOptions& o, const io::Suite& suite, const std::vector<RouteRun>& plan) {
   Results results;
   results.suite = suite.name;
   results.suite_file = suite.file;
   results.agent = o.agent;
   results.track = agents::TrackName(o.track);
   results.total = static_cast<int>(plan.size());
+  results.shard_count = o.shard_count;
+  results.shards = {o.shard_index};
+  results.run_total = static_cast<int>(suite.routes.size()) * o.repetitions;
+  results.fingerprint_json = Fingerprint(o, suite.file);
   results.config_json = nlohmann::json{{"suite_file", suite.file},
                                        {"agent", o.agent},
                                        {"track", results.track},
@@ -190,149 +247,245 @@ int RunEval(const EvalOptions& o, std::ostream& log) {
                                        {"traffic", o.traffic.empty() ? "per route" : o.traffic},
                                        {"dt_s", sim::kDefaultDt_s}}
                             .dump();
+  return results;
+}
+
+bool Crashed(const RouteRecord& r) {
+  return r.status == "Failed - Simulation crashed" || r.status == "Failed - Agent crashed";
+}
+
+// step 3: an existing results file: refused, or continued when it is the same run
+void Resume(EvalRun* run, std::ostream& log) {
+  const EvalOptions& o = run->o;
   std::error_code ec;
-  if (fs::exists(o.out, ec)) {
-    if (!o.resume) {
-      throw InputError(o.out + ": exists; pass --resume to continue it, or choose another --out");
-    }
-    const Results previous = ReadResults(o.out);
-    if (previous.suite != results.suite || previous.agent != results.agent || previous.total != results.total) {
-      throw InputError(o.out + ": was a run of suite '" + previous.suite + "' with agent '" + previous.agent +
-                       "'; --resume needs the same suite, agent, repetitions and shard");
-    }
-    for (const RouteRecord& r : previous.records) {
-      if (r.status != "Started") results.records.push_back(r);
-    }
+  if (!fs::exists(o.out, ec)) return;
+  if (!o.resume) throw InputError(o.out + ": exists; pass --resume to continue it, or choose another --out");
+  const Results previous = ReadResults(o.out);
+  if (previous.fingerprint_json.empty()) {
+    throw InputError(o.out + ": has no run fingerprint (an older roadschool wrote it); --resume cannot check it is "
+                     "the same run: choose another --out");
   }
+  const std::string changed = FingerprintDifference(previous.fingerprint_json, run->results.fingerprint_json);
+  if (!changed.empty()) {
+    throw InputError(o.out + ": was run with another configuration (" + changed +
+                     "); --resume needs the same one, or choose another --out");
+  }
+  if (previous.total != run->results.total) {
+    throw InputError(o.out + ": holds a run of " + std::to_string(previous.total) + " routes, this one has " +
+                     std::to_string(run->results.total) + "; choose another --out");
+  }
+  int retried = 0;
+  for (const RouteRecord& r : previous.records) {
+    if (r.status == "Started") continue;
+    if (o.retry_crashed && Crashed(r)) {
+      ++retried;
+      continue;
+    }
+    run->results.records.push_back(r);
+  }
+  if (retried > 0 && !o.quiet) {
+    log << "eval: " << retried << " crashed route" << (retried == 1 ? "" : "s") << " to run again\n";
+  }
+}
+
+// step 4: the routes still to run, with their run log and video paths
+std::vector<RouteRun> Todo(const EvalRun& run, const std::vector<RouteRun>& plan) {
   std::vector<RouteRun> todo;
-  for (RouteRun run : plan) {
-    const bool done = std::any_of(results.records.begin(), results.records.end(),
-                                  [&](const RouteRecord& r) { return r.index == run.index; });
-    if (done) continue;
-    run.agent = o.agent;
-    run.track = o.track;
-    run.traffic = o.traffic;
-    const std::string name = suite.routes[run.route_index].id + "_rep" + std::to_string(run.repetition);
-    run.run_log = logs_dir + "/" + name + ".rslog";
-    if (!o.videos_dir.empty()) run.video = (fs::path(o.videos_dir) / (name + ".mp4")).string();
-    todo.push_back(run);
+  for (RouteRun r : plan) {
+    const auto& records = run.results.records;
+    if (std::any_of(records.begin(), records.end(), [&](const RouteRecord& x) { return x.index == r.index; })) {
+      continue;
+    }
+    r.agent = run.o.agent;
+    r.track = run.o.track;
+    r.traffic = run.o.traffic;
+    const std::string name = run.suite.routes[r.route_index].id + "_rep" + std::to_string(r.repetition);
+    r.run_log = run.logs_dir + "/" + name + ".rslog";
+    if (!run.o.videos_dir.empty()) r.video = (fs::path(run.o.videos_dir) / (name + ".mp4")).string();
+    todo.push_back(r);
   }
-  WriteResults(o.out, results);
-  if (!o.quiet) {
-    log << "eval: " << suite.name << " with " << o.agent << ": " << plan.size() << " routes"
-        << (results.records.empty() ? "" : ", " + std::to_string(results.records.size()) + " already done")
-        << ", " << o.jobs << " worker" << (o.jobs == 1 ? "" : "s") << "\n";
-  }
+  return todo;
+}
 
-  // workers: one process a route; one thread of BLAS and llvmpipe each
-  setenv("OPENBLAS_NUM_THREADS", "1", 1);
-  setenv("LP_NUM_THREADS", "0", 1);
-  setenv("OMP_NUM_THREADS", "1", 1);
-  std::vector<Worker> running;
-  size_t next = 0;
-  Timer clock;
-  int finished_here = 0;
-  const auto finish = [&](Worker& w, const std::string& crash) {
-    RouteRecord r;
-    const sim::RouteSpec& spec = suite.routes[w.run.route_index];
-    if (crash.empty()) {
-      r = RecordFromJson(ReadFile(w.record_file), w.record_file);
-    } else {
-      const sim::WorldModel m = sim::BuildWorldModel(spec, suite.NetworkOf(spec));
-      r = FailedRecord(w.run.index, RouteId(w.run.route_index, w.run.repetition), spec.id, w.run.repetition,
-                       spec.map, spec.condition, m.path.length_m(), crash, w.started.Seconds());
-      r.seed = spec.seed + w.run.repetition;
+std::string RecordFileOf(const EvalRun& run, const RouteRun& r) {
+  return run.logs_dir + "/" + run.suite.routes[r.route_index].id + "_rep" + std::to_string(r.repetition) +
+         ".record.json";
+}
+
+// a worker process for one route: one thread of BLAS and llvmpipe each
+Task WorkerTask(const EvalRun& run, int todo_index) {
+  const RouteRun& r = run.todo[todo_index];
+  const EvalOptions& o = run.o;
+  const sim::RouteSpec& spec = run.suite.routes[r.route_index];
+  const sim::WorldModel m = sim::BuildWorldModel(spec, run.suite.NetworkOf(spec));
+  Task t;
+  t.id = todo_index;
+  const std::string record = RecordFileOf(run, r);
+  t.argv = {o.exe, "eval-worker", "--suite", run.suite.file,
+            "--route-index", std::to_string(r.route_index), "--repetition", std::to_string(r.repetition),
+            "--index", std::to_string(r.index), "--agent", o.agent, "--track", agents::TrackName(o.track),
+            "--record", record, "--log", r.run_log};
+  if (!r.traffic.empty()) t.argv.insert(t.argv.end(), {"--traffic", r.traffic});
+  if (!r.video.empty()) t.argv.insert(t.argv.end(), {"--video", r.video});
+  t.env = {"OPENBLAS_NUM_THREADS=1", "LP_NUM_THREADS=0", "OMP_NUM_THREADS=1"};
+  const double limit = o.route_wall_limit_s > 0 ? o.route_wall_limit_s : 60.0 + 2.0 * m.time_limit_s;
+  t.wall_limit_s = std::isfinite(limit) ? std::min(limit, kMaxRouteWall_s) : kMaxRouteWall_s;
+  t.outputs = {record, r.run_log};
+  return t;
+}
+
+// the record of a route whose worker ended: its own, or a crash record saying why
+RouteRecord RecordOfEnd(const EvalRun& run, const RouteRun& r, const TaskEnd& end) {
+  const std::string file = RecordFileOf(run, r);
+  std::error_code ec;
+  if (end.ok() && fs::exists(file, ec)) {
+    RouteRecord rec = RecordFromJson(ReadFile(file), file);
+    fs::remove(file, ec);
+    return rec;
+  }
+  fs::remove(file, ec);
+  const sim::RouteSpec& spec = run.suite.routes[r.route_index];
+  const sim::WorldModel m = sim::BuildWorldModel(spec, run.suite.NetworkOf(spec));
+  RouteRecord rec = FailedRecord(r.index, RouteId(r.route_index, r.repetition), spec.id, r.repetition, spec.map,
+                                 spec.condition, m.path.length_m(), "Simulation crashed", end.wall_s);
+  rec.seed = spec.seed + static_cast<uint64_t>(r.repetition);
+  rec.failure_message = end.ok() ? "the worker process ended without writing its record"
+                                 : "worker process: " + end.Describe();
+  return rec;
+}
+
+void PrintProgress(const EvalRun& run, const RouteRun& r, const RouteRecord& rec, std::ostream& log) {
+  const Summary sum = Summarize(run.results);
+  const double per_route = run.clock.Seconds() / run.finished_here;
+  const size_t left = run.todo.size() - static_cast<size_t>(run.finished_here);
+  const std::string name = run.suite.routes[r.route_index].id + " rep" + std::to_string(r.repetition);
+  char line[512];
+  std::snprintf(line, sizeof line, "[%zu/%d] %-28s %-36s DS %6.2f | mean DS %6.2f | ETA %s\n",
+                run.results.records.size(), run.results.total, name.c_str(), rec.status.c_str(), rec.scores.composed,
+                sum.driving_score * run.results.total / std::max<size_t>(run.results.records.size(), 1),
+                Clock(per_route * static_cast<double>(left) / run.o.jobs).c_str());
+  log << line;
+  if (!rec.failure_message.empty()) log << "        why: " << rec.failure_message << "\n";
+  log << std::flush;
+}
+
+// step 5: every route in a worker of the pool; the results file rewritten after each
+void RunWorkers(EvalRun* run, std::ostream& log) {
+  WorkerPool pool({.max_jobs = run->o.jobs});
+  int next = 0;
+  const int count = static_cast<int>(run->todo.size());
+  while (next < count || !pool.Done()) {
+    // queue what can start now (a task's world model is built when it is queued)
+    while (next < count && pool.running() + pool.queued() < run->o.jobs) pool.Add(WorkerTask(*run, next++));
+    for (const TaskEnd& end : pool.Wait()) {
+      if (end.start_failed) throw InputError(run->o.exe + ": cannot start a worker process (" + end.stderr_tail + ")");
+      const RouteRun& r = run->todo[end.id];
+      const RouteRecord rec = RecordOfEnd(*run, r, end);
+      run->results.records.push_back(rec);
+      WriteResults(run->o.out, run->results);  // after every route, atomically
+      ++run->finished_here;
+      if (!run->o.quiet) PrintProgress(*run, r, rec, log);
     }
-    fs::remove(w.record_file, ec);
-    results.records.push_back(r);
-    WriteResults(o.out, results);  // after every route, atomically
-    ++finished_here;
-    if (!o.quiet) {
-      const Summary sum = Summarize(results);
-      const double per_route = clock.Seconds() / finished_here;
-      const size_t left = todo.size() - finished_here;
-      char line[512];
-      std::snprintf(line, sizeof line, "[%zu/%d] %-28s %-36s DS %6.2f | mean DS %6.2f | ETA %s\n",
-                    results.records.size(), results.total, (spec.id + " rep" + std::to_string(w.run.repetition)).c_str(),
-                    r.status.c_str(), r.scores.composed,
-                    sum.driving_score * results.total / std::max<size_t>(results.records.size(), 1),
-                    Clock(per_route * static_cast<double>(left) / o.jobs).c_str());
-      log << line << std::flush;
+  }
+}
+
+// step 6: the run's figures
+void PrintSummary(const EvalRun& run, std::ostream& log) {
+  const Summary sum = Summarize(run.results);
+  char line[256];
+  std::snprintf(line, sizeof line, "eval: %s: DS %.2f  RC %.2f  IP %.3f  success %.0f%%  %.2f infractions/km  (%s)\n",
+                run.o.out.c_str(), sum.driving_score, sum.route_completion, sum.infraction_penalty,
+                100.0 * sum.success_rate, sum.infractions_per_km, Clock(run.clock.Seconds()).c_str());
+  log << line;
+}
+
+std::string LogsDirOf(const std::string& out) {
+  const std::string stem = out.size() > 5 && out.ends_with(".json") ? out.substr(0, out.size() - 5) : out;
+  return stem + ".logs";
+}
+
+}  // namespace
+
+std::string Fingerprint(const EvalOptions& o, const std::string& suite_file) {
+  nlohmann::json models = nlohmann::json::object();
+  // the files an agent reads (student:a.pt,b.pt, torchscript:x.pt): their contents decide its driving
+  const size_t colon = o.agent.find(':');
+  if (colon != std::string::npos) {
+    for (const std::string& piece : SplitCommas(std::string_view(o.agent).substr(colon + 1))) {
+      std::error_code ec;
+      if (!piece.empty() && fs::is_regular_file(piece, ec)) models[piece] = HashFile(piece);
     }
+  }
+  nlohmann::json parts = {{"suite_contents", HashFile(suite_file)},
+                          {"agent", o.agent},
+                          {"model_files", models},
+                          {"track", agents::TrackName(o.track)},
+                          {"traffic", o.traffic.empty() ? "per route" : o.traffic},
+                          {"repetitions", o.repetitions},
+                          {"shard", std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count)},
+                          {"dt_s", sim::kDefaultDt_s},
+                          // the rule set (eval --rules) belongs here too
+                          {"version", ROADSCHOOL_VERSION}};
+  Hasher h;
+  h.Add(std::string_view(parts.dump()));
+  return nlohmann::json{{"hash", Hex(h.value())}, {"parts", parts}}.dump();
+}
+
+std::string FingerprintDifference(const std::string& before, const std::string& now, const std::string& skip) {
+  const nlohmann::json a = nlohmann::json::parse(before).value("parts", nlohmann::json::object());
+  const nlohmann::json b = nlohmann::json::parse(now).value("parts", nlohmann::json::object());
+  std::string out;
+  const auto differ = [&](const std::string& key) {
+    if (key == skip) return;
+    const nlohmann::json x = a.value(key, nlohmann::json(nullptr)), y = b.value(key, nlohmann::json(nullptr));
+    if (x == y) return;
+    std::string what = key == "suite_contents" ? "the suite file's contents changed"
+                       : key == "model_files"  ? "the model files changed (" + x.dump() + " -> " + y.dump() + ")"
+                                               : key + " " + x.dump() + " -> " + y.dump();
+    out += (out.empty() ? "" : ", ") + what;
   };
+  for (const auto& [key, value] : a.items()) differ(key);
+  for (const auto& [key, value] : b.items()) {
+    if (!a.contains(key)) differ(key);
+  }
+  return out;
+}
 
-  while (next < todo.size() || !running.empty()) {
-    // start workers while there is room
-    while (next < todo.size() && static_cast<int>(running.size()) < o.jobs) {
-      Worker w;
-      w.run = todo[next++];
-      const sim::RouteSpec& spec = suite.routes[w.run.route_index];
-      const sim::WorldModel m = sim::BuildWorldModel(spec, suite.NetworkOf(spec));
-      w.limit_s = o.route_wall_limit_s > 0 ? o.route_wall_limit_s : 60.0 + 2.0 * m.time_limit_s;
-      w.record_file = logs_dir + "/" + spec.id + "_rep" + std::to_string(w.run.repetition) + ".record.json";
-      fs::create_directories(logs_dir);
-      std::vector<std::string> args = {o.exe, "eval-worker", "--suite", suite.file,
-                                       "--route-index", std::to_string(w.run.route_index),
-                                       "--repetition", std::to_string(w.run.repetition),
-                                       "--index", std::to_string(w.run.index),
-                                       "--agent", o.agent, "--track", agents::TrackName(o.track),
-                                       "--record", w.record_file, "--log", w.run.run_log};
-      if (!w.run.traffic.empty()) {
-        args.push_back("--traffic");
-        args.push_back(w.run.traffic);
-      }
-      if (!w.run.video.empty()) {
-        args.push_back("--video");
-        args.push_back(w.run.video);
-      }
-      w.pid = SpawnProcess(args);
-      if (w.pid < 0) throw InputError(o.exe + ": cannot start a worker process");
-      w.started.Reset();
-      running.push_back(std::move(w));
-    }
-    // collect the finished, kill the hung
-    for (size_t i = 0; i < running.size();) {
-      Worker& w = running[i];
-      int status = 0;
-      const pid_t got = waitpid(w.pid, &status, WNOHANG);
-      std::string crash;
-      bool ended = false;
-      if (got == w.pid) {
-        ended = true;
-        if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0 && fs::exists(w.record_file, ec))) {
-          crash = "Simulation crashed";
-        }
-      } else if (w.started.Seconds() > w.limit_s) {
-        kill(w.pid, SIGKILL);
-        waitpid(w.pid, &status, 0);
-        ended = true;
-        crash = "Simulation crashed";
-      }
-      if (ended) {
-        finish(w, crash);
-        running.erase(running.begin() + static_cast<long>(i));
-      } else {
-        ++i;
-      }
-    }
-    if (!running.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+int RunEval(const EvalOptions& o, std::ostream& log) {
+  EvalRun run{o, io::LoadSuite(o.suite_file), LogsDirOf(o.out), {}, {}, {}, 0};
+  CheckOptions(o);
+  CheckOut(o.out);
+  const FileLock lock(o.out + ".lock");
+  if (!lock.held()) {
+    throw InputError(o.out + ": another roadschool eval is writing it (" + lock.why_not() +
+                     "); wait for it to end, or choose another --out");
   }
+  RemoveStaleTemps(o.out, run.logs_dir);
+  const std::vector<RouteRun> plan = PlanRuns(static_cast<int>(run.suite.routes.size()), o.repetitions,
+                                              o.shard_index, o.shard_count);
+  run.results = NewResults(o, run.suite, plan);
+  Resume(&run, log);
+  run.todo = Todo(run, plan);
+  WriteResults(o.out, run.results);
   if (!o.quiet) {
-    const Summary sum = Summarize(results);
-    char line[256];
-    std::snprintf(line, sizeof line,
-                  "eval: %s: DS %.2f  RC %.2f  IP %.3f  success %.0f%%  %.2f infractions/km  (%s)\n",
-                  o.out.c_str(), sum.driving_score, sum.route_completion, sum.infraction_penalty,
-                  100.0 * sum.success_rate, sum.infractions_per_km, Clock(clock.Seconds()).c_str());
-    log << line;
+    const size_t kept = run.results.records.size();
+    log << "eval: " << run.suite.name << " with " << o.agent << ": " << plan.size() << " routes"
+        << (kept == 0 ? "" : ", " + std::to_string(kept) + " already done") << ", " << o.jobs << " worker"
+        << (o.jobs == 1 ? "" : "s") << "\n";
   }
+  std::error_code ec;
+  if (!run.todo.empty()) fs::create_directories(run.logs_dir, ec);
+  if (ec) throw InputError(run.logs_dir + ": cannot make the run logs' folder (" + ec.message() + ")");
+  run.clock.Reset();
+  RunWorkers(&run, log);
+  if (!o.quiet) PrintSummary(run, log);
   return 0;
 }
 
 Results MergeResults(const std::vector<std::string>& files) {
   if (files.empty()) throw InputError("merge: give the shard results files to join");
   Results merged;
-  std::map<int, std::string> seen;
+  std::map<int, std::string> seen, shard_of;
   for (size_t i = 0; i < files.size(); ++i) {
     Results r = ReadResults(files[i]);
     if (i == 0) {
@@ -340,26 +493,69 @@ Results MergeResults(const std::vector<std::string>& files) {
       merged.suite_file = r.suite_file;
       merged.agent = r.agent;
       merged.track = r.track;
+      merged.shard_count = r.shard_count;
+      merged.run_total = r.run_total;
       auto config = nlohmann::json::parse(r.config_json);
       config.erase("shard");
       merged.config_json = config.dump();
+      if (!r.fingerprint_json.empty()) {
+        auto f = nlohmann::json::parse(r.fingerprint_json);
+        f["parts"].erase("shard");
+        Hasher h;
+        h.Add(std::string_view(f["parts"].dump()));
+        f["hash"] = Hex(h.value());
+        merged.fingerprint_json = f.dump();
+      }
     } else if (r.suite != merged.suite || r.agent != merged.agent || r.track != merged.track) {
       throw InputError(files[i] + ": is suite '" + r.suite + "' with agent '" + r.agent + "', not '" +
                        merged.suite + "' with '" + merged.agent + "'");
+    } else if (r.shard_count != merged.shard_count || r.run_total != merged.run_total) {
+      throw InputError(files[i] + ": is a shard of " + std::to_string(r.shard_count) + " of a run of " +
+                       std::to_string(r.run_total) + " routes, " + files[0] + " of " +
+                       std::to_string(merged.shard_count) + " of " + std::to_string(merged.run_total));
+    } else if (!merged.fingerprint_json.empty() && !r.fingerprint_json.empty()) {
+      const std::string changed = FingerprintDifference(merged.fingerprint_json, r.fingerprint_json, "shard");
+      if (!changed.empty()) throw InputError(files[i] + ": is not of the same run as " + files[0] + " (" + changed + ")");
     }
-    merged.total += r.total;
+    for (int s : r.shards) {
+      if (shard_of.count(s)) {
+        throw InputError(files[i] + ": holds shard " + std::to_string(s) + "/" + std::to_string(r.shard_count) +
+                         ", as " + shard_of[s] + " does (shards overlap)");
+      }
+      shard_of[s] = files[i];
+    }
     for (RouteRecord& rec : r.records) {
       if (seen.count(rec.index)) {
         throw InputError(files[i] + ": route " + rec.route_id + " is also in " + seen[rec.index] +
                          " (shards overlap)");
       }
+      if (std::find(r.shards.begin(), r.shards.end(), rec.index % std::max(r.shard_count, 1)) == r.shards.end()) {
+        throw InputError(files[i] + ": route " + rec.route_id + " is not of its shards (was the file edited?)");
+      }
       seen[rec.index] = files[i];
       merged.records.push_back(std::move(rec));
     }
   }
+  merged.shards.clear();
+  for (const auto& [s, file] : shard_of) merged.shards.push_back(s);
+  merged.total = merged.run_total;
   std::sort(merged.records.begin(), merged.records.end(),
             [](const RouteRecord& a, const RouteRecord& b) { return a.index < b.index; });
   return merged;
+}
+
+std::string Incompleteness(const Results& merged) {
+  const int n = merged.run_total > 0 ? merged.run_total : merged.total;
+  const int k = static_cast<int>(merged.records.size());
+  std::string missing;
+  for (int s = 0; s < merged.shard_count; ++s) {
+    if (std::find(merged.shards.begin(), merged.shards.end(), s) == merged.shards.end()) {
+      missing += (missing.empty() ? "" : ", ") + std::to_string(s) + "/" + std::to_string(merged.shard_count);
+    }
+  }
+  if (k >= n && missing.empty()) return "";
+  return "incomplete: " + std::to_string(k) + " of " + std::to_string(n) + " routes" +
+         (missing.empty() ? "" : " (shards missing: " + missing + ")");
 }
 
 }  // namespace roadschool::eval

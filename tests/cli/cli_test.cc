@@ -94,4 +94,41 @@ TEST(Cli, CollectRefusesBadAugmentationOptionsWithOneLine) {
   EXPECT_FALSE(std::filesystem::exists(out)) << "refused before any work";
 }
 
+// issue 27, 10: a results path that cannot be: one line, exit 2, nothing left behind
+TEST(Cli, EvalRefusesAnImpossibleOutPathWithOneLine) {
+  const roadschool::testing::ScratchDir dir("cli_out");
+  std::ofstream(dir / "afile") << "a file, not a folder";
+  const std::string eval = "eval --suite " + Smoke() + " --agent idle --out ";
+  const std::pair<std::string, std::string> cases[] = {
+      {eval + (dir / "afile" / "out.json").string(), "afile is a file, not a folder"},
+      {eval + (dir / "afile" / "deeper" / "out.json").string(), "afile is a file, not a folder"},
+      {eval + "''", "--out: give a results file"},
+      {eval + dir.string(), "is a folder; give a file"},
+      {"merge " + (dir / "afile").string() + " --out ''", "roadschool: "},
+  };
+  for (const auto& [args, says] : cases) {
+    const Result r = RunCli(args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.out;
+    EXPECT_EQ(r.out.find('\n'), r.out.size() - 1) << "one line: " << r.out;
+    EXPECT_EQ(r.out.rfind("roadschool: ", 0), 0u) << r.out;
+    EXPECT_NE(r.out.find(says), std::string::npos) << r.out;
+  }
+  // only the file the test made is there: no temporary, no lock, no logs folder
+  int files = 0;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir.string())) {
+    ++files;
+    EXPECT_EQ(e.path().filename(), "afile");
+  }
+  EXPECT_EQ(files, 1);
+  // a folder this user cannot write in (root can write anywhere: then there is nothing to refuse)
+  if (::geteuid() != 0) {
+    std::filesystem::create_directories(dir / "ro");
+    std::filesystem::permissions(dir / "ro", std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
+    const Result r = RunCli(eval + (dir / "ro" / "out.json").string());
+    EXPECT_EQ(r.code, 2) << r.out;
+    EXPECT_NE(r.out.find("cannot write in"), std::string::npos) << r.out;
+    std::filesystem::permissions(dir / "ro", std::filesystem::perms::owner_all);
+  }
+}
+
 }  // namespace

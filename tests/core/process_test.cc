@@ -96,7 +96,8 @@ TEST(WorkerPool, KillsAHungTaskAtItsLimit) {
   EXPECT_EQ(ends[1].signal, SIGKILL);
   EXPECT_GE(ends[1].wall_s, 0.6);
   EXPECT_LT(took, 3.0);
-  EXPECT_EQ(ends[0].Describe().rfind("killed at its wall-clock limit of 0.3 s (ran ", 0), 0u) << ends[0].Describe();
+  EXPECT_EQ(ends[0].Describe().rfind("killed at its wall-clock limit of 0.3 s (ran ", 0), 0u)
+      << ends[0].Describe();
 }
 
 TEST(WorkerPool, RunsAtMostMaxJobsAtOnce) {
@@ -227,6 +228,32 @@ TEST(DeferTermination, DeliversSIGTERMOnlyAfterTheScope) {
   waitpid(child, &status, 0);
   EXPECT_EQ(got, "x");
   EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM);
+}
+
+TEST(FileLock, OneHolderAtATimeAndTheFileGoesWithIt) {
+  const fs::path dir = fs::temp_directory_path() / ("roadschool_lock_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const std::string path = (dir / "r.json.lock").string();
+  {
+    FileLock first(path);
+    ASSERT_TRUE(first.held()) << first.why_not();
+    FileLock second(path);
+    EXPECT_FALSE(second.held());
+    EXPECT_EQ(second.why_not(), "process " + std::to_string(getpid()) + " holds " + path);
+    // another process is refused too
+    const pid_t child = fork();
+    if (child == 0) _exit(FileLock(path).held() ? 1 : 0);
+    int status = 0;
+    waitpid(child, &status, 0);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  }
+  EXPECT_FALSE(fs::exists(path));
+  FileLock again(path);
+  EXPECT_TRUE(again.held());
+  FileLock nowhere((dir / "no" / "such" / "x.lock").string());
+  EXPECT_FALSE(nowhere.held());
+  EXPECT_NE(nowhere.why_not().find("cannot create"), std::string::npos) << nowhere.why_not();
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -7,11 +7,15 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
+
+#include <fcntl.h>
 
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -198,25 +202,330 @@ TEST(Eval, ShardsMergeIntoTheOneProcessRun) {
             2);
 }
 
-TEST(Eval, CrashingAndHangingAgentsAreRecordedAndTheRunGoesOn) {
+// every file in a folder (and below) whose name holds `part`
+std::vector<std::string> FilesWith(const fs::path& dir, const std::string& part) {
+  std::vector<std::string> found;
+  std::error_code ec;
+  for (const auto& e : fs::recursive_directory_iterator(dir, ec)) {
+    if (e.path().filename().string().find(part) != std::string::npos) found.push_back(e.path().string());
+  }
+  return found;
+}
+
+TEST(Eval, CrashingAndHangingAgentsAreRecordedWithWhyAndTheRunGoesOn) {
   const ScratchDir dir("runner_crash");
   const std::string suite = ShortSuite(dir);
-  const std::pair<std::string, std::string> cases[] = {
-      {"fault:throw@1", "Failed - Agent crashed"},
-      {"fault:abort@1", "Failed - Simulation crashed"},
-      {"fault:hang@1", "Failed - Simulation crashed"},
+  struct Case {
+    std::string agent, status, why, timeout;
   };
-  for (const auto& [agent, status] : cases) {
-    const std::string out = (dir / (agent.substr(6, 4) + ".json")).string();
-    ASSERT_EQ(Roadschool({"eval", "--suite", suite, "--agent", agent, "--out", out, "--jobs", "2",
-                          "--route-timeout", "2"}),
+  const Case cases[] = {
+      {"fault:throw@1", "Failed - Agent crashed", "fault agent: thrown on purpose", "0"},
+      {"fault:abort@1", "Failed - Simulation crashed", "worker process: killed by SIGABRT (Aborted) after ", "0"},
+      {"fault:hang@1", "Failed - Simulation crashed", "worker process: killed at its wall-clock limit of 3 s (ran ",
+       "3"},
+  };
+  for (const Case& c : cases) {
+    const std::string out = (dir / (c.agent.substr(6, 4) + ".json")).string();
+    ASSERT_EQ(Roadschool({"eval", "--suite", suite, "--agent", c.agent, "--out", out, "--jobs", "2",
+                          "--route-timeout", c.timeout}),
               0)
-        << agent;
+        << c.agent;
     const json j = Load(out);
-    ASSERT_EQ(j.at("_checkpoint").at("records").size(), 3u) << agent;
-    for (const json& r : j.at("_checkpoint").at("records")) EXPECT_EQ(r.at("status"), status) << agent;
-    EXPECT_EQ(j.at("entry_status"), status.find("Simulation") != std::string::npos ? "Crashed" : "Finished");
+    ASSERT_EQ(j.at("_checkpoint").at("records").size(), 3u) << c.agent;
+    for (const json& r : j.at("_checkpoint").at("records")) {
+      EXPECT_EQ(r.at("status"), c.status) << c.agent;
+      // why it crashed is kept in the record: the exception's message, or how the worker died
+      const std::string why = r.at("roadschool").value("failure_message", "");
+      EXPECT_EQ(why.rfind(c.why, 0), 0u) << c.agent << ": " << why;
+    }
+    EXPECT_EQ(j.at("entry_status"), c.status.find("Simulation") != std::string::npos ? "Crashed" : "Finished");
+    // a killed worker's temporary files (the run log's PATH.tmp.PID, its record's) are removed
+    EXPECT_EQ(FilesWith(dir, ".tmp."), std::vector<std::string>{}) << c.agent;
+    EXPECT_EQ(FilesWith(dir, ".record.json"), std::vector<std::string>{}) << c.agent;
   }
+}
+
+// an agent whose setup fails, as a model file that cannot be read would
+class SetupFails : public agents::Agent {
+ public:
+  agents::Track track() const override { return agents::Track::kSensors; }
+  agents::SensorSpec sensors() const override { return {}; }
+  void Setup(const agents::AgentConfig&) override { throw std::runtime_error("no weights in broken.pt"); }
+  vehicle::Controls RunStep(const agents::Observation&, double) override { return {}; }
+};
+
+TEST(Eval, RecordsWhyAnAgentCouldNotBeSetUp) {
+  agents::RegisterAgentKind("setup-fails", [](const std::string&) { return std::make_unique<SetupFails>(); },
+                            "setup-fails:X");
+  const io::Suite suite = io::LoadSuite(Smoke());
+  RouteRun run;
+  run.agent = "setup-fails:x";
+  const RouteRecord r = RunRoute(suite, run);
+  EXPECT_EQ(r.status, "Failed - Agent couldn't be set up");
+  EXPECT_EQ(r.failure_message, "no weights in broken.pt");
+  EXPECT_EQ(r.seed, suite.routes[0].seed);
+  const RouteRecord back = RecordFromJson(RecordToJson(r), "test");
+  EXPECT_EQ(back.failure_message, "no weights in broken.pt");
+}
+
+// the pids of the processes whose parent is `parent` and whose command line holds `word`
+std::vector<pid_t> ChildrenRunning(pid_t parent, const std::string& word) {
+  std::vector<pid_t> found;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream stat(e.path() / "stat");
+    std::string line;
+    std::getline(stat, line);
+    const size_t paren = line.rfind(')');
+    if (paren == std::string::npos) continue;
+    char state = 0;
+    int ppid = 0;
+    if (std::sscanf(line.c_str() + paren + 1, " %c %d", &state, &ppid) != 2 || ppid != parent || state == 'Z') continue;
+    std::ifstream cmd(e.path() / "cmdline");
+    std::string args((std::istreambuf_iterator<char>(cmd)), std::istreambuf_iterator<char>());
+    if (args.find(word) != std::string::npos) found.push_back(std::stoi(name));
+  }
+  return found;
+}
+
+bool Alive(pid_t pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(stat, line)) return false;
+  const size_t paren = line.rfind(')');
+  return paren != std::string::npos && line.substr(paren + 2, 1) != "Z";
+}
+
+pid_t Start(std::vector<std::string> args) {
+  args.insert(args.begin(), ROADSCHOOL_BINARY);
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t quiet;
+  posix_spawn_file_actions_init(&quiet);
+  posix_spawn_file_actions_addopen(&quiet, 2, "/dev/null", O_WRONLY, 0);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, ROADSCHOOL_BINARY, &quiet, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&quiet);
+  return rc == 0 ? pid : -1;
+}
+
+// issue 27, 4: an eval parent killed (SIGKILL) or told to end (SIGTERM) leaves no worker behind
+void NoWorkerOutlivesItsParent(int sig) {
+  const ScratchDir dir("runner_orphans_" + std::to_string(sig));
+  const std::string out = (dir / "r.json").string();
+  const pid_t parent = Start({"eval", "--suite", ShortSuite(dir), "--agent", "fault:hang@0.5", "--out", out,
+                              "--jobs", "2", "--route-timeout", "120", "--quiet"});
+  ASSERT_GT(parent, 0);
+  std::vector<pid_t> workers;
+  for (int i = 0; i < 1500 && workers.size() < 2; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    workers = ChildrenRunning(parent, "eval-worker");
+  }
+  ASSERT_EQ(workers.size(), 2u) << "the eval started no two workers";
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  kill(parent, sig);
+  int status = 0;
+  waitpid(parent, &status, 0);
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig);
+  for (pid_t w : workers) {
+    bool alive = true;
+    for (int i = 0; i < 200 && alive; ++i) {
+      alive = Alive(w);
+      if (alive) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    EXPECT_FALSE(alive) << "worker " << w << " still runs 2 s after its parent died";
+  }
+  // what was written stays valid
+  EXPECT_NO_THROW(ReadResults(out));
+}
+
+TEST(Eval, NoWorkerOutlivesAKilledParent) { NoWorkerOutlivesItsParent(SIGKILL); }
+TEST(Eval, NoWorkerOutlivesATerminatedParent) { NoWorkerOutlivesItsParent(SIGTERM); }
+
+// issue 27, 9: two writers of one results file at once: the second is refused
+TEST(Eval, ASecondWriterOfAResultsFileIsRefused) {
+  const ScratchDir dir("runner_lock");
+  const std::string suite = ShortSuite(dir);
+  const std::string out = (dir / "r.json").string();
+  const pid_t first = Start({"eval", "--suite", suite, "--agent", "fault:hang@0.5", "--out", out, "--route-timeout",
+                             "120", "--quiet"});
+  ASSERT_GT(first, 0);
+  for (int i = 0; i < 1500 && ChildrenRunning(first, "eval-worker").empty(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_TRUE(fs::exists(out));
+  const roadschool::testing::CliResult second = roadschool::testing::RunCli(
+      "eval --suite " + suite + " --agent fault:hang@0.5 --out " + out + " --resume --route-timeout 120");
+  kill(first, SIGTERM);
+  int status = 0;
+  waitpid(first, &status, 0);
+  EXPECT_EQ(second.code, 2) << second.out;
+  EXPECT_EQ(second.out.find('\n'), second.out.size() - 1) << "one line: " << second.out;
+  EXPECT_NE(second.out.find("another roadschool eval is writing it (process " + std::to_string(first)),
+            std::string::npos)
+      << second.out;
+  EXPECT_NO_THROW(ReadResults(out));
+}
+
+// issue 27, 8: --resume --retry-crashed runs the crashed routes again; --resume alone keeps them
+TEST(Eval, RetryCrashedRunsTheCrashedRoutesAgain) {
+  const ScratchDir dir("runner_retry");
+  const std::string suite = ShortSuite(dir);
+  const std::string out = (dir / "r.json").string();
+  // a wall-clock limit no worker can meet: every route is killed, "Simulation crashed"
+  ASSERT_EQ(Roadschool({"eval", "--suite", suite, "--agent", "idle", "--traffic", "empty", "--out", out, "--jobs",
+                        "2", "--route-timeout", "0.05"}),
+            0);
+  for (const json& r : Load(out).at("_checkpoint").at("records")) EXPECT_EQ(r.at("status"), "Failed - Simulation crashed");
+  ASSERT_EQ(Roadschool({"eval", "--suite", suite, "--agent", "idle", "--traffic", "empty", "--out", out, "--resume"}),
+            0);
+  for (const json& r : Load(out).at("_checkpoint").at("records")) EXPECT_EQ(r.at("status"), "Failed - Simulation crashed");
+  ASSERT_EQ(Roadschool({"eval", "--suite", suite, "--agent", "idle", "--traffic", "empty", "--out", out, "--resume",
+                        "--retry-crashed"}),
+            0);
+  const json j = Load(out);
+  ASSERT_EQ(j.at("_checkpoint").at("records").size(), 3u);
+  for (const json& r : j.at("_checkpoint").at("records")) {
+    EXPECT_NE(r.at("status"), "Failed - Simulation crashed");
+    EXPECT_NEAR(r.at("meta").at("duration_game").get<double>(), 20.0, 0.06) << "ran to the 20 s limit";
+  }
+  EXPECT_EQ(j.at("entry_status"), "Finished");
+  // --retry-crashed alone is refused
+  EXPECT_EQ(Roadschool({"eval", "--suite", suite, "--agent", "idle", "--out", (dir / "x.json").string(),
+                        "--retry-crashed"}),
+            2);
+}
+
+// issue 27, 7: a resume with another configuration is refused, naming what changed
+TEST(Eval, ResumeRefusesAnotherConfiguration) {
+  const ScratchDir dir("runner_fingerprint");
+  const std::string suite = ShortSuite(dir);
+  const std::string out = (dir / "r.json").string();
+  // shard 7/8 of 3 routes holds none: the file, with no route run
+  const std::vector<std::string> base = {"eval", "--suite", suite, "--agent", "idle", "--out", out, "--shard", "7/8"};
+  ASSERT_EQ(Roadschool(base), 0);
+  const json parts = Load(out).at("roadschool").at("fingerprint").at("parts");
+  for (const char* k : {"suite_contents", "agent", "model_files", "track", "traffic", "repetitions", "shard", "version"}) {
+    EXPECT_TRUE(parts.contains(k)) << k;
+  }
+  std::vector<std::string> same = base;
+  same.push_back("--resume");
+  ASSERT_EQ(Roadschool(same), 0);
+  const auto refused = [&](std::vector<std::string> extra, const std::string& named) {
+    std::string cmd;
+    for (const auto& a : same) cmd += " '" + a + "'";
+    for (const auto& a : extra) cmd += " '" + a + "'";
+    const roadschool::testing::CliResult r = roadschool::testing::RunCli(cmd);
+    EXPECT_EQ(r.code, 2) << r.out;
+    EXPECT_NE(r.out.find("another configuration (" + named), std::string::npos) << r.out;
+  };
+  refused({"--traffic", "empty"}, "traffic \"per route\" -> \"empty\"");
+  refused({"--repetitions", "2"}, "repetitions 1 -> 2");
+  refused({"--track", "privileged"}, "track \"sensors\" -> \"privileged\"");
+  // the suite edited (its contents, any byte of them)
+  {
+    std::ifstream in(suite);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream(suite) << text << "# edited\n";
+  }
+  refused({}, "the suite file's contents changed");
+}
+
+TEST(Eval, TheFingerprintHoldsTheModelFilesContents) {
+  const ScratchDir dir("runner_models");
+  const std::string suite = ShortSuite(dir);
+  const std::string a = (dir / "a.pt").string(), b = (dir / "b.pt").string();
+  std::ofstream(a) << "weights a";
+  std::ofstream(b) << "weights b";
+  EvalOptions o;
+  o.agent = "student:" + a + "," + b;
+  const std::string before = Fingerprint(o, suite);
+  EXPECT_EQ(FingerprintDifference(before, Fingerprint(o, suite)), "");
+  std::ofstream(b) << "weights b, trained longer";
+  const std::string changed = FingerprintDifference(before, Fingerprint(o, suite));
+  EXPECT_EQ(changed.rfind("the model files changed", 0), 0u) << changed;
+  EXPECT_NE(changed.find(b), std::string::npos) << changed;
+  EXPECT_NE(nlohmann::json::parse(before).at("hash"), nlohmann::json::parse(Fingerprint(o, suite)).at("hash"));
+}
+
+// issue 27, 6: a merge knows the whole run: a missing shard is "incomplete", Started, exit 3
+TEST(Eval, AMergeOfSomeShardsSaysItIsIncomplete) {
+  const ScratchDir dir("runner_partial");
+  const std::string suite = ShortSuite(dir);
+  const std::vector<std::string> run = {"eval", "--suite", suite, "--agent", "idle", "--traffic", "empty"};
+  const auto shard = [&](const std::string& name, const std::string& which) {
+    std::vector<std::string> args = run;
+    args.insert(args.end(), {"--out", (dir / name).string(), "--shard", which});
+    return Roadschool(args);
+  };
+  ASSERT_EQ(shard("s0.json", "0/2"), 0);
+  const json s0 = Load(dir / "s0.json");
+  EXPECT_EQ(s0.at("roadschool").at("shards"), json::parse(R"({"count": 2, "present": [0], "run_total": 3})"));
+  const std::string merged = (dir / "m.json").string();
+  const roadschool::testing::CliResult r =
+      roadschool::testing::RunCli("merge " + (dir / "s0.json").string() + " --out " + merged);
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("incomplete: 2 of 3 routes (shards missing: 1/2)"), std::string::npos) << r.out;
+  const json m = Load(merged);
+  EXPECT_EQ(m.at("entry_status"), "Started");
+  EXPECT_EQ(m.at("eligible"), false);
+  EXPECT_EQ(m.at("_checkpoint").at("progress"), json::array({2, 3}));
+  EXPECT_EQ(m.at("roadschool").at("shards"), json::parse(R"({"count": 2, "present": [0], "run_total": 3})"));
+  // the rest: complete, and the merged file says so
+  ASSERT_EQ(shard("s1.json", "1/2"), 0);
+  ASSERT_EQ(Roadschool({"merge", merged, (dir / "s1.json").string(), "--out", (dir / "all.json").string()}), 0);
+  const json all = Load(dir / "all.json");
+  EXPECT_EQ(all.at("entry_status"), "Finished");
+  EXPECT_EQ(all.at("_checkpoint").at("progress"), json::array({3, 3}));
+  EXPECT_EQ(all.at("roadschool").at("shards"), json::parse(R"({"count": 2, "present": [0, 1], "run_total": 3})"));
+  // a shard of another split, or of another configuration, is refused
+  ASSERT_EQ(shard("t1.json", "1/3"), 0);
+  EXPECT_EQ(Roadschool({"merge", (dir / "s0.json").string(), (dir / "t1.json").string(), "--out",
+                        (dir / "bad.json").string()}),
+            2);
+  std::vector<std::string> dense = {"eval", "--suite", suite, "--agent", "idle", "--traffic", "dense", "--out",
+                                    (dir / "d1.json").string(), "--shard", "1/2"};
+  ASSERT_EQ(Roadschool(dense), 0);
+  const roadschool::testing::CliResult other = roadschool::testing::RunCli(
+      "merge " + (dir / "s0.json").string() + " " + (dir / "d1.json").string() + " --out " + (dir / "bad.json").string());
+  EXPECT_EQ(other.code, 2) << other.out;
+  EXPECT_NE(other.out.find("not of the same run"), std::string::npos) << other.out;
+  EXPECT_FALSE(fs::exists(dir / "bad.json"));
+}
+
+// issue 27, 10: a full disk (here a file-size limit) leaves the old file and no temporary
+TEST(Eval, AFailedWriteLeavesTheOldFileAndNoTemporary) {
+  const ScratchDir dir("runner_full");
+  const std::string path = (dir / "r.json").string();
+  Results results;
+  results.suite = "s";
+  results.agent = "idle";
+  results.track = "sensors";
+  WriteResults(path, results);
+  const std::string before = Load(path).dump();
+  for (int i = 0; i < 200; ++i) {
+    RouteRecord r = FailedRecord(i, RouteId(i, 0), "route", 0, "grid", "clear_noon", 100.0, "Simulation crashed", 1.0);
+    results.records.push_back(r);
+  }
+  struct rlimit old {};
+  getrlimit(RLIMIT_FSIZE, &old);
+  struct rlimit small = old;
+  small.rlim_cur = 4096;
+  signal(SIGXFSZ, SIG_IGN);
+  setrlimit(RLIMIT_FSIZE, &small);
+  std::string error;
+  try {
+    WriteResults(path, results);
+  } catch (const InputError& e) {
+    error = e.what();
+  }
+  setrlimit(RLIMIT_FSIZE, &old);
+  signal(SIGXFSZ, SIG_DFL);
+  EXPECT_EQ(error.rfind(path + ": writing failed (File too large)", 0), 0u) << error;
+  EXPECT_EQ(Load(path).dump(), before);
+  EXPECT_EQ(FilesWith(dir, ".tmp."), std::vector<std::string>{});
 }
 
 TEST(Eval, WritesAVideoOfEveryRouteAndRendersRunLogsAgain) {

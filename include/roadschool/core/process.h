@@ -42,10 +42,10 @@ struct WorkerPoolSettings {
 
 /// A process to run: argv[0] is the program's path (no PATH search).
 struct Task {
-  int id = 0;                       // the caller's; reported back in TaskEnd
+  int id = 0;  // the caller's; reported back in TaskEnd
   std::vector<std::string> argv = {};
-  std::vector<std::string> env = {};    // "NAME=VALUE" set on top of this process's environment
-  double wall_limit_s = -1.0;       // < 0: the pool's; 0: none
+  std::vector<std::string> env = {};  // "NAME=VALUE" set on top of this process's environment
+  double wall_limit_s = -1.0;         // < 0: the pool's; 0: none
   /// Files the task writes by temp + rename (as PATH.tmp.PID, with the task's pid): when the task
   /// does not end well (non-zero exit, signal, time limit), the pool removes PATH.tmp.PID.
   std::vector<std::string> outputs = {};
@@ -53,15 +53,15 @@ struct Task {
 
 /// How a task ended.
 struct TaskEnd {
-  int id = 0;                  // Task::id
-  pid_t pid = -1;              // -1: never started
-  int exit_code = -1;          // its exit code; -1 when a signal ended it
-  int signal = 0;              // the signal that ended it; 0 when it exited
-  bool timed_out = false;      // the pool killed it at its wall-clock limit
-  bool start_failed = false;   // could not be started (fork or exec failed; see stderr_tail)
-  double wall_s = 0.0;         // from start to end
-  double wall_limit_s = 0.0;   // the limit it ran under (0: none)
-  std::string stderr_tail;     // its last non-empty line on stderr (at most 400 characters)
+  int id = 0;                 // Task::id
+  pid_t pid = -1;             // -1: never started
+  int exit_code = -1;         // its exit code; -1 when a signal ended it
+  int signal = 0;             // the signal that ended it; 0 when it exited
+  bool timed_out = false;     // the pool killed it at its wall-clock limit
+  bool start_failed = false;  // could not be started (fork or exec failed; see stderr_tail)
+  double wall_s = 0.0;        // from start to end
+  double wall_limit_s = 0.0;  // the limit it ran under (0: none)
+  std::string stderr_tail;    // its last non-empty line on stderr (at most 400 characters)
 
   /// Exited with code 0.
   bool ok() const { return !start_failed && !timed_out && signal == 0 && exit_code == 0; }
@@ -130,6 +130,25 @@ class DeferTermination {
 
  private:
   sigset_t saved_;  // the previous signal mask
+};
+
+/// An exclusive advisory lock (flock) on the file PATH, created if missing and holding the pid of
+/// its owner, kept while the object lives; the file is removed when it is released. A second
+/// process (or a second FileLock in this one) does not get it.
+class FileLock {
+ public:
+  explicit FileLock(const std::string& path);  // tries once, never waits
+  ~FileLock();
+  FileLock(const FileLock&) = delete;
+  FileLock& operator=(const FileLock&) = delete;
+  bool held() const { return fd_ >= 0; }
+  /// When not held: why (the holder's pid, or the error opening PATH).
+  const std::string& why_not() const { return why_not_; }
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+  std::string why_not_;
 };
 
 }  // namespace roadschool

@@ -38,6 +38,7 @@ struct RouteRecord {
   std::string run_log;             // path of the route's run log
   std::string video;               // path of its video, if recorded
   int64_t steps = 0;
+  std::string failure_message;     // why a route crashed or could not start (the exception, the signal), or ""
 };
 
 /// Fills status, success and infractions per km from events and scores.
@@ -53,16 +54,21 @@ struct Results {
   std::string suite_file;
   std::string agent;
   std::string track;        // sensors | privileged
-  int total = 0;            // routes x repetitions in the whole run (all shards)
+  int total = 0;            // routes x repetitions this file is for (its shard's, or the whole run's once merged)
   std::vector<RouteRecord> records;  // sorted by index
   std::string config_json;  // the resolved run config, as JSON text
+  // the whole run this file is part of
+  int shard_count = 1;              // N of --shard i/N
+  std::vector<int> shards = {0};    // the shards whose routes this file holds (all 0..N-1 once merged)
+  int run_total = 0;                // routes x repetitions of the whole run, all shards (0: = total)
+  std::string fingerprint_json;     // what decides a route's outcome: {"hash", "parts"} ("": unknown)
 };
 
 /// The Leaderboard's JSON of these results (records sorted, global record computed).
 std::string ToJson(const Results& results);
 /// Reads a results file written by ToJson; throws InputError naming the file.
 Results ReadResults(const std::string& path);
-/// Writes atomically: a temporary file, then rename.
+/// Writes atomically: a temporary file, then rename (the temporary is removed if that fails).
 void WriteResults(const std::string& path, const Results& results);
 
 /// Record <-> JSON text, for worker processes.
@@ -80,7 +86,9 @@ struct Summary {
 };
 Summary Summarize(const Results& results);
 
-/// Writes `text` to `path` atomically (temporary file in the same folder, then rename).
+/// Writes `text` to `path` atomically (PATH.tmp.PID in the same folder, then rename; SIGTERM and
+/// SIGINT wait until it is done). Any failure removes the temporary and throws InputError naming
+/// `path`.
 void WriteFileAtomic(const std::string& path, const std::string& text);
 
 }  // namespace roadschool::eval

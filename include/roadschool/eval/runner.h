@@ -45,6 +45,7 @@ struct EvalOptions {
   agents::Track track = agents::Track::kSensors;
   int jobs = 1;                    // worker processes at once
   bool resume = false;             // continue `out`, skipping finished routes
+  bool retry_crashed = false;      // with resume: run again the routes that crashed (simulation or agent)
   int shard_index = 0, shard_count = 1;  // run the routes whose index % count == index
   int repetitions = 1;
   std::string exe;                 // this program (workers run `exe eval-worker ...`)
@@ -57,11 +58,22 @@ struct EvalOptions {
 /// The routes of a run in this shard: (index, route index, repetition).
 std::vector<RouteRun> PlanRuns(int routes, int repetitions, int shard_index, int shard_count);
 
-/// Runs the evaluation; progress lines go to `log`. Returns the exit code.
+/// Runs the evaluation; progress lines go to `log`. Returns the exit code. Holds OUT.lock
+/// (flock) for the run: a second writer of the same results file is refused.
 int RunEval(const EvalOptions& options, std::ostream& log);
 
-/// Joins shard results into one file (records by index; the shards must not
-/// overlap and must be of the same suite and agent).
+/// What decides a route's outcome, as JSON {"hash", "parts": {suite contents hash, agent, model
+/// files' hashes, track, traffic, repetitions, shard, dt, program version}}: a resume must match.
+std::string Fingerprint(const EvalOptions& options, const std::string& suite_file);
+/// The parts of two fingerprints that differ, named for a user ("" when they agree); `skip`
+/// leaves a part out (merge compares shards without "shard").
+std::string FingerprintDifference(const std::string& before, const std::string& now, const std::string& skip = "");
+
+/// Joins shard results into one file (records by index). The shards must be of one run (same
+/// fingerprint but the shard, same N) and must not overlap; the merged results know the whole
+/// run (its route count, and which shards are there).
 Results MergeResults(const std::vector<std::string>& files);
+/// "" when merged results hold the whole run, else "incomplete: K of N routes (shards missing: 1/4)".
+std::string Incompleteness(const Results& merged);
 
 }  // namespace roadschool::eval
