@@ -53,7 +53,7 @@ roadschool_module(vehicle SOURCES src/vehicle/physics.cc
 roadschool_module(sim SOURCES src/sim/world.cc
                   DEPS roadschool_map roadschool_traffic roadschool_vehicle)
 roadschool_module(planner SOURCES src/planner/control.cc src/planner/teacher.cc DEPS roadschool_sim)
-roadschool_module(agents SOURCES src/agents/agent.cc src/agents/builtin.cc src/agents/radar.cc DEPS roadschool_planner roadschool_render)
+roadschool_module(agents SOURCES src/agents/agent.cc src/agents/builtin.cc src/agents/observer.cc src/agents/radar.cc DEPS roadschool_planner roadschool_render)
 roadschool_module(io SOURCES src/io/suite.cc DEPS roadschool_sim PRIVATE_DEPS yaml-cpp)
 target_compile_definitions(roadschool_io PRIVATE
   ROADSCHOOL_DEFAULT_MAPS_DIR="${ROADSCHOOL_MAPS_DIR}"
@@ -82,11 +82,11 @@ roadschool_module(render SOURCES src/render/context.cc src/render/geometry.cc sr
                   src/render/renderer.cc src/render/bev.cc src/render/camera.cc src/render/conditions.cc
                   src/render/hud.cc
                   DEPS roadschool_sim PRIVATE_DEPS PkgConfig::OSMESA)
-roadschool_module(media SOURCES src/io/image.cc src/io/video.cc
-                  DEPS roadschool_render PRIVATE_DEPS opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
+roadschool_module(media SOURCES src/io/image.cc src/io/video.cc src/io/run_video.cc
+                  DEPS roadschool_render roadschool_agents PRIVATE_DEPS opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
 target_sources(roadschool_tools PRIVATE src/cli/render_bench.cc)
 target_link_libraries(roadschool_tools PUBLIC roadschool_render roadschool_media)
-target_sources(roadschool PRIVATE src/cli/snapshot.cc src/cli/run_video.cc src/cli/render_log.cc)
+target_sources(roadschool PRIVATE src/cli/snapshot.cc src/cli/render_log.cc)
 
 # learn: teacher datasets and students (HDF5 and libtorch are private to it; torch/torch.h is
 # included by model.cc and train.cc only, ~15 s of compile each). The torch part is a plugin
@@ -97,9 +97,9 @@ add_library(roadschool_torch MODULE src/learn/model.cc src/learn/train.cc src/le
 target_include_directories(roadschool_torch PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(roadschool_torch PRIVATE PkgConfig::HDF5 ${TORCH_LIBRARIES} roadschool_warnings)
 target_link_options(roadschool_torch PRIVATE -Wl,-Bsymbolic -Wl,--no-undefined)
-roadschool_module(learn SOURCES src/learn/dataset.cc src/learn/frames.cc src/learn/torch_facade.cc
-                  src/learn/student_agent.cc
-                  DEPS roadschool_agents PRIVATE_DEPS PkgConfig::HDF5 ${CMAKE_DL_LIBS})
+roadschool_module(learn SOURCES src/learn/dataset.cc src/learn/collect.cc src/learn/frames.cc
+                  src/learn/torch_facade.cc src/learn/student_agent.cc
+                  DEPS roadschool_agents roadschool_io PRIVATE_DEPS PkgConfig::HDF5 ${CMAKE_DL_LIBS})
 target_compile_definitions(roadschool_learn PRIVATE ROADSCHOOL_TORCH_PLUGIN="$<TARGET_FILE:roadschool_torch>")
 add_dependencies(roadschool_learn roadschool_torch)
 target_sources(roadschool PRIVATE src/cli/collect.cc src/cli/train.cc src/cli/dagger.cc)

@@ -6,9 +6,10 @@
 #include <memory>
 
 #include "roadschool/agents/builtin.h"
+#include "roadschool/agents/observer.h"
 #include "roadschool/core/timer.h"
 #include "roadschool/io/suite.h"
-#include "run_video.h"
+#include "roadschool/io/video.h"
 #include "roadschool/sim/world.h"
 #include "verbs.h"
 
@@ -23,16 +24,6 @@ struct DriveOptions {
   std::string video;  // an .mp4 (H.264) or .avi path; empty: no video
 };
 
-// steps the run to its end, writing a frame after every step
-void RunWithVideo(sim::Simulation& sim, agents::AgentDriver& driver, const agents::Agent& agent,
-                  const DriveOptions& o, RunVideo& video) {
-  for (int64_t i = 0; !sim.done() && (o.max_steps <= 0 || i < o.max_steps); ++i) {
-    sim.Step(driver);
-    video.Add(sim.state(), HudLines(sim.state(), agent, driver), {});
-  }
-  video.Close();
-}
-
 int Drive(const DriveOptions& o) {
   const io::Suite suite = io::LoadSuite(DataFile(o.suite_file));
   const sim::RouteSpec* route = suite.FindRoute(o.route_id);
@@ -44,16 +35,16 @@ int Drive(const DriveOptions& o) {
   auto agent = agents::MakeAgent(o.agent);
   const sim::WorldModel model = sim::BuildWorldModel(*route, suite.NetworkOf(*route));
   agents::AgentDriver driver(agent.get(), model);
-  // the video's path is checked before SUMO starts
-  std::unique_ptr<RunVideo> video;
-  if (!o.video.empty()) video = std::make_unique<RunVideo>(model, o.video, model.route.id + "  " + o.agent);
+  // the recorders: a video, if asked for
+  std::unique_ptr<io::VideoRecorder> video;
+  agents::Observers observers;
+  if (!o.video.empty()) {
+    video = std::make_unique<io::VideoRecorder>(o.video, o.agent);
+    observers.push_back(video.get());
+  }
   sim::Simulation sim(model);
   Timer timer;
-  if (video) {
-    RunWithVideo(sim, driver, *agent, o, *video);
-  } else {
-    sim.Run(driver, o.max_steps);
-  }
+  agents::RunObserved(sim, driver, observers, *agent, driver.last_measurements(), o.max_steps);
   const double wall_s = timer.Seconds();
   const sim::WorldState& s = sim.state();
   if (o.quiet) return 0;

@@ -7,7 +7,7 @@
 
 #include "roadschool/eval/leaderboard.h"
 #include "roadschool/eval/runner.h"
-#include "run_video.h"
+#include "roadschool/io/video.h"
 #include "verbs.h"
 
 namespace roadschool::cli {
@@ -97,26 +97,14 @@ Verb AddEvalWorker(CLI::App& app) {
     run.run_log = a->log;
     run.video = a->video;
     run.traffic = a->traffic;
-    std::unique_ptr<RunVideo> video;
-    eval::StepHook hook;
+    // the recorders RunRoute calls after each step (its run log is its own)
+    std::unique_ptr<io::VideoRecorder> video;
+    agents::Observers observers;
     if (!a->video.empty()) {
-      hook = [&](const sim::WorldModel& model, const sim::WorldState& s, const eval::Criteria& criteria,
-                 const agents::Agent& agent, const agents::AgentDriver& driver) {
-        if (!video) video = std::make_unique<RunVideo>(model, a->video, model.route.id + "  " + a->agent);
-        // the infractions of this step (collisions the HUD shows itself)
-        std::vector<std::string> events;
-        for (size_t i = criteria.new_events_begin(); i < criteria.events().size(); ++i) {
-          const eval::EventType t = criteria.events()[i].type;
-          if (t != eval::EventType::kCollisionVehicle && t != eval::EventType::kCollisionPedestrian &&
-              t != eval::EventType::kCollisionStatic) {
-            events.push_back(eval::EventName(t));
-          }
-        }
-        video->Add(s, HudLines(s, agent, driver), std::move(events));
-      };
+      video = std::make_unique<io::VideoRecorder>(a->video, a->agent);
+      observers.push_back(video.get());
     }
-    const eval::RouteRecord r = eval::RunRoute(suite, run, hook);
-    if (video) video->Close();
+    const eval::RouteRecord r = eval::RunRoute(suite, run, observers);
     eval::WriteFileAtomic(a->record, eval::RecordToJson(r));
     return 0;
   };

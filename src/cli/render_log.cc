@@ -6,7 +6,7 @@
 
 #include "roadschool/eval/runlog.h"
 #include "roadschool/io/suite.h"
-#include "run_video.h"
+#include "roadschool/io/video.h"
 #include "verbs.h"
 
 namespace roadschool::cli {
@@ -34,7 +34,7 @@ Verb AddRender(CLI::App& app) {
     spec.seed = h.seed;
     if (!a->condition.empty()) spec.condition = a->condition;
     const sim::WorldModel model = sim::BuildWorldModel(spec, suite.NetworkOf(*route));
-    RunVideo video(model, a->out, h.route + "  " + h.agent + "  (replay)", a->camera);
+    io::RunVideo video(model, a->out, h.route + "  " + h.agent + "  (replay)", a->camera);
     sim::WorldState state;
     eval::RunLogStep step;
     state.lights.resize(h.light_ids.size());

@@ -27,7 +27,44 @@ std::string RouteId(int route_index, int repetition) {
   return "RouteScenario_" + std::to_string(route_index) + "_rep" + std::to_string(repetition);
 }
 
-RouteRecord RunRoute(const io::Suite& suite, const RouteRun& run, const StepHook& hook) {
+namespace {
+
+// the run log as a step observer: the state and the step's events (typed, from the criteria)
+class RunLogRecorder : public agents::StepObserver {
+ public:
+  RunLogRecorder(const std::string& path, const RunLogHeader& header, const Criteria& criteria)
+      : log_(path, header), criteria_(criteria) {}
+  void OnStep(const agents::StepContext& step) override {
+    const std::vector<Event>& ev = criteria_.events();
+    log_.Write(step.state, ev.data() + criteria_.new_events_begin(), ev.size() - criteria_.new_events_begin());
+  }
+  void OnEnd(const agents::EpisodeEnd&) override { log_.Close(); }
+
+ private:
+  RunLogWriter log_;
+  const Criteria& criteria_;
+};
+
+RunLogHeader LogHeader(const io::Suite& suite, const sim::RouteSpec& spec, const RouteRun& run,
+                       const sim::WorldModel& model) {
+  RunLogHeader h;
+  h.suite_file = suite.file;
+  h.route = spec.id;
+  h.repetition = run.repetition;
+  h.seed = spec.seed;
+  h.agent = run.agent;
+  h.map = spec.map;
+  h.condition = spec.condition;
+  h.dt_s = model.dt_s;
+  h.vehicle_length_m = model.vehicle.length_m;
+  h.vehicle_width_m = model.vehicle.width_m;
+  h.route_length_m = model.path.length_m();
+  return h;
+}
+
+}  // namespace
+
+RouteRecord RunRoute(const io::Suite& suite, const RouteRun& run, const agents::Observers& observers) {
   Timer wall;
   const sim::RouteSpec& spec0 = suite.routes.at(run.route_index);
   sim::RouteSpec spec = spec0;
@@ -64,30 +101,27 @@ RouteRecord RunRoute(const io::Suite& suite, const RouteRun& run, const StepHook
   sim::Simulation sim(model);
   agents::AgentDriver driver(agent.get(), model);
   Criteria criteria(model);
-  std::unique_ptr<RunLogWriter> log;
+  std::unique_ptr<RunLogRecorder> log;
+  agents::Observers recorders;  // the run log first, then the caller's
   if (!run.run_log.empty()) {
-    RunLogHeader h;
-    h.suite_file = suite.file;
-    h.route = spec.id;
-    h.repetition = run.repetition;
-    h.seed = spec.seed;
-    h.agent = run.agent;
-    h.map = spec.map;
-    h.condition = spec.condition;
-    h.dt_s = model.dt_s;
-    h.vehicle_length_m = model.vehicle.length_m;
-    h.vehicle_width_m = model.vehicle.width_m;
-    h.route_length_m = model.path.length_m();
-    log = std::make_unique<RunLogWriter>(run.run_log, h);
+    log = std::make_unique<RunLogRecorder>(run.run_log, LogHeader(suite, spec, run, model), criteria);
+    recorders.push_back(log.get());
   }
+  recorders.insert(recorders.end(), observers.begin(), observers.end());
+  for (agents::StepObserver* o : recorders) o->OnStart(model);
+  agents::ObservedDriver observed(&driver, recorders);
+  std::vector<std::string> names;  // the step's new events, for the observers
   try {
     while (!sim.done()) {
-      sim.Step(driver);
+      sim.Step(observed);
       criteria.Update(sim.state());
       if (sim.done()) criteria.Finish(sim.state());
-      const auto& ev = criteria.events();
-      if (log) log->Write(sim.state(), ev.data() + criteria.new_events_begin(), ev.size() - criteria.new_events_begin());
-      if (hook) hook(model, sim.state(), criteria, *agent, driver);
+      names.clear();
+      for (size_t i = criteria.new_events_begin(); i < criteria.events().size(); ++i) {
+        names.push_back(EventName(criteria.events()[i].type));
+      }
+      const agents::StepContext step{model, sim.state(), *agent, driver.last_measurements(), names};
+      for (agents::StepObserver* o : recorders) o->OnStep(step);
     }
   } catch (const agents::AgentError& e) {
     failure = "Agent crashed";
@@ -96,7 +130,8 @@ RouteRecord RunRoute(const io::Suite& suite, const RouteRun& run, const StepHook
   } catch (const std::exception& e) {
     failure = "Simulation crashed";
   }
-  if (log) log->Close();
+  const agents::EpisodeEnd end{model, sim.state(), failure};
+  for (agents::StepObserver* o : recorders) o->OnEnd(end);
   agent->Destroy();
 
   const sim::WorldState& s = sim.state();

@@ -1,7 +1,12 @@
 #include "roadschool/learn/dataset.h"
 
+#include <fcntl.h>
 #include <hdf5.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 
 #include <filesystem>
 #include <vector>
@@ -143,9 +148,11 @@ EpisodeWriter::EpisodeWriter(const std::string& path, const EpisodeMeta& m)
 
 EpisodeWriter::~EpisodeWriter() {
   Impl& d = *impl_;
-  if (d.file >= 0) {  // never closed: the temporary goes, nothing half-written is left
+  if (d.file >= 0) {
     d.CloseColumns();
     H5Fclose(d.file);
+  }
+  if (!published_) {  // never published: the temporary goes, nothing half-written is left
     std::error_code ec;
     std::filesystem::remove(tmp_, ec);
   }
@@ -167,13 +174,33 @@ void EpisodeWriter::Append(const Sample& s) {
 }
 
 void EpisodeWriter::Close() {
+  Finish();
+  Publish();
+}
+
+void EpisodeWriter::Finish() {
   Impl& d = *impl_;
   if (d.file < 0) return;
   d.CloseColumns();
   const herr_t err = H5Fclose(d.file);
   d.file = -1;
   if (err < 0) throw InputError(path_ + ": closing the episode file failed");
-  std::filesystem::rename(tmp_, path_);
+}
+
+void EpisodeWriter::Publish() {
+  Finish();
+  if (published_) return;
+  // never over an existing name, even one another writer raced to: rename with RENAME_NOREPLACE,
+  // or on file systems without it a hard link (which also fails if the name exists)
+  if (::renameat2(AT_FDCWD, tmp_.c_str(), AT_FDCWD, path_.c_str(), RENAME_NOREPLACE) != 0) {
+    if (errno == EEXIST) throw InputError(path_ + ": exists already; an episode file is never replaced");
+    if (::link(tmp_.c_str(), path_.c_str()) != 0) {
+      if (errno == EEXIST) throw InputError(path_ + ": exists already; an episode file is never replaced");
+      throw InputError(path_ + ": cannot move the episode into place (" + std::strerror(errno) + ")");
+    }
+    ::unlink(tmp_.c_str());
+  }
+  published_ = true;
 }
 
 }  // namespace roadschool::learn

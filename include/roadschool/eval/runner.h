@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "roadschool/agents/agent.h"
+#include "roadschool/agents/observer.h"
 #include "roadschool/eval/criteria.h"
 #include "roadschool/eval/results.h"
 #include "roadschool/io/suite.h"
@@ -24,16 +25,14 @@ struct RouteRun {
   std::string agent;
   agents::Track track = agents::Track::kSensors;
   std::string run_log;      // where to write the run log ("" = none)
-  std::string video;        // the route's video, written by the caller's StepHook ("" = none)
+  std::string video;        // the route's video, written by the caller's io::VideoRecorder ("" = none)
   std::string traffic;      // overrides the route's density (empty | regular | dense; "" = the suite's)
 };
 
-/// Called after every step of RunRoute (for videos and live views).
-using StepHook = std::function<void(const sim::WorldModel&, const sim::WorldState&, const Criteria&,
-                                    const agents::Agent&, const agents::AgentDriver&)>;
-
-/// Runs one route in this process and scores it.
-RouteRecord RunRoute(const io::Suite& suite, const RouteRun& run, const StepHook& hook = {});
+/// Runs one route in this process and scores it. After every step it calls its run log
+/// (RouteRun::run_log) and then `observers` (agents::StepObserver: a video, a dataset), each
+/// shown the step's new events by name; OnEnd after the last step, a crash of the agent included.
+RouteRecord RunRoute(const io::Suite& suite, const RouteRun& run, const agents::Observers& observers = {});
 
 /// CARLA's route id for a route index and repetition.
 std::string RouteId(int route_index, int repetition);

@@ -1,7 +1,8 @@
 #pragma once
 // Teacher demonstrations: one HDF5 file per episode, readable with h5py and no
 // roadschool code (schema: docs/datasets.md). Written step by step into
-// chunked, extendible datasets, to a temporary file renamed on Close.
+// chunked, extendible datasets, to a temporary file moved into place on Close,
+// never over an existing file.
 
 #include <cstdint>
 #include <memory>
@@ -49,21 +50,29 @@ struct Sample {
 
 class EpisodeWriter {
  public:
-  /// Creates `path` (as a temporary beside it until Close); InputError if it cannot.
+  /// Creates `path` (as a temporary beside it, PATH.tmp.PID, until Close); InputError if it cannot.
   EpisodeWriter(const std::string& path, const EpisodeMeta& meta);
+  /// A writer never published leaves nothing behind (its temporary goes).
   ~EpisodeWriter();
   EpisodeWriter(const EpisodeWriter&) = delete;
   EpisodeWriter& operator=(const EpisodeWriter&) = delete;
   void Append(const Sample& sample);
-  /// Flushes and moves the file into place.
+  /// Finish() then Publish().
   void Close();
+  /// Completes the temporary file (no more Append).
+  void Finish();
+  /// Moves the finished file into place; InputError if `path` exists already: an episode
+  /// file is never replaced.
+  void Publish();
   int64_t steps() const { return steps_; }
+  const std::string& path() const { return path_; }
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::string path_, tmp_;
   int64_t steps_ = 0;
+  bool published_ = false;
 };
 
 }  // namespace roadschool::learn

@@ -1,22 +1,24 @@
-#include "run_video.h"
+// A run's video (front camera, BEV, HUD) and the video as a step observer.
 
 #include <algorithm>
 #include <cstdio>
+#include <string_view>
 
 #include "roadschool/agents/builtin.h"
+#include "roadschool/io/video.h"
 
-namespace roadschool::cli {
+namespace roadschool::io {
 
 std::vector<std::string> HudLines(const sim::WorldState& state, const agents::Agent& agent,
-                                  const agents::AgentDriver& driver) {
+                                  const agents::Measurements& measurements) {
   std::vector<std::string> lines;
-  lines.push_back(std::string("command ") + agents::CommandName(driver.last_measurements().command));
+  lines.push_back(std::string("command ") + agents::CommandName(measurements.command));
   if (const auto* teacher = dynamic_cast<const agents::TeacherAgent*>(&agent)) {
     lines.push_back(std::string("teacher: ") + teacher->reason());
   }
   char line[96];
   if (agent.sensors().radar) {  // the nearest return of the front radar
-    const agents::RadarScan& scan = driver.last_measurements().radar;
+    const agents::RadarScan& scan = measurements.radar;
     const agents::RadarReturn& r =
         *std::min_element(scan.begin(), scan.end(), [](const auto& a, const auto& b) { return a.range_m < b.range_m; });
     if (r.range_m < agents::kRadarRange_m) {
@@ -49,4 +51,19 @@ void RunVideo::Add(const sim::WorldState& state, std::vector<std::string> lines,
   video_.Add(image_, bev_rgb_, hud);
 }
 
-}  // namespace roadschool::cli
+void VideoRecorder::OnStart(const sim::WorldModel& model) {
+  video_ = std::make_unique<RunVideo>(model, path_, model.route.id + "  " + agent_);
+}
+
+void VideoRecorder::OnStep(const agents::StepContext& step) {
+  // the infractions of this step; the HUD counts collisions itself
+  std::vector<std::string> events;
+  for (const std::string& e : step.events) {
+    if (std::string_view(e).substr(0, 11) != "collisions_") events.push_back(e);
+  }
+  video_->Add(step.state, HudLines(step.state, step.agent, step.measurements), std::move(events));
+}
+
+void VideoRecorder::OnEnd(const agents::EpisodeEnd&) { video_->Close(); }
+
+}  // namespace roadschool::io

@@ -1,0 +1,571 @@
+// roadschool collect: teacher demonstrations, one HDF5 file per episode plus a
+// manifest (docs/datasets.md).
+
+#include "roadschool/learn/collect.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string_view>
+
+#include "roadschool/core/process.h"
+#include "roadschool/core/timer.h"
+#include "roadschool/core/types.h"
+#include "roadschool/render/camera.h"
+#include "roadschool/render/conditions.h"
+
+namespace roadschool::learn {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Quote(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+// the shortest decimal that reads back as the same double (for configs and worker arguments)
+std::string Number(double v) {
+  char buf[32];
+  for (int precision = 1; precision <= 17; ++precision) {
+    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  return buf;
+}
+
+std::string Duration(double s) {
+  char buf[32];
+  const long t = std::lround(std::max(0.0, s));
+  if (t < 100) {
+    std::snprintf(buf, sizeof buf, "%ld s", t);
+  } else {
+    std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
+  }
+  return buf;
+}
+
+}  // namespace
+
+std::string CollectConfig::Json() const {
+  std::string list;
+  for (const std::string& c : conditions) list += (list.empty() ? "" : ", ") + Quote(c);
+  return "{\"suite_file\": " + Quote(suite_file) + ", \"agent\": " + Quote(agent) +
+         ", \"max_steps\": " + std::to_string(max_steps) + ", \"repetitions\": " + std::to_string(repetitions) +
+         ", \"noise\": " + Number(noise) + ", \"conditions\": [" + list + "]" +
+         (driver.empty() ? "" : ", \"driver\": " + Quote(driver) + ", \"beta\": " + Number(beta) +
+                                    ", \"beta_seed\": " + std::to_string(beta_seed)) + "}";
+}
+
+std::vector<std::string> ParseConditions(const std::string& text) {
+  std::vector<std::string> out;
+  if (text.empty()) return out;
+  std::string known;
+  for (const render::Condition& c : render::Conditions()) known += (known.empty() ? "" : ", ") + c.name;
+  for (const std::string& name : SplitCommas(text)) {
+    if (name.empty()) throw InputError("collect: --conditions: an empty name (one of: " + known + ")");
+    const bool defined = std::any_of(render::Conditions().begin(), render::Conditions().end(),
+                                     [&](const render::Condition& c) { return c.name == name; });
+    if (!defined) {
+      throw InputError("collect: --conditions: unknown visual condition '" + name + "' (one of: " + known + ")");
+    }
+    out.push_back(name);
+  }
+  return out;
+}
+
+std::string ConditionOf(const CollectConfig& c, const sim::RouteSpec& route, size_t route_index, int repetition) {
+  if (c.conditions.empty()) return route.condition;
+  const size_t episode = route_index * static_cast<size_t>(c.repetitions) + static_cast<size_t>(repetition);
+  return c.conditions[episode % c.conditions.size()];
+}
+
+std::string EpisodeName(const std::string& route, int repetition) {
+  return route + "_rep" + std::to_string(repetition);
+}
+
+int8_t LightAhead(const sim::WorldModel& m, const sim::WorldState& s) {
+  const double front = s.route_s_m + 0.5 * m.vehicle.length_m;
+  for (const map::JunctionEntry& j : m.path.junctions()) {
+    if (j.control != map::Control::kTrafficLight || j.s_m < front - 0.5) continue;
+    if (j.s_m - front > 50.0) return kNoLight;
+    const char c = sim::LinkState(s.lights, j.tl, j.link_index);
+    return c == 'r' || c == 'u'   ? kRedLight
+           : c == 'y' || c == 'Y' ? kAmberLight
+           : c == 'g' || c == 'G' ? kGreenLight
+                                  : kNoLight;
+  }
+  return kNoLight;
+}
+
+// ---- noise injection ----
+
+Perturber::Perturber(double rate, uint64_t seed, double dt_s)
+    : rng_(seed), dt_s_(dt_s), start_p_(rate >= 1.0 ? 1.0 : 1.0 - std::pow(1.0 - rate, dt_s)) {}
+
+vehicle::Controls Perturber::Apply(const vehicle::Controls& clean, double speed_mps) {
+  active_ = false;
+  if (start_p_ <= 0.0) return clean;  // off: no draws, no change
+  if (t_s_ < duration_s_ && speed_mps <= kMinSpeed_mps) End();
+  if (t_s_ >= duration_s_) {
+    if (gap_steps_ > 0) {
+      --gap_steps_;
+      return clean;
+    }
+    if (speed_mps <= kMinSpeed_mps || rng_.Uniform() >= start_p_) return clean;
+    t_s_ = 0.0;
+    duration_s_ = rng_.Uniform(0.5, 1.5);
+    // one draw a statement: the order of the draws is fixed
+    const double steer_sign = rng_.Uniform() < 0.5 ? -1.0 : 1.0;
+    steer_ = steer_sign * rng_.Uniform(0.3, 0.6);
+    accel_ = 0.0;
+    if (rng_.Uniform() < 0.5) {
+      const double accel_sign = rng_.Uniform() < 0.5 ? -1.0 : 1.0;
+      accel_ = accel_sign * rng_.Uniform(0.2, 0.5);
+    }
+  }
+  const double envelope = std::clamp(std::min((t_s_ + dt_s_) / kRamp_s, (duration_s_ - t_s_) / kRamp_s), 0.0, 1.0);
+  vehicle::Controls c = clean;
+  c.steer = std::clamp(clean.steer + envelope * steer_, -1.0, 1.0);
+  if (accel_ != 0.0) {  // throttle minus brake, shifted
+    const double a = std::clamp(clean.throttle - clean.brake + envelope * accel_, -1.0, 1.0);
+    c.throttle = std::max(a, 0.0);
+    c.brake = std::max(-a, 0.0);
+  }
+  active_ = true;
+  t_s_ += dt_s_;
+  if (t_s_ >= duration_s_) End();
+  return c;
+}
+
+void Perturber::End() {
+  t_s_ = duration_s_ = 0.0;
+  gap_steps_ = std::lround(kGap_s / dt_s_);
+}
+
+// ---- the dataset recorder ----
+
+render::RenderConfig DatasetRecorder::Views(const std::string& condition) {
+  render::RenderConfig views;
+  views.condition = condition;
+  views.cameras.resize(kFront + 1);  // the default rig's front camera, then the tele
+  views.cameras.push_back(render::NamedCamera("tele"));
+  return views;
+}
+
+DatasetRecorder::DatasetRecorder(std::string path, EpisodeMeta meta, render::RenderConfig views, int8_t driver)
+    : path_(std::move(path)), meta_(std::move(meta)), views_(std::move(views)), default_driver_(driver),
+      cameras_(2) {}
+
+DatasetRecorder::~DatasetRecorder() = default;
+
+void DatasetRecorder::OnStart(const sim::WorldModel& model) {
+  const sim::RouteSpec& route = model.route;
+  meta_.route = route.id;
+  meta_.map = route.map;
+  meta_.condition = views_.condition.empty() ? route.condition : views_.condition;
+  meta_.seed = route.seed;
+  meta_.dt_s = model.dt_s;
+  const render::CameraConfig &front = views_.cameras[kFront], &tele = views_.cameras[kTele];
+  meta_.camera_width = front.width_px, meta_.camera_height = front.height_px;
+  meta_.tele_width = tele.width_px, meta_.tele_height = tele.height_px;
+  meta_.bev_channels = render::kBevChannelCount;
+  meta_.bev_height = views_.bev.height_px, meta_.bev_width = views_.bev.width_px;
+  writer_ = std::make_unique<EpisodeWriter>(path_, meta_);
+  renderer_ = std::make_unique<render::Renderer>(model, views_);
+  teacher_driver_ = std::make_unique<agents::AgentDriver>(&teacher_, model);
+}
+
+void DatasetRecorder::BeforeAct(const sim::WorldModel& model, const sim::WorldState& s) {
+  // what the teacher sees, and its label: the controls from this state
+  renderer_->RenderCamera(s, kFront, &cameras_[kFront]);
+  renderer_->RenderCamera(s, kTele, &cameras_[kTele]);
+  renderer_->RenderBev(s, &bev_);
+  label_ = teacher_driver_->Act(model, s);
+  measurements_ = teacher_driver_->last_measurements();
+  Sample& x = sample_;
+  x.camera = cameras_[kFront].rgb.data();
+  x.tele = cameras_[kTele].rgb.data();
+  x.bev = bev_.data.data();
+  x.speed_mps = static_cast<float>(measurements_.speed_mps);
+  x.command = static_cast<int8_t>(measurements_.command);
+  x.target_point[0] = static_cast<float>(measurements_.target_point.x);
+  x.target_point[1] = static_cast<float>(measurements_.target_point.y);
+  agents::RadarValues(agents::ReadRadar(model, s), x.radar);  // the students' sensor, recorded
+  x.light_ahead = LightAhead(model, s);
+  x.controls[0] = static_cast<float>(label_.steer);
+  x.controls[1] = static_cast<float>(label_.throttle);
+  x.controls[2] = static_cast<float>(label_.brake);
+  waypoints_.clear();
+  for (const Vec2& w : teacher_.waypoints()) {
+    waypoints_.push_back(static_cast<float>(w.x)), waypoints_.push_back(static_cast<float>(w.y));
+  }
+  waypoints_.resize(16, 0.0f);
+  x.waypoints = waypoints_.data();
+  x.reason = static_cast<int8_t>(teacher_.reason_code());
+  noise_ = 0, driver_ = default_driver_;  // unless the driver says otherwise
+}
+
+void DatasetRecorder::OnStep(const agents::StepContext&) {
+  sample_.noise = noise_;
+  sample_.driver = driver_;
+  noise_frames_ += noise_;
+  student_frames_ += driver_;
+  writer_->Append(sample_);
+  ++frames_;
+}
+
+void DatasetRecorder::OnEnd(const agents::EpisodeEnd& end) {
+  writer_->Finish();
+  if (before_publish_ && !before_publish_(*this, end)) return;  // the writer's temporary goes with it
+  writer_->Publish();
+}
+
+// ---- collect's driver ----
+
+CollectDriver::CollectDriver(const sim::WorldModel& model, DatasetRecorder* recorder, Perturber perturber,
+                             std::unique_ptr<agents::Agent> student, double beta, uint64_t mix_seed)
+    : recorder_(recorder), perturber_(perturber), student_(std::move(student)), beta_(beta), mix_(mix_seed) {
+  // the student sees the recorder's images (its history stays whole)
+  if (student_) student_driver_ = std::make_unique<agents::AgentDriver>(student_.get(), model, &recorder->cameras());
+}
+
+CollectDriver::~CollectDriver() = default;
+
+vehicle::Controls CollectDriver::Act(const sim::WorldModel& model, const sim::WorldState& s) {
+  const vehicle::Controls& label = recorder_->label();
+  vehicle::Controls executed = perturber_.Apply(label, s.ego.speed_mps);
+  int8_t driver = 0;
+  if (student_driver_) {
+    // the student sees every frame and drives when the second is its
+    const vehicle::Controls sc = student_driver_->Act(model, s);
+    if (step_ % segment_steps_ == 0) student_turn_ = mix_.Uniform() >= beta_;
+    if (student_turn_) executed = sc, driver = 1;
+    ++step_;
+  }
+  recorder_->SetExecuted(perturber_.active() && driver == 0, driver);
+  return executed;
+}
+
+// ---- one episode ----
+
+EpisodeResult CollectEpisode(const io::Suite& suite, size_t route_index, int rep, const std::string& file,
+                             const CollectConfig& config, const agents::Observers& observers,
+                             DatasetRecorder::BeforePublish before_publish) {
+  const sim::RouteSpec& route0 = suite.routes.at(route_index);
+  sim::RouteSpec route = route0;
+  route.seed = route0.seed + static_cast<uint64_t>(rep);
+  const sim::WorldModel model = sim::BuildWorldModel(route, suite.NetworkOf(route0));
+  EpisodeMeta meta;
+  meta.suite = suite.name;
+  meta.agent = config.agent;
+  meta.repetition = rep;
+  meta.config_json = config.Json();
+  DatasetRecorder recorder(file, meta, DatasetRecorder::Views(ConditionOf(config, route0, route_index, rep)));
+  recorder.set_before_publish(std::move(before_publish));
+  // the noise stream: its own seed from the route's seed and the repetition
+  Hasher h;
+  h.Add(std::string_view("collect noise"));
+  h.Add(static_cast<int64_t>(route0.seed));
+  h.Add(static_cast<int64_t>(rep));
+  std::unique_ptr<agents::Agent> student;
+  Hasher mix;
+  if (!config.driver.empty()) {
+    student = agents::MakeAgent(config.driver);
+    agents::CheckTrack(*student, agents::Track::kSensors, config.driver);
+    agents::AgentConfig ac;
+    ac.name = config.driver, ac.route_id = route.id, ac.seed = route.seed;
+    student->Setup(ac);
+    mix.Add(std::string_view("collect mix"));
+    mix.Add(static_cast<int64_t>(route.seed));
+    mix.Add(static_cast<int64_t>(config.beta_seed));
+  }
+  CollectDriver driver(model, &recorder, Perturber(config.noise, h.value(), model.dt_s), std::move(student),
+                       config.beta, mix.value());
+  agents::Observers all = {&recorder};
+  all.insert(all.end(), observers.begin(), observers.end());
+  sim::Simulation sim(model);
+  agents::RunObserved(sim, driver, all, recorder.teacher(), recorder.measurements(), config.max_steps);
+  return {recorder.frames(), recorder.noise_frames(), recorder.student_frames(), sim::EndReasonName(sim.state().end)};
+}
+
+// ---- a collection: the folder, the workers, the manifest ----
+
+namespace {
+
+constexpr const char* kMarker = "collecting.json";  // a collect under way: its config (docs/datasets.md)
+
+struct Episode {
+  size_t route;
+  int rep;
+  std::string name;  // ROUTE_repK
+};
+
+// the episodes, route by route and repetitions within, as eval plans its runs
+std::vector<Episode> PlanEpisodes(const io::Suite& suite, int repetitions) {
+  std::vector<Episode> plan;
+  for (size_t i = 0; i < suite.routes.size(); ++i) {
+    for (int k = 0; k < repetitions; ++k) plan.push_back({i, k, EpisodeName(suite.routes[i].id, k)});
+  }
+  return plan;
+}
+
+// a worker's note: the manifest's counts of its episode, written before the episode appears
+fs::path NoteOf(const std::string& out, const std::string& name) { return fs::path(out) / (name + ".done"); }
+
+void WriteNote(const fs::path& note, const EpisodeResult& r) {
+  const std::string tmp = note.string() + ".tmp";
+  std::ofstream(tmp) << r.frames << " " << r.noise_frames << " " << r.student_frames << " " << r.end << "\n";
+  fs::rename(tmp, note);
+}
+
+EpisodeResult ReadNote(const fs::path& note) {
+  EpisodeResult r;
+  std::ifstream in(note);
+  in >> r.frames >> r.noise_frames >> r.student_frames;
+  std::getline(in >> std::ws, r.end);
+  if (!in && r.end.empty()) throw InputError(note.string() + ": unreadable episode note; remove it to redo the episode");
+  return r;
+}
+
+std::string ReadText(const fs::path& file) {
+  std::ifstream in(file);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// What is in the dataset folder: refuses anything but a new or empty folder, or (resume) a
+// stopped collect of the same options. True when the dataset is complete already.
+bool PrepareFolder(const CollectOptions& o) {
+  const fs::path out(o.out);
+  std::error_code ec;
+  if (fs::exists(out, ec) && !fs::is_directory(out, ec)) throw InputError(o.out + ": is a file, not a folder");
+  const bool empty = !fs::exists(out, ec) || fs::is_empty(out, ec);
+  const std::string config = o.config.Json() + "\n";
+  if (empty) {
+    fs::create_directories(out);
+    std::ofstream(out / kMarker) << config;
+    return false;
+  }
+  if (fs::exists(out / "manifest.json")) {
+    if (!o.resume) throw InputError(o.out + ": holds a dataset already; choose another --out");
+    return true;
+  }
+  if (fs::exists(out / kMarker)) {
+    if (!o.resume) {
+      throw InputError(o.out + ": holds a collect that did not finish (" + kMarker +
+                       "); pass --resume to finish it, or choose another --out");
+    }
+    if (ReadText(out / kMarker) != config) {
+      throw InputError((out / kMarker).string() + ": that collect had other options (" +
+                       ReadText(out / kMarker).substr(0, 400) + "); --resume needs the same ones");
+    }
+    return false;
+  }
+  // a folder of someone else's files: nothing in it is touched
+  throw InputError(o.out + ": is not empty and not a collect's dataset (it holds '" +
+                   fs::directory_iterator(out)->path().filename().string() +
+                   "'); collect writes only into a new or empty folder: choose another --out");
+}
+
+// resume: which episodes are finished (an episode file and its note); what a killed worker
+// left (a temporary, a note without its episode) is removed, so the episode is redone
+std::vector<bool> FinishedEpisodes(const std::string& out, const std::vector<Episode>& plan) {
+  std::vector<std::string> leftovers;
+  for (const fs::directory_entry& e : fs::directory_iterator(out)) {
+    const std::string f = e.path().filename().string();
+    if (f.find(".h5.tmp.") != std::string::npos || f.ends_with(".done.tmp") || f == "manifest.json.tmp") {
+      leftovers.push_back(e.path().string());
+    }
+  }
+  for (const std::string& f : leftovers) fs::remove(f);
+  std::vector<bool> finished;
+  for (const Episode& e : plan) {
+    const fs::path file = fs::path(out) / (e.name + ".h5"), note = NoteOf(out, e.name);
+    const bool has_file = fs::exists(file), has_note = fs::exists(note);
+    if (has_file && !has_note) {
+      throw InputError(file.string() + ": an episode without its note (" + note.filename().string() +
+                       "), not written by this collect; move it away to collect the episode again");
+    }
+    if (!has_file && has_note) fs::remove(note);
+    finished.push_back(has_file && has_note);
+  }
+  return finished;
+}
+
+std::vector<std::string> WorkerArgs(const io::Suite& suite, const CollectOptions& o, const Episode& e) {
+  const CollectConfig& c = o.config;
+  std::vector<std::string> args = {o.exe, "collect", "--suite", suite.file, "--out", o.out, "--agent", c.agent,
+                                   "--max-steps", std::to_string(c.max_steps),
+                                   "--repetitions", std::to_string(c.repetitions),
+                                   "--noise", Number(c.noise),
+                                   "--route", suite.routes[e.route].id,
+                                   "--repetition", std::to_string(e.rep),
+                                   "--parent", std::to_string(::getpid())};
+  std::string conditions;
+  for (const std::string& name : c.conditions) conditions += (conditions.empty() ? "" : ",") + name;
+  if (!conditions.empty()) args.insert(args.end(), {"--conditions", conditions});
+  if (!c.driver.empty()) {
+    args.insert(args.end(), {"--driver", c.driver, "--beta", Number(c.beta), "--beta-seed", std::to_string(c.beta_seed)});
+  }
+  if (!o.videos_dir.empty()) args.insert(args.end(), {"--video", (fs::path(o.videos_dir) / (e.name + ".mp4")).string()});
+  return args;
+}
+
+// the workers: one process an episode (libsumo holds one simulation per process), `jobs` at
+// once; a failed worker is reported and the others go on. Returns the failed episodes.
+std::vector<std::string> RunWorkers(const io::Suite& suite, const CollectOptions& o, const std::vector<Episode>& todo,
+                                    size_t total) {
+  setenv("OPENBLAS_NUM_THREADS", "1", 1);
+  setenv("LP_NUM_THREADS", "0", 1);
+  Timer clock;
+  size_t next = 0, done = 0, finished_before = total - todo.size();
+  int64_t frames_done = 0;
+  std::vector<std::string> failed;
+  std::vector<std::pair<pid_t, size_t>> running;
+  while (next < todo.size() || !running.empty()) {
+    while (next < todo.size() && static_cast<int>(running.size()) < o.jobs) {
+      const pid_t pid = SpawnProcess(WorkerArgs(suite, o, todo[next]));
+      if (pid < 0) throw InputError(o.exe + ": cannot start a collect worker");
+      running.push_back({pid, next++});
+    }
+    int status = 0;
+    const pid_t pid = wait(&status);
+    auto it = std::find_if(running.begin(), running.end(), [&](const auto& r) { return r.first == pid; });
+    if (it == running.end()) continue;
+    const Episode& e = todo[it->second];
+    running.erase(it);
+    ++done;
+    const std::string name = suite.routes[e.route].id + " rep" + std::to_string(e.rep);
+    const fs::path note = NoteOf(o.out, e.name), file = fs::path(o.out) / (e.name + ".h5");
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || !fs::exists(note) || !fs::exists(file)) {
+      const std::string how = WIFSIGNALED(status) ? "killed by signal " + std::to_string(WTERMSIG(status))
+                                                  : "exit " + std::to_string(WEXITSTATUS(status));
+      std::fprintf(stderr, "[%zu/%zu] %-32s FAILED (the worker's %s)\n", finished_before + done, total, name.c_str(),
+                   how.c_str());
+      failed.push_back(name + " (" + how + ")");
+      continue;
+    }
+    const EpisodeResult r = ReadNote(note);
+    frames_done += r.frames;
+    // progress: the wall time an episode so far (the workers' overlap included) times those left
+    const double elapsed = clock.Seconds();
+    const double eta = elapsed / static_cast<double>(done) * static_cast<double>(todo.size() - done);
+    std::fprintf(stderr, "[%zu/%zu] %-32s %6lld frames, %s | %lld frames, %s elapsed, ETA %s\n",
+                 finished_before + done, total, name.c_str(), static_cast<long long>(r.frames), r.end.c_str(),
+                 static_cast<long long>(frames_done), Duration(elapsed).c_str(), Duration(eta).c_str());
+  }
+  return failed;
+}
+
+// the manifest, from the workers' notes, in plan order; the notes and the marker go
+EpisodeResult WriteManifest(const io::Suite& suite, const CollectOptions& o, const std::vector<Episode>& plan) {
+  std::ostringstream episodes;
+  EpisodeResult sum;
+  for (size_t i = 0; i < plan.size(); ++i) {
+    const Episode& e = plan[i];
+    const sim::RouteSpec& route = suite.routes[e.route];
+    const EpisodeResult r = ReadNote(NoteOf(o.out, e.name));
+    sum.frames += r.frames;
+    sum.noise_frames += r.noise_frames;
+    sum.student_frames += r.student_frames;
+    episodes << (i ? ",\n    " : "") << "{\"file\": " << Quote(e.name + ".h5") << ", \"route\": " << Quote(route.id)
+             << ", \"repetition\": " << e.rep << ", \"seed\": " << route.seed + static_cast<uint64_t>(e.rep)
+             << ", \"condition\": " << Quote(ConditionOf(o.config, route, e.route, e.rep))
+             << ", \"frames\": " << r.frames << ", \"noise_frames\": " << r.noise_frames
+             << ", \"student_frames\": " << r.student_frames << ", \"end\": " << Quote(r.end) << "}";
+  }
+  const std::string manifest = "{\n  \"format\": \"roadschool dataset 1\",\n  \"suite\": " + Quote(suite.name) +
+                               ",\n  \"suite_file\": " + Quote(suite.file) + ",\n  \"agent\": " + Quote(o.config.agent) +
+                               ",\n  \"config\": " + o.config.Json() +
+                               ",\n  \"episodes_count\": " + std::to_string(plan.size()) +
+                               ",\n  \"frames\": " + std::to_string(sum.frames) +
+                               ",\n  \"noise_frames\": " + std::to_string(sum.noise_frames) +
+                               ",\n  \"student_frames\": " + std::to_string(sum.student_frames) +
+                               ",\n  \"episodes\": [\n    " + episodes.str() + "\n  ]\n}\n";
+  const std::string tmp = (fs::path(o.out) / "manifest.json.tmp").string();
+  std::ofstream(tmp) << manifest;
+  fs::rename(tmp, fs::path(o.out) / "manifest.json");
+  for (const Episode& e : plan) fs::remove(NoteOf(o.out, e.name));
+  fs::remove(fs::path(o.out) / kMarker);
+  return sum;
+}
+
+}  // namespace
+
+int RunCollect(const io::Suite& suite, const CollectOptions& o) {
+  if (PrepareFolder(o)) {
+    std::printf("collect: %s: complete already (manifest.json); nothing to resume\n", o.out.c_str());
+    return 0;
+  }
+  const std::vector<Episode> plan = PlanEpisodes(suite, o.config.repetitions);
+  const std::vector<bool> finished = FinishedEpisodes(o.out, plan);
+  std::vector<Episode> todo;
+  for (size_t i = 0; i < plan.size(); ++i) {
+    if (!finished[i]) todo.push_back(plan[i]);
+  }
+  const int reps = o.config.repetitions;
+  std::fprintf(stderr, "collect: %s: %zu routes x %d repetition%s = %zu episodes%s, %d worker%s\n",
+               suite.name.c_str(), suite.routes.size(), reps, reps == 1 ? "" : "s", plan.size(),
+               todo.size() < plan.size() ? (", " + std::to_string(plan.size() - todo.size()) + " done already").c_str()
+                                         : "",
+               o.jobs, o.jobs == 1 ? "" : "s");
+  if (!o.videos_dir.empty()) fs::create_directories(o.videos_dir);
+  Timer clock;
+  const std::vector<std::string> failed = RunWorkers(suite, o, todo, plan.size());
+  if (!failed.empty()) {
+    for (const std::string& f : failed) std::fprintf(stderr, "collect: failed: %s\n", f.c_str());
+    std::fprintf(stderr,
+                 "collect: %s: %zu of %zu episodes failed; the finished ones are kept (no manifest yet): "
+                 "run the same command with --resume to collect the rest\n",
+                 o.out.c_str(), failed.size(), plan.size());
+    return 1;
+  }
+  const EpisodeResult sum = WriteManifest(suite, o, plan);
+  std::printf("collect: %s: %zu episodes, %lld frames", o.out.c_str(), plan.size(), static_cast<long long>(sum.frames));
+  if (o.config.noise > 0) std::printf(", %lld perturbed", static_cast<long long>(sum.noise_frames));
+  if (!o.config.driver.empty()) {
+    std::printf(", %lld driven by %s", static_cast<long long>(sum.student_frames), o.config.driver.c_str());
+  }
+  std::printf(" (%.1f s, %d worker%s)\n", clock.Seconds(), o.jobs, o.jobs == 1 ? "" : "s");
+  return 0;
+}
+
+int RunCollectWorker(const io::Suite& suite, const CollectOptions& o, const std::string& route_id, int repetition,
+                     int parent, const agents::Observers& observers) {
+  const sim::RouteSpec* route = suite.FindRoute(route_id);
+  if (!route) throw InputError(suite.file + ": no route '" + route_id + "'");
+  const size_t index = static_cast<size_t>(route - suite.routes.data());
+  const fs::path note = NoteOf(o.out, EpisodeName(route_id, repetition));
+  bool orphaned = false;
+  // the note first, then the episode: an episode file in the folder always has its note; an
+  // orphan (its collect was killed) publishes nothing
+  const auto before_publish = [&](const DatasetRecorder& r, const agents::EpisodeEnd& end) {
+    orphaned = parent > 0 && ::getppid() != parent;
+    if (orphaned) return false;
+    WriteNote(note, {r.frames(), r.noise_frames(), r.student_frames(), sim::EndReasonName(end.state.end)});
+    return true;
+  };
+  const fs::path file = fs::path(o.out) / (EpisodeName(route_id, repetition) + ".h5");
+  CollectEpisode(suite, index, repetition, file.string(), o.config, observers, before_publish);
+  if (orphaned) {
+    std::fprintf(stderr, "collect: %s: the collect that started this worker is gone; nothing written\n",
+                 file.string().c_str());
+    return 3;
+  }
+  return 0;
+}
+
+}  // namespace roadschool::learn
