@@ -2,8 +2,6 @@
 // suite (mixed with the teacher by a schedule), the privileged teacher labels
 // every state it visits, the data is aggregated and the student retrained.
 
-#include <sys/wait.h>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -18,15 +16,19 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// runs a step of DAgger (a collection) as a child in the worker pool: it dies with dagger
 int Run(const std::vector<std::string>& args) {
   std::string line;
   for (const std::string& a : args) line += (line.empty() ? "" : " ") + a;
   std::fprintf(stderr, "dagger: %s\n", line.c_str());
-  const pid_t pid = SpawnProcess(args);
-  if (pid < 0) throw InputError("dagger: cannot start " + args.front());
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
+  WorkerPool pool({.max_jobs = 1});
+  pool.Add({.id = 0, .argv = args});
+  TaskEnd end;
+  while (!pool.Done()) {
+    for (const TaskEnd& e : pool.Wait()) end = e;
+  }
+  if (end.start_failed) throw InputError("dagger: cannot start " + args.front() + ": " + end.stderr_tail);
+  return end.ok() ? 0 : end.exit_code > 0 ? end.exit_code : 1;
 }
 
 }  // namespace

@@ -3,7 +3,6 @@
 
 #include "roadschool/learn/collect.h"
 
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -325,7 +324,7 @@ std::vector<Episode> PlanEpisodes(const io::Suite& suite, int repetitions) {
 fs::path NoteOf(const std::string& out, const std::string& name) { return fs::path(out) / (name + ".done"); }
 
 void WriteNote(const fs::path& note, const EpisodeResult& r) {
-  const std::string tmp = note.string() + ".tmp";
+  const std::string tmp = note.string() + ".tmp." + std::to_string(::getpid());  // the pool's temporary name
   std::ofstream(tmp) << r.frames << " " << r.noise_frames << " " << r.student_frames << " " << r.end << "\n";
   fs::rename(tmp, note);
 }
@@ -386,7 +385,7 @@ std::vector<bool> FinishedEpisodes(const std::string& out, const std::vector<Epi
   std::vector<std::string> leftovers;
   for (const fs::directory_entry& e : fs::directory_iterator(out)) {
     const std::string f = e.path().filename().string();
-    if (f.find(".h5.tmp.") != std::string::npos || f.ends_with(".done.tmp") || f == "manifest.json.tmp") {
+    if (f.find(".h5.tmp.") != std::string::npos || f.find(".done.tmp.") != std::string::npos || f == "manifest.json.tmp") {
       leftovers.push_back(e.path().string());
     }
   }
@@ -425,47 +424,48 @@ std::vector<std::string> WorkerArgs(const io::Suite& suite, const CollectOptions
 }
 
 // the workers: one process an episode (libsumo holds one simulation per process), `jobs` at
-// once; a failed worker is reported and the others go on. Returns the failed episodes.
+// once, in the one worker pool (each with a wall-clock limit; they die with this process); a
+// failed worker is reported and the others go on. Returns the failed episodes.
 std::vector<std::string> RunWorkers(const io::Suite& suite, const CollectOptions& o, const std::vector<Episode>& todo,
                                     size_t total) {
-  setenv("OPENBLAS_NUM_THREADS", "1", 1);
-  setenv("LP_NUM_THREADS", "0", 1);
+  WorkerPool pool({.max_jobs = o.jobs});
+  for (size_t i = 0; i < todo.size(); ++i) {
+    const Episode& e = todo[i];
+    const sim::RouteSpec& route = suite.routes[e.route];
+    // time enough for the slowest machines to render three views a step (a hung worker still ends)
+    const double limit_s = 120.0 + 10.0 * sim::BuildWorldModel(route, suite.NetworkOf(route)).time_limit_s;
+    pool.Add({.id = static_cast<int>(i),
+              .argv = WorkerArgs(suite, o, e),
+              .env = {"OPENBLAS_NUM_THREADS=1", "LP_NUM_THREADS=0"},
+              .wall_limit_s = limit_s,
+              .outputs = {(fs::path(o.out) / (e.name + ".h5")).string(), NoteOf(o.out, e.name).string()}});
+  }
   Timer clock;
-  size_t next = 0, done = 0, finished_before = total - todo.size();
+  size_t done = 0;
+  const size_t finished_before = total - todo.size();
   int64_t frames_done = 0;
   std::vector<std::string> failed;
-  std::vector<std::pair<pid_t, size_t>> running;
-  while (next < todo.size() || !running.empty()) {
-    while (next < todo.size() && static_cast<int>(running.size()) < o.jobs) {
-      const pid_t pid = SpawnProcess(WorkerArgs(suite, o, todo[next]));
-      if (pid < 0) throw InputError(o.exe + ": cannot start a collect worker");
-      running.push_back({pid, next++});
+  while (!pool.Done()) {
+    for (const TaskEnd& end : pool.Wait()) {
+      const Episode& e = todo[static_cast<size_t>(end.id)];
+      ++done;
+      const std::string name = suite.routes[e.route].id + " rep" + std::to_string(e.rep);
+      const fs::path note = NoteOf(o.out, e.name), file = fs::path(o.out) / (e.name + ".h5");
+      if (!end.ok() || !fs::exists(note) || !fs::exists(file)) {
+        const std::string how = end.ok() ? "no episode written" : end.Describe();
+        std::fprintf(stderr, "[%zu/%zu] %-32s FAILED: %s\n", finished_before + done, total, name.c_str(), how.c_str());
+        failed.push_back(name + ": " + how);
+        continue;
+      }
+      const EpisodeResult r = ReadNote(note);
+      frames_done += r.frames;
+      // progress: the wall time an episode so far (the workers' overlap included) times those left
+      const double elapsed = clock.Seconds();
+      const double eta = elapsed / static_cast<double>(done) * static_cast<double>(todo.size() - done);
+      std::fprintf(stderr, "[%zu/%zu] %-32s %6lld frames, %s | %lld frames, %s elapsed, ETA %s\n",
+                   finished_before + done, total, name.c_str(), static_cast<long long>(r.frames), r.end.c_str(),
+                   static_cast<long long>(frames_done), Duration(elapsed).c_str(), Duration(eta).c_str());
     }
-    int status = 0;
-    const pid_t pid = wait(&status);
-    auto it = std::find_if(running.begin(), running.end(), [&](const auto& r) { return r.first == pid; });
-    if (it == running.end()) continue;
-    const Episode& e = todo[it->second];
-    running.erase(it);
-    ++done;
-    const std::string name = suite.routes[e.route].id + " rep" + std::to_string(e.rep);
-    const fs::path note = NoteOf(o.out, e.name), file = fs::path(o.out) / (e.name + ".h5");
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || !fs::exists(note) || !fs::exists(file)) {
-      const std::string how = WIFSIGNALED(status) ? "killed by signal " + std::to_string(WTERMSIG(status))
-                                                  : "exit " + std::to_string(WEXITSTATUS(status));
-      std::fprintf(stderr, "[%zu/%zu] %-32s FAILED (the worker's %s)\n", finished_before + done, total, name.c_str(),
-                   how.c_str());
-      failed.push_back(name + " (" + how + ")");
-      continue;
-    }
-    const EpisodeResult r = ReadNote(note);
-    frames_done += r.frames;
-    // progress: the wall time an episode so far (the workers' overlap included) times those left
-    const double elapsed = clock.Seconds();
-    const double eta = elapsed / static_cast<double>(done) * static_cast<double>(todo.size() - done);
-    std::fprintf(stderr, "[%zu/%zu] %-32s %6lld frames, %s | %lld frames, %s elapsed, ETA %s\n",
-                 finished_before + done, total, name.c_str(), static_cast<long long>(r.frames), r.end.c_str(),
-                 static_cast<long long>(frames_done), Duration(elapsed).c_str(), Duration(eta).c_str());
   }
   return failed;
 }

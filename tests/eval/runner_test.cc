@@ -16,8 +16,10 @@
 #include <fstream>
 #include <thread>
 
+#include "learn/frames.h"
 #include "roadschool/eval/runlog.h"
 #include "roadschool/io/video.h"
+#include "roadschool/learn/collect.h"
 #include "test_util.h"
 
 extern char** environ;
@@ -287,6 +289,61 @@ TEST(Eval, RunsEveryRouteAtAChosenDensity) {
   for (const json& r : j.at("_checkpoint").at("records")) {
     EXPECT_TRUE(r.at("infractions").at("min_speed_infractions").empty());
   }
+}
+
+// counts what the runner calls, in order
+class CountingObserver : public agents::StepObserver {
+ public:
+  void OnStart(const sim::WorldModel&) override { calls += "S"; }
+  void BeforeAct(const sim::WorldModel&, const sim::WorldState& s) override {
+    ++acts;
+    if (s.step != steps) calls += "!";  // BeforeAct sees the state before the step's act
+  }
+  void OnStep(const agents::StepContext& step) override {
+    ++steps;
+    if (step.state.step != steps || acts != steps) calls += "?";
+    for (const std::string& e : step.events) events.push_back(e);
+  }
+  void OnEnd(const agents::EpisodeEnd& end) override {
+    calls += "E";
+    failure = end.failure;
+  }
+  std::string calls, failure;
+  int64_t acts = 0, steps = 0;
+  std::vector<std::string> events;
+};
+
+// eval records a dataset and a video with no wiring of its own: observers attached to RunRoute
+TEST(RunRoute, CallsTheObserversAfterEveryStepDatasetAndVideoIncluded) {
+  const ScratchDir dir("runner_observers");
+  const io::Suite suite = io::LoadSuite(ShortSuite(dir));
+  RouteRun run;
+  run.agent = "fault:throw@2";  // idles, then crashes: the observers still end
+  run.run_log = (dir / "run.rslog").string();
+  learn::EpisodeMeta meta;
+  meta.suite = suite.name, meta.agent = "teacher";
+  learn::DatasetRecorder dataset((dir / "data" / "episode.h5").string(), meta, learn::DatasetRecorder::Views(""), 1);
+  io::VideoRecorder video((dir / "run.mp4").string(), run.agent);
+  CountingObserver count;
+  const RouteRecord r = RunRoute(suite, run, {&count, &dataset, &video});
+  EXPECT_EQ(r.end_reason, "Agent crashed");
+  ASSERT_GT(r.steps, 30);
+  EXPECT_EQ(count.calls, "SE");
+  EXPECT_EQ(count.steps, r.steps);
+  EXPECT_EQ(count.failure, "Agent crashed");
+  // a frame and a labelled sample a step, the agent marked as the driver
+  EXPECT_EQ(dataset.frames(), r.steps);
+  EXPECT_EQ(dataset.student_frames(), r.steps);
+  const learn::FrameSet f = learn::LoadFrames({(dir / "data").string()}, 0, 256, 144);
+  ASSERT_EQ(f.size(), r.steps);
+  EXPECT_EQ(f.episode_files.size(), 1u);
+  EXPECT_EQ(io::ProbeVideo((dir / "run.mp4").string()).frames, r.steps);
+  // the run log, an observer too, has every step
+  RunLogReader log(run.run_log);
+  RunLogStep step;
+  int64_t logged = 0;
+  while (log.Next(&step)) ++logged;
+  EXPECT_EQ(logged, r.steps);
 }
 
 }  // namespace
