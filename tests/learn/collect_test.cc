@@ -154,6 +154,18 @@ TEST(Collect, AFailedWorkerIsAFailedEpisodeAndTheOthersFinish) {
   EXPECT_FALSE(Holds(out, ".h5"));
 }
 
+// a worker whose collect is gone (here: a parent that is not its own) publishes nothing
+TEST(Collect, AnOrphanedWorkerWritesNothingIntoTheDataset) {
+  const ScratchDir scratch("collect_orphan");
+  const fs::path out = scratch / "data";
+  fs::create_directories(out);
+  const auto r = RunCli("collect --suite " + Source("scenarios/smoke.yaml") + " --max-steps 10 --out " + out.string() +
+                        " --route grid_left --repetition 0 --parent 1");
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("nothing written"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::is_empty(out)) << "no episode, no note, no temporary";
+}
+
 // collect makes videos with the observer eval and drive use: a frame a step
 TEST(Collect, VideosOfEveryEpisode) {
   const ScratchDir scratch("collect_videos");
