@@ -1,10 +1,11 @@
 # roadschool: the two set-up commands of README.md.
 #   make demo   installs what is missing, builds, runs the default benchmark
 #   make test   installs what is missing, builds, runs every test
+#   make fuzz   fuzzes the suite loader, run-log reader and results reader (FUZZ_SECONDS each, default 600)
 BUILD ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: all deps build demo test bench clean
+.PHONY: all deps build demo test fuzz bench clean
 
 all: build
 
@@ -19,6 +20,12 @@ build: deps $(BUILD)/Makefile
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# the mutation loop of tests/fuzz/fuzz_test.cc, for FUZZ_SECONDS per target, at the lowest priority;
+# inputs are kept in $(BUILD)/fuzz/<target>/ (the last one read is the one that failed, if any)
+FUZZ_SECONDS ?= 600
+fuzz: build
+	FUZZ_SECONDS=$(FUZZ_SECONDS) FUZZ_OUT=$(abspath $(BUILD))/fuzz nice -n 19 $(BUILD)/tests/fuzz_test
 
 demo: build
 	@scripts/demo $(BUILD)

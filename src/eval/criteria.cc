@@ -94,7 +94,8 @@ Criteria::Criteria(const sim::WorldModel& model, CriteriaConfig config)
   const size_t n = model.path.junctions().size();
   stop_min_speed_.assign(n, std::numeric_limits<double>::infinity());
   // the comfort signals grow a sample a step: room for the whole time limit up front
-  const size_t steps = static_cast<size_t>(std::clamp(model.time_limit_s / model.dt_s, 0.0, 1e5)) + 1;
+  // (fmax/fmin, not clamp: a NaN limit gives 0, not a huge size_t)
+  const size_t steps = static_cast<size_t>(std::fmin(std::fmax(model.time_limit_s / model.dt_s, 0.0), 1e5)) + 1;
   lon_accel_.reserve(steps);
   lat_accel_.reserve(steps);
   yaw_rate_.reserve(steps);

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -99,41 +100,93 @@ json RecordJson(const RouteRecord& r) {
   return j;
 }
 
+// reads a record's values, each checked finite and in range, so a hand-edited or corrupt file is
+// refused naming the file and the key instead of reaching the leaderboard as inf or NaN
+struct RecordReader {
+  const std::string& source;
+  std::string record = "a record";  // "record N" once its index is known
+
+  [[noreturn]] void Bad(const std::string& key, const std::string& what) const {
+    throw InputError(source + ": " + record + ": " + key + " " + what);
+  }
+  double Num(const json& parent, const char* key, double lo, double hi, const std::string& path = "") const {
+    const json& v = parent.at(key);
+    if (!v.is_number()) Bad(path + key, "must be a number");
+    const double d = v.get<double>();
+    if (!std::isfinite(d) || d < lo || d > hi) {
+      char range[96];
+      std::snprintf(range, sizeof range, "is %g, out of range [%g, %g]", d, lo, hi);
+      Bad(path + key, range);
+    }
+    return d;
+  }
+  int64_t Whole(const json& parent, const char* key, int64_t lo, int64_t hi, const std::string& path = "") const {
+    const json& v = parent.at(key);
+    if (!v.is_number_integer() || (v.is_number_unsigned() && v.get<uint64_t>() > static_cast<uint64_t>(hi)) ||
+        v.get<int64_t>() < lo || v.get<int64_t>() > hi) {
+      Bad(path + key, "must be a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    }
+    return v.get<int64_t>();
+  }
+};
+
+constexpr double kMaxLength_m = 1e7, kMaxDuration_s = 1e7, kMaxValue = 1e9;
+
+void ReadEvents(const RecordReader& in, const json& events, RouteRecord* r) {
+  for (const json& e : events) {
+    Event ev;
+    ev.type = TypeOf(e.at("type").get<std::string>(), in.source);
+    ev.time_s = in.Num(e, "t", 0.0, kMaxDuration_s, "events[].");
+    ev.position = {in.Num(e, "x", -kMaxLength_m, kMaxLength_m, "events[]."),
+                   in.Num(e, "y", -kMaxLength_m, kMaxLength_m, "events[].")};
+    constexpr int64_t kAny = std::numeric_limits<int64_t>::max();
+    ev.actor = in.Whole(e, "actor", -kAny, kAny, "events[].");
+    ev.value = in.Num(e, "value", -kMaxValue, kMaxValue, "events[].");
+    ev.message = e.at("message").get<std::string>();
+    r->events.push_back(std::move(ev));
+  }
+}
+
 RouteRecord RecordOf(const json& j, const std::string& source) {
   RouteRecord r;
+  RecordReader in{source};
   try {
-    r.index = j.at("index").get<int>();
+    r.index = static_cast<int>(in.Whole(j, "index", 0, 100000000));
+    in.record = "record " + std::to_string(r.index);
     r.route_id = j.at("route_id").get<std::string>();
     r.weather = j.value("weather_id", "");
     r.town = j.value("town_name", "");
     r.status = j.at("status").get<std::string>();
-    r.scores.route = j.at("scores").at("score_route").get<double>();
-    r.scores.penalty = j.at("scores").at("score_penalty").get<double>();
-    r.scores.composed = j.at("scores").at("score_composed").get<double>();
-    r.route_length_m = j.at("meta").at("route_length").get<double>();
-    r.duration_game_s = j.at("meta").at("duration_game").get<double>();
-    r.duration_system_s = j.at("meta").at("duration_system").get<double>();
+    const json& sc = j.at("scores");
+    r.scores.route = in.Num(sc, "score_route", 0.0, 100.0, "scores.");
+    r.scores.penalty = in.Num(sc, "score_penalty", 0.0, 1.0, "scores.");
+    r.scores.composed = in.Num(sc, "score_composed", 0.0, 100.0, "scores.");
+    const json& m = j.at("meta");
+    r.route_length_m = in.Num(m, "route_length", 0.0, kMaxLength_m, "meta.");
+    r.duration_game_s = in.Num(m, "duration_game", 0.0, kMaxDuration_s, "meta.");
+    r.duration_system_s = in.Num(m, "duration_system", 0.0, kMaxDuration_s, "meta.");
     const json& x = j.at("roadschool");
+    const std::string ours = "roadschool.";
     r.route_name = x.at("route").get<std::string>();
-    r.repetition = x.at("repetition").get<int>();
+    r.repetition = static_cast<int>(in.Whole(x, "repetition", 0, 1000000, ours));
     r.success = x.at("success").get<bool>();
-    r.distance_m = x.at("distance_m").get<double>();
-    r.infractions_per_km = x.at("infractions_per_km").get<double>();
+    r.distance_m = in.Num(x, "distance_m", 0.0, kMaxLength_m, ours);
+    r.infractions_per_km = in.Num(x, "infractions_per_km", 0.0, kMaxValue, ours);
     const json& c = x.at("comfort");
-    r.comfort = {c.at("comfortable_fraction").get<double>(), c.at("max_lon_accel_mps2").get<double>(),
-                 c.at("min_lon_accel_mps2").get<double>(),   c.at("max_abs_lat_accel_mps2").get<double>(),
-                 c.at("max_abs_jerk_mps3").get<double>(),    c.at("max_abs_yaw_rate_radps").get<double>()};
-    r.min_ttc_s = x.at("min_ttc_s").is_null() ? -1.0 : x.at("min_ttc_s").get<double>();
+    const std::string cp = ours + "comfort.";
+    r.comfort = {in.Num(c, "comfortable_fraction", 0.0, 1.0, cp),
+                 in.Num(c, "max_lon_accel_mps2", -kMaxValue, kMaxValue, cp),
+                 in.Num(c, "min_lon_accel_mps2", -kMaxValue, kMaxValue, cp),
+                 in.Num(c, "max_abs_lat_accel_mps2", 0.0, kMaxValue, cp),
+                 in.Num(c, "max_abs_jerk_mps3", 0.0, kMaxValue, cp),
+                 in.Num(c, "max_abs_yaw_rate_radps", 0.0, kMaxValue, cp)};
+    r.min_ttc_s = x.at("min_ttc_s").is_null() ? -1.0 : in.Num(x, "min_ttc_s", 0.0, kMaxDuration_s, ours);
     r.end_reason = x.at("end_reason").get<std::string>();
     r.seed = x.at("seed").get<uint64_t>();
-    r.steps = x.value("steps", int64_t{0});
+    r.steps = x.contains("steps") ? in.Whole(x, "steps", 0, std::numeric_limits<int64_t>::max(), ours) : 0;
     r.run_log = x.value("run_log", "");
     r.video = x.value("video", "");
-    for (const json& e : x.at("events")) {
-      r.events.push_back({TypeOf(e.at("type").get<std::string>(), source), e.at("t").get<double>(),
-                          {e.at("x").get<double>(), e.at("y").get<double>()}, e.at("actor").get<ActorHandle>(),
-                          e.at("value").get<double>(), e.at("message").get<std::string>()});
-    }
+    ReadEvents(in, x.at("events"), &r);
   } catch (const json::exception& e) {
     throw InputError(source + ": not a roadschool route record (" + e.what() + ")");
   }
@@ -360,10 +413,19 @@ Results ReadResults(const std::string& path) {
     r.agent = x.at("agent").get<std::string>();
     r.track = x.at("track").get<std::string>();
     r.config_json = x.value("config", json::object()).dump();
-    r.total = j.at("_checkpoint").at("progress").at(1).get<int>();
+    const json& total = j.at("_checkpoint").at("progress").at(1);
+    if (!total.is_number_unsigned() || total.get<uint64_t>() > 100000000) {
+      throw InputError(path + ": _checkpoint.progress[1] must be the run's route count, a whole number >= 0");
+    }
+    r.total = total.get<int>();
+    r.entry_status = j.value("entry_status", "");
     for (const json& rec : j.at("_checkpoint").at("records")) r.records.push_back(RecordOf(rec, path));
   } catch (const json::exception& e) {
     throw InputError(path + ": not a roadschool results file (" + e.what() + ")");
+  }
+  if (static_cast<size_t>(r.total) < r.records.size()) {
+    throw InputError(path + ": _checkpoint.progress says " + std::to_string(r.total) + " routes but there are " +
+                     std::to_string(r.records.size()) + " records");
   }
   return r;
 }

@@ -1,5 +1,6 @@
 #include "roadschool/eval/runlog.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
@@ -116,16 +117,39 @@ void RunLogWriter::Close() {
 RunLogReader::RunLogReader(const std::string& path) : path_(path) {
   f_ = std::fopen(path.c_str(), "rb");
   if (!f_) throw InputError(path + ": cannot open the run log");
+  try {
+    ReadHeader();
+  } catch (...) {
+    std::fclose(f_);  // the destructor does not run for a constructor that throws
+    f_ = nullptr;
+    throw;
+  }
+}
+
+void RunLogReader::ReadHeader() {
+  const std::string& path = path_;
+  // every length read from the file is checked against what is left of it before anything is allocated
+  struct stat st;
+  if (::fstat(::fileno(f_), &st) != 0 || !S_ISREG(st.st_mode)) {
+    throw InputError(path + ": not a roadschool run log (not a regular file)");
+  }
+  left_ = static_cast<uint64_t>(st.st_size);
   char magic[8];
-  if (std::fread(magic, 1, 8, f_) != 8 || std::memcmp(magic, kMagic, 8) != 0) {
+  if (left_ < sizeof magic || std::fread(magic, 1, 8, f_) != 8 || std::memcmp(magic, kMagic, 8) != 0) {
     throw InputError(path + ": not a roadschool run log (written by roadschool eval)");
   }
+  left_ -= sizeof magic;
   uint32_t n;
   Get(&n, sizeof n);
+  if (n > left_) throw Corrupt("the header's length (" + std::to_string(n) + " bytes) is more than the file holds");
   std::string text(n, '\0');
   Get(text.data(), n);
   try {
     const auto j = nlohmann::json::parse(text);
+    if (!j.at("repetition").is_number_unsigned() || j.at("repetition").get<uint64_t>() > 1000000 ||
+        !j.at("seed").is_number_unsigned()) {
+      throw Corrupt("bad run log header (repetition and seed must be whole numbers >= 0)");
+    }
     header_.suite_file = j.at("suite_file");
     header_.route = j.at("route");
     header_.repetition = j.at("repetition");
@@ -141,47 +165,72 @@ RunLogReader::RunLogReader(const std::string& path) : path_(path) {
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path + ": bad run log header (" + e.what() + ")");
   }
+  const RunLogHeader& h = header_;
+  if (!(h.dt_s > 0.0 && h.dt_s <= 1.0) || !(h.vehicle_length_m >= 0.0 && h.vehicle_length_m < 100.0) ||
+      !(h.vehicle_width_m >= 0.0 && h.vehicle_width_m < 100.0) ||
+      !(h.route_length_m >= 0.0 && h.route_length_m < 1e7)) {
+    throw Corrupt("bad run log header (dt_s, vehicle size or route length out of range)");
+  }
+  for (const std::string* text : {&h.suite_file, &h.route, &h.agent, &h.map, &h.condition}) {
+    for (char c : *text) {
+      if (static_cast<unsigned char>(c) < 0x20) throw Corrupt("bad run log header (a name has a control character)");
+    }
+  }
 }
 
 RunLogReader::~RunLogReader() {
   if (f_) std::fclose(f_);
 }
 
+InputError RunLogReader::Corrupt(const std::string& what) const {
+  return InputError(path_ + ": the run log is truncated or corrupt: " + what);
+}
+
 void RunLogReader::Get(void* p, size_t n) {
-  if (std::fread(p, 1, n, f_) != n) throw InputError(path_ + ": the run log is truncated");
+  if (n > left_ || std::fread(p, 1, n, f_) != n) throw Corrupt("it ends in the middle of a record");
+  left_ -= n;
 }
 
 bool RunLogReader::Next(RunLogStep* s) {
+  if (left_ == 0) return false;
   uint32_t n;
-  if (std::fread(&n, 1, sizeof n, f_) != sizeof n) return false;
+  Get(&n, sizeof n);
+  if (n > left_) throw Corrupt("a step's length (" + std::to_string(n) + " bytes) is more than the file holds");
   std::vector<uint8_t> buf(n);
   Get(buf.data(), n);
   size_t at = 0;
   const auto take = [&](auto* v) {
-    if (at + sizeof *v > buf.size()) throw InputError(path_ + ": a run log step is malformed");
+    if (at + sizeof *v > buf.size()) throw Corrupt("a step is shorter than its contents");
     std::memcpy(v, buf.data() + at, sizeof *v);
     at += sizeof *v;
+  };
+  // a count of items of `size` bytes each must fit in what is left of the step
+  const auto fits = [&](uint64_t count, size_t size) {
+    if (count * size > buf.size() - at) throw Corrupt("a step counts more items than it holds");
   };
   const auto f32 = [&]() {
     float v;
     take(&v);
+    if (!std::isfinite(v)) throw Corrupt("a step has a value that is not a finite number");
     return static_cast<double>(v);
   };
   take(&s->step);
   take(&s->time_s);
+  if (!std::isfinite(s->time_s)) throw Corrupt("a step's time is not a finite number");
   s->ego.x = f32(), s->ego.y = f32(), s->ego.yaw_rad = f32();
   s->speed_mps = f32(), s->steer_rad = f32();
   s->controls.steer = f32(), s->controls.throttle = f32(), s->controls.brake = f32();
   s->route_s_m = f32(), s->progress_m = f32();
   uint32_t fresh;
   take(&fresh);
+  fits(fresh, 13);
   for (uint32_t i = 0; i < fresh; ++i) {
     int32_t h;
     uint8_t kind;
     take(&h);
     take(&kind);
-    if (h < 0) throw InputError(path_ + ": bad actor in run log");
-    if (h >= static_cast<int32_t>(footprints_.size())) footprints_.resize(h + 1);
+    if (h < 0) throw Corrupt("an actor has a negative handle");
+    if (kind > static_cast<uint8_t>(ActorKind::kStatic)) throw Corrupt("an actor has an unknown kind");
     Footprint& fp = footprints_[h];
     fp.kind = static_cast<ActorKind>(kind);
     fp.length_m = f32();
@@ -189,42 +238,46 @@ bool RunLogReader::Next(RunLogStep* s) {
   }
   uint32_t actors;
   take(&actors);
+  fits(actors, 16);
   s->actors.resize(actors);
   for (Actor& a : s->actors) {
     int32_t h;
     int16_t yaw;
     uint16_t speed;
     take(&h);
-    if (h < 0 || h >= static_cast<int32_t>(footprints_.size())) throw InputError(path_ + ": bad actor in run log");
+    const auto fp = footprints_.find(h);
+    if (fp == footprints_.end()) throw Corrupt("an actor's footprint was never given");
     a.handle = h;
     a.pose.x = f32(), a.pose.y = f32();
     take(&yaw);
     take(&speed);
     a.pose.yaw_rad = yaw / kYawScale;
     a.speed_mps = speed / 100.0;
-    a.kind = footprints_[h].kind;
-    a.length_m = footprints_[h].length_m;
-    a.width_m = footprints_[h].width_m;
+    a.kind = fp->second.kind;
+    a.length_m = fp->second.length_m;
+    a.width_m = fp->second.width_m;
   }
   uint16_t lights;
   take(&lights);
+  fits(lights, 1);
   s->lights.resize(lights);
   for (std::string& l : s->lights) {
     uint8_t len;
     take(&len);
-    if (at + len > buf.size()) throw InputError(path_ + ": a run log step is malformed");
+    fits(len, 1);
     l.assign(reinterpret_cast<const char*>(buf.data() + at), len);
     at += len;
   }
   uint16_t events;
   take(&events);
+  fits(events, 9);
   s->events.resize(events);
   for (Event& e : s->events) {
     uint8_t type;
     int32_t actor;
     take(&type);
     take(&actor);
-    if (type >= static_cast<uint8_t>(EventType::kCount)) throw InputError(path_ + ": bad event in run log");
+    if (type >= static_cast<uint8_t>(EventType::kCount)) throw Corrupt("an event has an unknown type");
     e.type = static_cast<EventType>(type);
     e.actor = actor;
     e.value = f32();

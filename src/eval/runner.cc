@@ -154,6 +154,12 @@ struct Worker {
 
 }  // namespace
 
+double RouteWallLimit_s(double option_s, double time_limit_s) {
+  if (option_s > 0) return option_s;
+  // fmin: a NaN limit gives the bound too
+  return std::fmin(60.0 + 2.0 * time_limit_s, 60.0 + 2.0 * sim::kMaxTimeLimit_s);
+}
+
 int RunEval(const EvalOptions& o, std::ostream& log) {
   const io::Suite suite = io::LoadSuite(o.suite_file);
   if (o.jobs < 1 || o.jobs > 256) throw InputError("--jobs must be in [1, 256]");
@@ -268,7 +274,7 @@ int RunEval(const EvalOptions& o, std::ostream& log) {
       w.run = todo[next++];
       const sim::RouteSpec& spec = suite.routes[w.run.route_index];
       const sim::WorldModel m = sim::BuildWorldModel(spec, suite.NetworkOf(spec));
-      w.limit_s = o.route_wall_limit_s > 0 ? o.route_wall_limit_s : 60.0 + 2.0 * m.time_limit_s;
+      w.limit_s = RouteWallLimit_s(o.route_wall_limit_s, m.time_limit_s);
       w.record_file = logs_dir + "/" + spec.id + "_rep" + std::to_string(w.run.repetition) + ".record.json";
       fs::create_directories(logs_dir);
       std::vector<std::string> args = {o.exe, "eval-worker", "--suite", suite.file,

@@ -3,6 +3,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <set>
@@ -17,6 +19,24 @@
 namespace roadschool::io {
 namespace fs = std::filesystem;
 namespace {
+
+constexpr double kMaxCoordinate_m = 1e7;  // bounds map points and positions before the map checks them
+constexpr double kMinRouteLength_m = 20.0;  // a shorter route would be scored on next to no driving
+constexpr size_t kMaxIdLength = 100;
+
+// text from the file as a message shows it: printable, one line, not too long
+std::string Shown(const std::string& s) {
+  std::string out;
+  for (char c : s.substr(0, 60)) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    out += (u >= 0x20 && u < 0x7f) ? c : '?';
+  }
+  return s.size() > 60 ? out + "..." : out;
+}
+
+bool HasControl(const std::string& s) {
+  return std::any_of(s.begin(), s.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; });
+}
 
 // parsing context: the file, for messages that name file and line
 struct Ctx {
@@ -34,16 +54,21 @@ struct Ctx {
     if (!node.IsMap()) Fail(node, key + ": expected a mapping of keys to values");
   }
 
-  // every key of `node` must be in `allowed`
+  // every key of `node` must be in `allowed`, and given once (yaml-cpp would keep one silently)
   void CheckKeys(const YAML::Node& node, const std::string& where,
                  std::initializer_list<const char*> allowed) const {
     RequireMap(node, where);
+    std::set<std::string> seen;
     for (const auto& kv : node) {
-      const std::string key = kv.first.as<std::string>();
+      if (!kv.first.IsScalar()) Fail(kv.first, "a key in " + where + " must be a plain word");
+      const std::string key = kv.first.Scalar();
+      if (!seen.insert(key).second) {
+        Fail(kv.first, "key '" + Shown(key) + "' is given twice in " + where + " (give each key once)");
+      }
       if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; })) {
         std::string list;
         for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-        Fail(kv.first, "unknown key '" + key + "' in " + where + " (allowed: " + list + ")");
+        Fail(kv.first, "unknown key '" + Shown(key) + "' in " + where + " (allowed: " + list + ")");
       }
     }
   }
@@ -54,14 +79,22 @@ struct Ctx {
     try {
       return node.as<T>();
     } catch (const YAML::Exception&) {
-      Fail(node, key + ": expected " + std::string(type) + ", got '" + node.Scalar() + "'");
+      Fail(node, key + ": expected " + std::string(type) + ", got '" + Shown(node.Scalar()) + "'");
     }
   }
+  // a one-line string (every string but the description names something)
   std::string Str(const YAML::Node& n, const std::string& key) const {
-    return As<std::string>(n, key, "a string");
+    std::string v = As<std::string>(n, key, "a string");
+    if (HasControl(v)) Fail(n, key + ": '" + Shown(v) + "' has a control character (a tab, a line break?)");
+    return v;
   }
-  double Num(const YAML::Node& n, const std::string& key) const {
-    return As<double>(n, key, "a number");
+  // a finite number in [lo, hi]; `what` says the range and unit for the message
+  double Num(const YAML::Node& n, const std::string& key, double lo, double hi, const char* what) const {
+    const double v = As<double>(n, key, "a number");
+    if (!std::isfinite(v) || v < lo || v > hi) {
+      Fail(n, key + ": " + Shown(n.Scalar()) + " is out of range (must be " + what + ")");
+    }
+    return v;
   }
   int64_t Int(const YAML::Node& n, const std::string& key) const {
     return As<int64_t>(n, key, "a whole number");
@@ -74,7 +107,7 @@ struct Ctx {
       if (v == a) return v;
       list += (list.empty() ? "" : ", ") + std::string(a);
     }
-    Fail(n, key + ": unknown value '" + v + "' (one of: " + list + ")");
+    Fail(n, key + ": unknown value '" + Shown(v) + "' (one of: " + list + ")");
   }
 };
 
@@ -86,12 +119,13 @@ sim::Place ParsePlace(const Ctx& ctx, const YAML::Node& n, const std::string& ke
     p.edge = ctx.Str(n["edge"], key + ".edge");
     if (n["x"] || n["y"]) ctx.Fail(n, key + ": give either edge (and pos) or x and y, not both");
     if (n["pos"]) {
-      p.pos_m = ctx.Num(n["pos"], key + ".pos");
-      if (p.pos_m < 0) ctx.Fail(n["pos"], key + ".pos: must be >= 0 (metres along the edge)");
+      // the edge's own length bounds it when the route is built (sim::BuildWorldModel)
+      p.pos_m = ctx.Num(n["pos"], key + ".pos", 0.0, kMaxCoordinate_m, "metres along the edge, >= 0");
     }
   } else if (n["x"] && n["y"]) {
     p.has_xy = true;
-    p.xy = {ctx.Num(n["x"], key + ".x"), ctx.Num(n["y"], key + ".y")};
+    p.xy = {ctx.Num(n["x"], key + ".x", -kMaxCoordinate_m, kMaxCoordinate_m, "map metres, |x| <= 1e7"),
+            ctx.Num(n["y"], key + ".y", -kMaxCoordinate_m, kMaxCoordinate_m, "map metres, |y| <= 1e7")};
     if (n["pos"]) ctx.Fail(n["pos"], key + ".pos: pos goes with edge, not with x and y");
   } else {
     ctx.Fail(n, key + ": needs edge (and optional pos) or both x and y");
@@ -123,7 +157,7 @@ void ParseTraffic(const Ctx& ctx, const YAML::Node& n, sim::RouteSpec* r) {
         ctx.Fail(f, "traffic.flows[]: needs from, to and per_hour");
       }
       traffic::Flow flow{ctx.Str(f["from"], "from"), ctx.Str(f["to"], "to"),
-                         ctx.Num(f["per_hour"], "per_hour")};
+                         ctx.Num(f["per_hour"], "per_hour", 0.0, 7200.0, "in (0, 7200] vehicles per hour")};
       if (flow.vehicles_per_hour <= 0 || flow.vehicles_per_hour > 7200) {
         ctx.Fail(f["per_hour"], "per_hour: must be in (0, 7200] vehicles per hour");
       }
@@ -147,9 +181,12 @@ void ParsePedestrians(const Ctx& ctx, const YAML::Node& n, sim::RouteSpec* r) {
 void ParseTimeLimit(const Ctx& ctx, const YAML::Node& n, sim::TimeLimit* t) {
   ctx.CheckKeys(n, "time_limit", {"policy", "seconds_per_m", "initial_s", "seconds"});
   if (n["policy"]) t->policy = ctx.OneOf(n["policy"], "time_limit.policy", {"leaderboard", "fixed"});
-  if (n["seconds_per_m"]) t->seconds_per_m = ctx.Num(n["seconds_per_m"], "time_limit.seconds_per_m");
-  if (n["initial_s"]) t->initial_s = ctx.Num(n["initial_s"], "time_limit.initial_s");
-  if (n["seconds"]) t->fixed_s = ctx.Num(n["seconds"], "time_limit.seconds");
+  const double max_s = sim::kMaxTimeLimit_s;
+  if (n["seconds_per_m"]) {
+    t->seconds_per_m = ctx.Num(n["seconds_per_m"], "time_limit.seconds_per_m", 0.0, 100.0, "in (0, 100] s/m");
+  }
+  if (n["initial_s"]) t->initial_s = ctx.Num(n["initial_s"], "time_limit.initial_s", 0.0, max_s, "in [0, 86400] s");
+  if (n["seconds"]) t->fixed_s = ctx.Num(n["seconds"], "time_limit.seconds", 0.0, max_s, "in (0, 86400] s");
   if (t->policy == "fixed" && t->fixed_s <= 0) {
     ctx.Fail(n, "time_limit: policy fixed needs seconds > 0");
   }
@@ -183,6 +220,33 @@ void ParseSetting(const Ctx& ctx, const std::string& key, const YAML::Node& v, s
     ParseTimeLimit(ctx, v, &r->time_limit);
   } else if (key == "map") {
     r->map = ctx.Str(v, "map");
+  }
+}
+
+// a route id names files (run logs, records, episodes): a plain file name, never a path
+void CheckRouteId(const Ctx& ctx, const YAML::Node& n, const std::string& id) {
+  const char* rule = "letters, digits, '_', '-' and '.', not starting with '.', at most 100 characters";
+  if (id.empty()) ctx.Fail(n, "id: the route id is empty (use " + std::string(rule) + ")");
+  if (id.size() > kMaxIdLength) ctx.Fail(n, "id: route id is too long (use " + std::string(rule) + ")");
+  bool ok = id[0] != '.';
+  for (char c : id) {
+    const bool alnum = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
+    ok &= alnum || c == '_' || c == '-' || c == '.';
+  }
+  if (!ok) ctx.Fail(n, "id: route id '" + Shown(id) + "' is not a plain file name (use " + std::string(rule) + ")");
+}
+
+// what only the built route knows: its length and its time limit
+void CheckBuiltRoute(const Ctx& ctx, const YAML::Node& rn, const sim::RouteSpec& r, const sim::WorldModel& m) {
+  if (!(m.path.length_m() >= kMinRouteLength_m)) {
+    char len[32];
+    std::snprintf(len, sizeof len, "%.1f", m.path.length_m());
+    ctx.Fail(rn, "route " + r.id + ": start and end are " + len + " m apart along the route (at least " +
+                     std::to_string(static_cast<int>(kMinRouteLength_m)) + " m; move the end further on)");
+  }
+  if (!(m.time_limit_s > 0.0 && m.time_limit_s <= sim::kMaxTimeLimit_s)) {
+    ctx.Fail(rn, "route " + r.id + ": time limit of " + std::to_string(m.time_limit_s) +
+                     " s is out of range (must be in (0, 86400] s; lower time_limit.seconds_per_m)");
   }
 }
 
@@ -229,7 +293,9 @@ const sim::RouteSpec* Suite::FindRoute(const std::string& id) const {
   return nullptr;
 }
 
-Suite LoadSuite(const std::string& path) {
+namespace {
+
+Suite ParseSuite(const std::string& path) {
   Ctx ctx{path};
   YAML::Node root;
   try {
@@ -245,7 +311,7 @@ Suite LoadSuite(const std::string& path) {
   suite.file = path;
   if (!root["suite"]) throw InputError(path + ":1: missing key 'suite' (the suite's name)");
   suite.name = ctx.Str(root["suite"], "suite");
-  if (root["description"]) suite.description = ctx.Str(root["description"], "description");
+  if (root["description"]) suite.description = ctx.As<std::string>(root["description"], "description", "a string");
 
   sim::RouteSpec defaults;
   if (root["defaults"]) {
@@ -268,6 +334,7 @@ Suite LoadSuite(const std::string& path) {
     r.source = ctx.At(rn);
     if (!rn["id"]) ctx.Fail(rn, "route: missing key 'id'");
     r.id = ctx.Str(rn["id"], "id");
+    CheckRouteId(ctx, rn["id"], r.id);
     if (!ids.insert(r.id).second) ctx.Fail(rn["id"], "id: route id '" + r.id + "' is used twice");
     r.source = ctx.At(rn) + ": route " + r.id;
     for (const auto& kv : rn) ParseSetting(ctx, kv.first.as<std::string>(), kv.second, &r);
@@ -296,10 +363,23 @@ Suite LoadSuite(const std::string& path) {
                                     f.to_edge + "' in map '" + r.map + "'");
       }
     }
-    sim::BuildWorldModel(r, net);  // validates edges, positions and reachability
+    // validates edges, positions and reachability
+    CheckBuiltRoute(ctx, rn, r, sim::BuildWorldModel(r, net));
     suite.routes.push_back(std::move(r));
   }
   return suite;
+}
+
+}  // namespace
+
+Suite LoadSuite(const std::string& path) {
+  try {
+    return ParseSuite(path);
+  } catch (const YAML::Exception& e) {
+    // anything else yaml-cpp refuses is the file's fault too (ParseSuite names the common cases)
+    throw InputError(path + ":" + (e.mark.line >= 0 ? std::to_string(e.mark.line + 1) : std::string("?")) +
+                     ": not a valid suite (" + Shown(e.msg) + ")");
+  }
 }
 
 }  // namespace roadschool::io

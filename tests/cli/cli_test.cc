@@ -74,6 +74,69 @@ TEST(Cli, BadInputExitsTwoWithOneLine) {
   }
 }
 
+// issue 27: a route id ../../escaped put eval's run log outside the output folder
+TEST(Cli, EvalAndCollectRefuseARouteIdThatIsAPath) {
+  const roadschool::testing::ScratchDir dir("cli_traversal");
+  const std::string suite = (dir / "a" / "b" / "s.yaml").string();
+  std::filesystem::create_directories(dir / "a" / "b");
+  std::ofstream(suite) << "suite: x\nroutes:\n  - id: ../../escaped\n    map: grid\n    start: {edge: W0A0}\n"
+                          "    end: {edge: B0B1}\n    time_limit: {policy: fixed, seconds: 1}\n";
+  const std::string out = (dir / "a" / "b" / "out").string();
+  for (const std::string& args : {"eval --suite " + suite + " --agent idle --out " + out + "/r.json",
+                                  "collect --suite " + suite + " --out " + out + "/data"}) {
+    const Result r = RunCli(args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.out;
+    EXPECT_EQ(r.out.find('\n'), r.out.size() - 1) << "one line: " << r.out;
+    EXPECT_NE(r.out.find("s.yaml:3: id: route id '../../escaped' is not a plain file name"), std::string::npos)
+        << r.out;
+  }
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
+    EXPECT_EQ(entry.path().filename().string().find("escaped"), std::string::npos) << entry.path();
+  }
+}
+
+// issue 27: a run log's header length 0xFFFFFFF0 allocated 4.3 GB, 0xFFFFFFFF gave std::bad_alloc
+// under a memory limit; under 2 GB of address space each is now the one-line error, exit 2
+TEST(Cli, RenderOfACorruptRunLogIsOneLineUnderAMemoryLimit) {
+  const roadschool::testing::ScratchDir dir("cli_render_bad");
+  const std::string header = "{\"suite_file\":\"" + Smoke() +
+                             "\",\"route\":\"grid_left\",\"repetition\":0,\"seed\":1,\"agent\":\"idle\","
+                             "\"map\":\"grid\",\"condition\":\"clear_noon\",\"dt_s\":0.05,"
+                             "\"vehicle_length_m\":4.5,\"vehicle_width_m\":1.9,\"route_length_m\":300.0,"
+                             "\"light_ids\":[]}";
+  const auto u32 = [](uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+  const std::string magic("RSLOG2\n\0", 8);
+  // a step: step and time, ten floats, then `fresh` new actors with this handle, and `actors` actors
+  const auto step = [&](uint32_t fresh, int32_t handle, uint32_t actors) {
+    std::string b(8 + 8 + 40, '\0');
+    b += u32(fresh);
+    if (fresh == 1) b += std::string(reinterpret_cast<const char*>(&handle), 4) + std::string(9, '\0');
+    b += u32(actors) + std::string(4, '\0');
+    return u32(static_cast<uint32_t>(b.size())) + b;
+  };
+  const std::pair<const char*, std::string> logs[] = {
+      {"header_fffffff0", magic + u32(0xFFFFFFF0u)},
+      {"header_ffffffff", magic + u32(0xFFFFFFFFu)},
+      {"step_fffffff0", magic + u32(static_cast<uint32_t>(header.size())) + header + u32(0xFFFFFFF0u)},
+      {"actors_ffffffff", magic + u32(static_cast<uint32_t>(header.size())) + header + step(0, 0, 0xFFFFFFFFu)},
+      {"handle_7fffffff", magic + u32(static_cast<uint32_t>(header.size())) + header + step(1, 0x7FFFFFFF, 1)},
+  };
+  for (const auto& [name, bytes] : logs) {
+    const std::string log = (dir / (std::string(name) + ".rslog")).string();
+    std::ofstream(log, std::ios::binary) << bytes;
+    const std::string cmd = "(ulimit -v 2000000; " + std::string(ROADSCHOOL_BINARY) + " render " + log + " --out " +
+                            (dir / "x.mp4").string() + ") 2>&1";
+    FILE* pipe = popen(cmd.c_str(), "r");
+    std::string out;
+    char buf[4096];
+    while (size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
+    const int code = WEXITSTATUS(pclose(pipe));
+    EXPECT_EQ(code, 2) << name << ": " << out;
+    EXPECT_EQ(out.find('\n'), out.size() - 1) << name << ": one line: " << out;
+    EXPECT_NE(out.find(log + ": the run log is truncated or corrupt"), std::string::npos) << name << ": " << out;
+  }
+}
+
 TEST(Cli, CollectRefusesBadAugmentationOptionsWithOneLine) {
   const auto out = std::filesystem::temp_directory_path() / ("roadschool_cli_collect_" + std::to_string(::getpid()));
   std::filesystem::remove_all(out);

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "roadschool/agents/builtin.h"
 #include "test_util.h"
@@ -244,6 +245,16 @@ TEST(Criteria, TimeoutFailsTheRoute) {
   ASSERT_EQ(o.count(EventType::kRouteTimeout), 1);
   EXPECT_GT(o.scores.route, 0.0);
   EXPECT_LT(o.scores.route, 100.0);
+}
+
+// issue 27: a NaN time limit made the comfort buffers' reserve throw (every route crashed); the
+// suite loader refuses it now, and the criteria stay safe for a model built in code
+TEST(Criteria, ANonFiniteTimeLimitDoesNotBreakTheCriteria) {
+  sim::WorldModel model = sim::BuildWorldModel(Route("grid", "A0B0", "B0C0"), Net("grid"));
+  for (double limit : {std::nan(""), std::numeric_limits<double>::infinity(), 1e308, -5.0}) {
+    model.time_limit_s = limit;
+    EXPECT_NO_THROW(Criteria{model}) << limit;
+  }
 }
 
 TEST(Criteria, MinimumSpeedIsRecordedNotScored) {

@@ -35,6 +35,8 @@ RouteRecord Record(int index, const std::string& name, double route, std::vector
   return r;
 }
 
+using roadschool::testing::ScratchDir;
+
 std::string Write(const fs::path& dir, const std::string& agent, std::vector<RouteRecord> records) {
   Results res;
   res.suite = "smoke";
@@ -105,6 +107,59 @@ TEST(Leaderboard, RefusesNoFilesAndBadFiles) {
   const fs::path bad = dir / "bad.json";
   std::ofstream(bad) << "{\"not\": \"results\"}";
   EXPECT_THROW(WriteLeaderboard({bad.string()}, "x", nullptr), InputError);
+}
+
+// issue 27: a partial file (1 of 3 routes) was ranked as if complete; raw HTML from names reached leaderboard.md
+TEST(Leaderboard, MarksPartialResultsAndEscapesNames) {
+  const ScratchDir dir("lb_partial");
+  Results partial;
+  partial.suite = "smoke";
+  partial.agent = "half<b>done</b>";
+  partial.track = "sensors";
+  partial.total = 3;  // 1 of 3 routes: entry_status Started
+  partial.records = {Record(0, "a", 100, {})};
+  const std::string partial_file = (dir / "partial.json").string();
+  WriteResults(partial_file, partial);
+  const std::string whole = Write(dir, "whole|*_x_*", {Record(0, "<script>a</script>", 100, {}),
+                                                       Record(1, "b", 100, {}), Record(2, "c", 50, {})});
+  std::string table;
+  const LeaderboardFiles f = WriteLeaderboard({partial_file, whole}, (dir / "board").string(), &table);
+  const std::string md = Slurp(f.markdown), html = Slurp(f.html);
+  // marked in both pages, with a note naming the file and its progress
+  EXPECT_NE(md.find("| 1 | whole\\|\\*\\_x\\_\\* | 83.33 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("half&lt;b&gt;done&lt;/b&gt; (incomplete) | 33.33 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("33.33\\* |"), std::string::npos) << md;
+  EXPECT_NE(md.find("partial.json): 1 of 3 routes"), std::string::npos) << md;
+  EXPECT_EQ(Count(md, "incomplete"), 2u) << md;  // the entry and the note; the whole run is not marked
+  EXPECT_EQ(md.find("<b>"), std::string::npos) << md;
+  EXPECT_EQ(md.find("|*_x_*"), std::string::npos) << md;
+  EXPECT_NE(html.find("<tr class=\"incomplete\">"), std::string::npos);
+  EXPECT_EQ(Count(html, "class=\"incomplete\""), 1u);
+  EXPECT_NE(html.find("(incomplete: 1 of 3 routes)"), std::string::npos);
+  EXPECT_NE(html.find("id=\"incomplete\""), std::string::npos);
+  EXPECT_EQ(html.find("<script>"), std::string::npos);
+  EXPECT_EQ(html.find("<b>done"), std::string::npos);
+}
+
+// issue 27: a score of 1e308 gave width="inf" in the SVG; now the file is refused when it loads
+TEST(Leaderboard, RefusesAScoreOutOfRangeNamingFileAndKey) {
+  const ScratchDir dir("lb_inf");
+  const std::string file = Write(dir, "inf", {Record(0, "a", 100, {})});
+  std::string text = Slurp(file);
+  const std::string key = "\"score_composed\": 100.0";
+  const size_t at = text.rfind(key);  // the record's (the global record comes first)
+  ASSERT_NE(at, std::string::npos) << text;
+  text.replace(at, key.size(), "\"score_composed\": 1e308");
+  std::ofstream(file) << text;
+  try {
+    WriteLeaderboard({file}, (dir / "board").string(), nullptr);
+    FAIL() << "1e308 was accepted";
+  } catch (const InputError& e) {
+    const std::string err = e.what();
+    EXPECT_NE(err.find(file), std::string::npos) << err;
+    EXPECT_NE(err.find("score_composed"), std::string::npos) << err;
+  }
+  EXPECT_FALSE(fs::exists(dir / "board" / "index.html"));
 }
 
 }  // namespace

@@ -289,5 +289,15 @@ TEST(Eval, RunsEveryRouteAtAChosenDensity) {
   }
 }
 
+// issue 27: with seconds: 1e308 (or NaN) a hanging agent's worker was never killed
+TEST(Eval, TheRouteWallLimitIsBoundedWhateverTheSuiteSays) {
+  const double bound = 60.0 + 2.0 * sim::kMaxTimeLimit_s;
+  EXPECT_DOUBLE_EQ(RouteWallLimit_s(0.0, 20.0), 100.0);
+  EXPECT_DOUBLE_EQ(RouteWallLimit_s(0.0, 1e308), bound);
+  EXPECT_DOUBLE_EQ(RouteWallLimit_s(0.0, std::numeric_limits<double>::infinity()), bound);
+  EXPECT_DOUBLE_EQ(RouteWallLimit_s(0.0, std::nan("")), bound);
+  EXPECT_DOUBLE_EQ(RouteWallLimit_s(5.0, 1e308), 5.0);  // --route-timeout wins
+}
+
 }  // namespace
 }  // namespace roadschool::eval

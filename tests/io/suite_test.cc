@@ -81,9 +81,19 @@ routes:
   EXPECT_EQ(s.routes[1].time_limit.fixed_s, 60.0);
 }
 
+// one route on grid (lines: 3 id, 4 map, then the extra lines, then start and end)
+std::string R(const std::string& extra, const std::string& start = "{edge: A0B0}",
+              const std::string& end = "{edge: B1C1}") {
+  return "suite: t\nroutes:\n  - id: a\n    map: grid\n" + extra + "    start: " + start + "\n    end: " + end + "\n";
+}
+// the same route with another id (line 3)
+std::string Id(const std::string& id) {
+  return "suite: t\nroutes:\n  - id: " + id + "\n    map: grid\n    start: {edge: A0B0}\n    end: {edge: B1C1}\n";
+}
+
 struct BadCase {
   const char* name;
-  const char* text;
+  std::string text;
   const char* line;     // "file:LINE" expected in the message
   const char* mention;  // a word the message must name (the key or value)
 };
@@ -121,6 +131,39 @@ INSTANTIATE_TEST_SUITE_P(
                                 "  - {id: a, map: grid, start: {edge: A0B0}, end: {edge: B1C1}}\n", "4", "twice"},
         BadCase{"bad_place", "suite: t\nroutes:\n  - id: a\n    map: grid\n    start: {pos: 3}\n"
                              "    end: {edge: B1C1}\n", "5", "start"},
+        // route ids name files: plain file names only (issue 27: ../../escaped wrote outside --out)
+        BadCase{"id_traversal", Id("../../escaped"), "3", "not a plain file name"},
+        BadCase{"id_slash", Id("a/b"), "3", "letters, digits"},
+        BadCase{"id_backslash", Id("'a\\\\b'"), "3", "not a plain file name"},
+        BadCase{"id_empty", Id("\"\""), "3", "empty"},
+        BadCase{"id_leading_dot", Id(".hidden"), "3", "not starting with '.'"},
+        BadCase{"id_control", Id("\"a\\tb\""), "3", "control character"},
+        BadCase{"id_space", Id("'a b'"), "3", "not a plain file name"},
+        // every number finite and in range (issue 27: pos .nan crashed SUMO, seconds .nan every route)
+        BadCase{"pos_nan", R("", "{edge: A0B0, pos: .nan}"), "5", "start.pos"},
+        BadCase{"pos_inf", R("", "{edge: A0B0}", "{edge: B1C1, pos: .inf}"), "6", "end.pos"},
+        BadCase{"pos_negative", R("", "{edge: A0B0, pos: -1}"), "5", "start.pos"},
+        BadCase{"pos_beyond_edge", R("", "{edge: A0B0}", "{edge: B1C1, pos: 5000}"), "6", "beyond the end"},
+        BadCase{"x_nan", R("", "{x: .nan, y: 0}"), "5", "start.x"},
+        BadCase{"y_huge", R("", "{edge: A0B0}", "{x: 0, y: 1e300}"), "6", "end.y"},
+        BadCase{"seconds_nan", R("    time_limit: {policy: fixed, seconds: .nan}\n"), "5", "time_limit.seconds"},
+        BadCase{"seconds_huge", R("    time_limit: {policy: fixed, seconds: 1e308}\n"), "5", "86400"},
+        BadCase{"seconds_per_m_inf", R("    time_limit: {seconds_per_m: .inf}\n"), "5", "seconds_per_m"},
+        BadCase{"seconds_per_m_total", R("    time_limit: {seconds_per_m: 99, initial_s: 86000}\n"), "3", "time limit"},
+        BadCase{"initial_nan", R("    time_limit: {initial_s: .nan}\n"), "5", "initial_s"},
+        BadCase{"per_hour_nan", R("    traffic: {flows: [{from: A0B0, to: B1C1, per_hour: .nan}]}\n"), "5", "per_hour"},
+        BadCase{"vehicles_huge", R("    traffic: {vehicles: 100000000}\n"), "5", "traffic.vehicles"},
+        BadCase{"pedestrians_huge", R("    pedestrians: 99999999999\n"), "5", "pedestrians"},
+        BadCase{"seed_negative", R("    seed: -3\n"), "5", "seed"},
+        BadCase{"seed_too_big", R("    seed: 99999999999999999999999\n"), "5", "seed"},
+        // odd suites (issue 27: the last of two keys won; a 1 m route scored Perfect)
+        BadCase{"duplicate_key", R("    map: suburb\n"), "5", "'map' is given twice in route"},
+        BadCase{"duplicate_top_key", "suite: t\nsuite: u\nroutes: []\n", "2", "'suite' is given twice"},
+        BadCase{"duplicate_place_key", R("", "{edge: A0B0, edge: B1C1}"), "5", "'edge' is given twice in start"},
+        BadCase{"duplicate_flow_key", R("    traffic: {flows: [{from: A0B0, to: B1C1, to: A0B0, per_hour: 60}]}\n"), "5", "'to' is given twice"},
+        BadCase{"short_route", R("", "{edge: A0B0, pos: 10}", "{edge: A0B0, pos: 15}"), "3", "route a: start and end are 5.0 m apart"},
+        BadCase{"key_not_a_word", "suite: t\n? [a, b]\n: c\nroutes: []\n", "2", "plain word"},
+        BadCase{"map_control", "suite: t\nroutes:\n  - id: a\n    map: \"gr\\nid\"\n    start: {edge: A0B0}\n    end: {edge: B1C1}\n", "4", "control character"},
         BadCase{"bad_yaml", "suite: t\nroutes: [\n", "3", "YAML"}),
     [](const auto& info) { return std::string(info.param.name); });
 

@@ -56,11 +56,13 @@ struct Results {
   int total = 0;            // routes x repetitions in the whole run (all shards)
   std::vector<RouteRecord> records;  // sorted by index
   std::string config_json;  // the resolved run config, as JSON text
+  std::string entry_status; // as read from a file (Finished | Started | Crashed); ToJson derives its own
 };
 
 /// The Leaderboard's JSON of these results (records sorted, global record computed).
 std::string ToJson(const Results& results);
-/// Reads a results file written by ToJson; throws InputError naming the file.
+/// Reads a results file written by ToJson; throws InputError naming the file
+/// (and the record and key for a value that is not finite or out of range).
 Results ReadResults(const std::string& path);
 /// Writes atomically: a temporary file, then rename.
 void WriteResults(const std::string& path, const Results& results);

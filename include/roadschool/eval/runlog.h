@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "roadschool/eval/criteria.h"
@@ -71,15 +72,18 @@ class RunLogReader {
   bool Next(RunLogStep* step);
 
  private:
+  void ReadHeader();
   void Get(void* p, size_t n);
+  InputError Corrupt(const std::string& what) const;
   std::string path_;
   std::FILE* f_ = nullptr;
+  uint64_t left_ = 0;  // bytes of the file not read yet: bounds every length read from it
   RunLogHeader header_;
   struct Footprint {
     ActorKind kind = ActorKind::kVehicle;
     double length_m = 0, width_m = 0;
   };
-  std::vector<Footprint> footprints_;  // by handle
+  std::unordered_map<int32_t, Footprint> footprints_;  // by handle (a map: a handle is not a size to allocate)
 };
 
 }  // namespace roadschool::eval

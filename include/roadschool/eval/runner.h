@@ -57,6 +57,11 @@ struct EvalOptions {
 /// The routes of a run in this shard: (index, route index, repetition).
 std::vector<RouteRun> PlanRuns(int routes, int repetitions, int shard_index, int shard_count);
 
+/// The wall-clock limit of one route's worker: `option_s` (--route-timeout) if
+/// > 0, else 60 s + 2 x the simulated limit, bounded by 60 s + 2 x
+/// sim::kMaxTimeLimit_s whatever the limit (NaN and inf included).
+double RouteWallLimit_s(double option_s, double time_limit_s);
+
 /// Runs the evaluation; progress lines go to `log`. Returns the exit code.
 int RunEval(const EvalOptions& options, std::ostream& log);
 

@@ -19,6 +19,10 @@ struct Place {
   std::string source;    // "file:line: key" where it is given, for messages
 };
 
+/// The longest simulated time limit a suite may give a route (one day); the
+/// suite loader refuses more, and eval's wall-clock limit is bounded by it.
+inline constexpr double kMaxTimeLimit_s = 86400.0;
+
 /// How long a route may take.
 struct TimeLimit {
   /// "leaderboard": seconds_per_m * length + initial_s, as the CARLA
