@@ -22,7 +22,10 @@ roadschool_test(cli_test cli/cli_test.cc cli/kernels_test.cc)
 roadschool_test(planner_test planner/teacher_test.cc)
 roadschool_test(learn_test learn/dataset_test.cc learn/collect_test.cc learn/student_test.cc learn/determinism_test.cc)
 target_link_libraries(learn_test PRIVATE roadschool_learn)
-roadschool_test(eval_test eval/criteria_test.cc eval/runner_test.cc eval/leaderboard_test.cc)
+roadschool_test(eval_test eval/criteria_test.cc eval/runner_test.cc eval/leaderboard_test.cc
+                eval/runlog_test.cc eval/results_test.cc)
+# the readers of user files, fuzzed (a few seconds here; longer with make fuzz: FUZZ_SECONDS per target)
+roadschool_test(fuzz_test fuzz/fuzz_test.cc)
 roadschool_test(render_test render/render_test.cc render/geometry_test.cc render/media_test.cc)
 
 # the worker pool: links the core module alone

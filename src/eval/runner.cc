@@ -169,10 +169,13 @@ std::vector<RouteRun> PlanRuns(int routes, int repetitions, int shard_index, int
   return runs;
 }
 
-namespace {
+double RouteWallLimit_s(double option_s, double time_limit_s) {
+  if (option_s > 0) return option_s;
+  // fmin: a NaN limit gives the bound too
+  return std::fmin(60.0 + 2.0 * time_limit_s, 60.0 + 2.0 * sim::kMaxTimeLimit_s);
+}
 
-// a route's wall-clock limit never exceeds this, whatever the suite says
-constexpr double kMaxRouteWall_s = 6 * 3600.0;
+namespace {
 
 std::string Clock(double seconds) {
   const long s = std::lround(std::max(0.0, seconds));
@@ -363,8 +366,7 @@ Task WorkerTask(const EvalRun& run, int todo_index) {
   if (!r.traffic.empty()) t.argv.insert(t.argv.end(), {"--traffic", r.traffic});
   if (!r.video.empty()) t.argv.insert(t.argv.end(), {"--video", r.video});
   t.env = {"OPENBLAS_NUM_THREADS=1", "LP_NUM_THREADS=0", "OMP_NUM_THREADS=1"};
-  const double limit = o.route_wall_limit_s > 0 ? o.route_wall_limit_s : 60.0 + 2.0 * m.time_limit_s;
-  t.wall_limit_s = std::isfinite(limit) ? std::min(limit, kMaxRouteWall_s) : kMaxRouteWall_s;
+  t.wall_limit_s = RouteWallLimit_s(o.route_wall_limit_s, m.time_limit_s);
   t.outputs = {record, r.run_log};
   return t;
 }

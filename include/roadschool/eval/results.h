@@ -62,11 +62,13 @@ struct Results {
   std::vector<int> shards = {0};    // the shards whose routes this file holds (all 0..N-1 once merged)
   int run_total = 0;                // routes x repetitions of the whole run, all shards (0: = total)
   std::string fingerprint_json;     // what decides a route's outcome: {"hash", "parts"} ("": unknown)
+  std::string entry_status; // as read from a file (Finished | Started | Crashed); ToJson derives its own
 };
 
 /// The Leaderboard's JSON of these results (records sorted, global record computed).
 std::string ToJson(const Results& results);
-/// Reads a results file written by ToJson; throws InputError naming the file.
+/// Reads a results file written by ToJson; throws InputError naming the file
+/// (and the record and key for a value that is not finite or out of range).
 Results ReadResults(const std::string& path);
 /// Writes atomically: a temporary file, then rename (the temporary is removed if that fails).
 void WriteResults(const std::string& path, const Results& results);
