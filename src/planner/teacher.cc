@@ -486,8 +486,8 @@ TeacherOutput Teacher::Plan(const sim::WorldState& s) {
     if (!hold && ego_s + d > path.length_m()) {
       // past the route's end: straight on along its last heading
       double end_heading;
-      p = path.PointAt(path.length_m(), &end_heading) +
-          (ego_s + d - path.length_m()) * Vec2{std::cos(end_heading), std::sin(end_heading)};
+      const Vec2 last = path.PointAt(path.length_m(), &end_heading);  // sets end_heading: before it is read
+      p = last + (ego_s + d - path.length_m()) * Vec2{std::cos(end_heading), std::sin(end_heading)};
     }
     centreline_.push_back(s.ego.pose.ToBody(p));
   }

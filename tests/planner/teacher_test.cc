@@ -327,6 +327,22 @@ TEST(Teacher, StopsBehindACarStandingJustPastTheRouteEnd) {
   EXPECT_LT(k.state.ego.speed_mps, 0.05);
 }
 
+// past the route's end the path goes on straight along its last heading: at the end of a
+// straight lane, aligned with it, the teacher steers straight (the heading there was once read
+// before the call that sets it: the first point past the end pointed elsewhere, smoke grid_left)
+TEST(Teacher, SteersStraightOnPastTheRouteEnd) {
+  const sim::WorldModel m = sim::BuildWorldModel(Route("grid", "W0A0", "B0B1"), Net("grid"));
+  Kinematic k(m, 2.5);
+  k.state.route_s_m = m.path.length_m() - 2.8;
+  double heading;
+  const Vec2 p = m.path.PointAt(k.state.route_s_m, &heading);
+  double end_heading;
+  m.path.PointAt(m.path.length_m(), &end_heading);
+  ASSERT_NEAR(heading, end_heading, 1e-9) << "the route's last metres are straight";
+  k.state.ego.pose = {p.x, p.y, heading};
+  EXPECT_LT(std::abs(k.teacher.Plan(k.state).controls.steer), 1e-3);
+}
+
 // held on its lane by a car beside it on the target lane, past the point where the route's
 // path has moved over: the teacher keeps steering along its own lane (it once followed the path
 // there and cut into the car: SUMO's OpenStreetMap network, osm_c)
