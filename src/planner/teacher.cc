@@ -43,7 +43,6 @@ const char* ReasonName(Reason r) {
   }
   return "?";
 }
-
 Teacher::Teacher(const sim::WorldModel& model, TeacherConfig config) : model_(model), config_(config) {
   const map::RoadNetwork& net = *model.net;
   const auto& junctions = model.path.junctions();
@@ -91,25 +90,25 @@ double Teacher::SpeedLimitAhead(double ego_s, double v, Reason* reason) const {
   // the accel that meets every lower speed ahead (limits of lanes, curvature) in time
   const map::LanePath& path = model_.path;
   const auto& lanes = model_.net->lanes();
-  const double horizon = v * v / (2.0 * config_.decel_comfort_mps2) + 15.0;
+  const double horizon = v * v / (2.0 * config_.decel_comfort_mps2) + config_.limit_horizon_margin_m;
   double accel = kInf;
   *reason = Reason::kFreeRoad;
   const double v_here = config_.speed_fraction * lanes[path.SegmentAt(ego_s).lane].speed_mps;
   accel = std::min(accel, longitudinal_.TowardSpeed(v_here, v, config_.accel_max_mps2, config_.decel_comfort_mps2));
-  for (double d = 2.0; d <= horizon; d += 2.0) {
+  for (double d = config_.limit_step_m; d <= horizon; d += config_.limit_step_m) {
     const double s = ego_s + d;
     if (s > path.length_m()) break;
     double v_lim = config_.speed_fraction * lanes[path.SegmentAt(s).lane].speed_mps;
-    // curvature of the lane itself (a lane change's blend is no curve), three points 3 m apart
+    // curvature of the lane itself (a lane change's blend is no curve), from three points a chord apart
     const map::PathSegment& seg = path.SegmentAt(s);
     const map::Lane& lane = lanes[seg.lane];
-    const double ls = seg.LaneS(s);
-    const Vec2 p0 = lane.PointAt(ls - 3.0), p1 = lane.PointAt(ls), p2 = lane.PointAt(ls + 3.0);
+    const double ls = seg.LaneS(s), chord = config_.curvature_chord_m;
+    const Vec2 p0 = lane.PointAt(ls - chord), p1 = lane.PointAt(ls), p2 = lane.PointAt(ls + chord);
     const double area2 = std::abs(Cross(p1 - p0, p2 - p0));
     const double abc = Norm(p1 - p0) * Norm(p2 - p1) * Norm(p2 - p0);
     const double curvature = abc > 1e-6 ? 2.0 * area2 / abc : 0.0;
     bool curve = false;
-    if (curvature > 1e-3) {
+    if (curvature > config_.curve_min_curvature_per_m) {
       const double v_curve = std::sqrt(config_.lat_accel_max_mps2 / curvature);
       if (v_curve < v_lim) v_lim = v_curve, curve = true;
     }
@@ -129,13 +128,16 @@ bool Teacher::GapOnLane(int lane, const sim::WorldState& s) const {
     if (a.lane != lane || a.kind != ActorKind::kVehicle) continue;
     const Vec2 b = s.ego.pose.ToBody(a.pose.Position());
     const double half = 0.5 * (len + a.length_m);
-    if (std::abs(b.x) < half + 2.0) return false;  // beside us
+    if (std::abs(b.x) < half + config_.gap_beside_m) return false;  // beside us
     if (b.x < 0.0) {
       const double gap = -b.x - half, closing = a.speed_mps - v;
-      if (gap < std::max(5.0, 0.8 * a.speed_mps) || (closing > 0.0 && gap / closing < 3.0)) return false;
+      if (gap < std::max(config_.gap_behind_min_m, config_.gap_behind_s * a.speed_mps) ||
+          (closing > 0.0 && gap / closing < config_.gap_closing_s)) {
+        return false;
+      }
     } else {
       const double gap = b.x - half;
-      if (gap < std::max(4.0, 0.5 * v)) return false;
+      if (gap < std::max(config_.gap_ahead_min_m, config_.gap_ahead_s * v)) return false;
     }
   }
   return true;
@@ -149,201 +151,296 @@ bool Teacher::FoesComing(size_t i, const sim::WorldState& s) const {
   const double v = std::max(0.0, s.ego.speed_mps), a_max = config_.accel_max_mps2;
   const double clear_m = j.exit_s_m - (s.route_s_m + 0.5 * model_.vehicle.length_m) + model_.vehicle.length_m;
   const double clear_s = (-v + std::sqrt(v * v + 2.0 * a_max * std::max(clear_m, 0.0))) / a_max;
-  const double horizon_s = std::max(config_.yield_horizon_s, clear_s + 2.0);
+  const double horizon_s = std::max(config_.yield_horizon_s, clear_s + config_.yield_clear_margin_s);
   const auto& lanes = model_.net->lanes();
   for (const Actor& a : s.actors) {
     if (a.kind != ActorKind::kVehicle || a.lane < 0) continue;
     if (!std::binary_search(foes.begin(), foes.end(), a.lane)) continue;
     const map::Lane& lane = lanes[a.lane];
     if (model_.net->edges()[lane.edge].function == map::EdgeFunction::kInternal) {
-      if (a.speed_mps > 0.3) return true;  // crossing our link now
+      if (a.speed_mps > config_.moving_mps) return true;  // crossing our link now
       continue;
     }
     const double to_line = lane.length_m - lane.Project(a.pose.Position()) - 0.5 * a.length_m;
-    if (a.speed_mps > 1.0 && to_line / a.speed_mps < horizon_s) return true;
+    if (a.speed_mps > config_.foe_timed_mps && to_line / a.speed_mps < horizon_s) return true;
     // one pulling away from its own stop line is on its way in
-    if (a.speed_mps > 0.3 && to_line < 6.0) return true;
+    if (a.speed_mps > config_.moving_mps && to_line < config_.foe_pulling_away_m) return true;
   }
   return false;
 }
 
-TeacherOutput Teacher::Plan(const sim::WorldState& s) {
-  const map::LanePath& path = model_.path;
-  const vehicle::VehicleParams& car = model_.vehicle;
-  const double v = std::max(0.0, s.ego.speed_mps);
-  const double ego_s = s.route_s_m;
-  const double front_s = ego_s + 0.5 * car.length_m;
-  const double v0 = std::max(1.0, config_.speed_fraction * model_.net->lanes()[path.SegmentAt(ego_s).lane].speed_mps);
-  const double dt = model_.dt_s;
+// ---------------------------------------------------------------- one plan
 
-  // what lies ahead and matters: at least the comfortable stopping distance
-  const double horizon = std::max(config_.horizon_m, v * v / (2.0 * config_.decel_comfort_mps2) + 30.0);
+// what the steps of one Plan call share
+struct Teacher::Frame {
+  explicit Frame(const sim::WorldState& state) : s(state) {}
+  const sim::WorldState& s;
+  double v = 0.0;                            // [m/s] our speed, >= 0
+  double ego_s = 0.0;                        // [m] our centre along the route
+  double front_s = 0.0;                      // [m] our front bumper along the route
+  double v0 = 0.0;                           // [m/s] the desired speed here
+  double horizon = 0.0;                      // [m] what lies ahead and matters
+  bool creeping = false;                     // creeping out of a deadlock
+  Vec2 ego;                                  // [m] our centre, map frame
+  Vec2 end, end_dir;                         // the route's end point and its heading there
+  Constraint best{kInf, Reason::kFreeRoad};  // the most restrictive constraint so far
+  // the lane change under way or next, and whether we keep to our lane for want of a gap
+  const map::LaneChange* change = nullptr;
+  bool hold = false;
+  double from_lane_s = 0.0;  // [m] our position along the lane we change from
 
-  // deadlock: stopped this long behind something that does not move either
-  const bool creeping = creep_s_ > 0.0;
-  Constraint best{kInf, Reason::kFreeRoad};
-  const auto consider = [&](double accel, Reason reason) {
+  void Consider(double accel, Reason reason) {
     if (accel < best.accel) best = {accel, reason};
-  };
-  // crossings are keep-clear zones: a stop that would leave the bumper on one
-  // we have not entered yet moves back to before it
-  const auto keep_clear = [&](double line_s) {
-    const auto zone = [&](double start, double end) {
-      const double rest = line_s - config_.stop_gap_m;
-      if (rest > start && rest < end && front_s < start - 0.3) line_s = start - 0.3 + config_.stop_gap_m;
-    };
-    for (int pass = 0; pass < 2; ++pass) {
-      for (const map::CrossingOnPath& e : path.crossings()) {
-        const double half_w = 0.5 * model_.net->lanes()[e.crossing_lane].width_m;
-        zone(e.s_m - half_w - 0.5, e.s_m + half_w + 0.5);
-      }
-      // junctions too: do not block the box (the whole car must fit past its exit)
-      for (const map::JunctionEntry& j : path.junctions()) {
-        if (j.exit_s_m - j.s_m > 3.0) zone(j.s_m, j.exit_s_m + car.length_m);
+  }
+};
+
+TeacherOutput Teacher::Plan(const sim::WorldState& s) {
+  Frame f = Begin(s);
+  ConsiderLimits(f);                                    // speed limits, curves, the route's end
+  MarkKerbWaits(f);                                     // crossings whose pedestrians wait at the kerb
+  for (const Actor& a : s.actors) ConsiderActor(f, a);  // in our corridor, or forecast to enter it
+  ConsiderJunctions(f);                                 // lights, stop signs, yielding
+  ConsiderCrossings(f);                                 // pedestrians on the crossings ahead
+  UpdateDeadlock(f);                                    // creep out of one
+  HoldLaneChange(f);                                    // keep to our lane until the next has a gap
+
+  TeacherOutput out;
+  out.reason = f.best.reason;
+  out.target_accel_mps2 = std::clamp(f.best.accel, -config_.decel_max_mps2, config_.accel_max_mps2);
+  Steer(f, &out);
+  PlanTrajectory(f, &out);
+  return out;
+}
+
+Teacher::Frame Teacher::Begin(const sim::WorldState& s) const {
+  const map::LanePath& path = model_.path;
+  Frame f(s);
+  f.v = std::max(0.0, s.ego.speed_mps);
+  f.ego_s = s.route_s_m;
+  f.front_s = f.ego_s + 0.5 * model_.vehicle.length_m;
+  f.v0 = std::max(config_.min_desired_speed_mps,
+                  config_.speed_fraction * model_.net->lanes()[path.SegmentAt(f.ego_s).lane].speed_mps);
+  // what lies ahead and matters: at least the comfortable stopping distance
+  f.horizon =
+      std::max(config_.horizon_m, f.v * f.v / (2.0 * config_.decel_comfort_mps2) + config_.horizon_margin_m);
+  // deadlock: stopped this long behind something that does not move either
+  f.creeping = creep_s_ > 0.0;
+  f.ego = s.ego.pose.Position();
+  double end_heading;
+  f.end = path.PointAt(path.length_m(), &end_heading);
+  f.end_dir = Vec2{std::cos(end_heading), std::sin(end_heading)};
+  return f;
+}
+
+// moves a stop out of a keep-clear zone [start, end] of the path: a stop whose rest position
+// (the line less the stop gap) falls inside one the bumper has not reached, by back_m, moves to
+// back_m before it (the keep-clear rule: crossings and junction boxes are not stood on)
+double Teacher::BeforeZone(double line_s, double front_s, double start, double end, double back_m) const {
+  const double rest = line_s - config_.stop_gap_m;
+  if (rest > start && rest < end && front_s < start - back_m) line_s = start - back_m + config_.stop_gap_m;
+  return line_s;
+}
+
+void Teacher::CrossingZone(const map::CrossingOnPath& e, double* start, double* end) const {
+  const double half_w = 0.5 * model_.net->lanes()[e.crossing_lane].width_m;
+  *start = e.s_m - half_w - config_.crossing_zone_margin_m;
+  *end = e.s_m + half_w + config_.crossing_zone_margin_m;
+}
+
+double Teacher::KeepClear(const Frame& f, double line_s) const {
+  const map::LanePath& path = model_.path;
+  for (int pass = 0; pass < 2; ++pass) {
+    for (const map::CrossingOnPath& e : path.crossings()) {
+      double start, end;
+      CrossingZone(e, &start, &end);
+      line_s = BeforeZone(line_s, f.front_s, start, end, config_.keep_clear_back_m);
+    }
+    // junctions too: do not block the box (the whole car must fit past its exit)
+    for (const map::JunctionEntry& j : path.junctions()) {
+      if (j.exit_s_m - j.s_m > config_.junction_box_min_m) {
+        line_s = BeforeZone(line_s, f.front_s, j.s_m, j.exit_s_m + model_.vehicle.length_m,
+                            config_.keep_clear_back_m);
       }
     }
-    return line_s;
-  };
-  const auto stop_at = [&](double line_s, Reason reason) {
-    consider(Idm(v, v0, keep_clear(line_s) - front_s, 0.0, config_.stop_gap_m), reason);
-  };
+  }
+  return line_s;
+}
 
+void Teacher::StopAt(Frame& f, double line_s, Reason reason) const {
+  f.Consider(Idm(f.v, f.v0, KeepClear(f, line_s) - f.front_s, 0.0, config_.stop_gap_m), reason);
+}
+
+// where a point lies along our path, and how far across; past the route's end, along its
+// straight continuation (a car standing just beyond the end is still ahead of us, not beside)
+double Teacher::Project(const Frame& f, Vec2 p, double* lat) const {
+  const map::LanePath& path = model_.path;
+  double dist;
+  const double sp =
+      path.ProjectWindow(p, f.ego_s - config_.project_behind_m, f.ego_s + config_.horizon_m, lat, &dist);
+  const double beyond = Dot(p - f.end, f.end_dir);
+  if (sp < path.length_m() - 1e-6 || beyond <= 0.0) return sp;
+  *lat = Cross(f.end_dir, p - f.end);
+  return path.length_m() + beyond;
+}
+
+// on a bridge above our path where it would meet us, or on the road under our bridge: it never does
+bool Teacher::OtherLevel(const Actor& a, double path_s) const {
+  return model_.net->has_elevation() &&
+         std::abs(a.z_m - model_.path.ZAt(*model_.net, path_s)) > kLevelSeparation_m;
+}
+
+// a pedestrian on a sidewalk or walking area (not on a crossing, not on the road)
+bool Teacher::Kerbside(const Actor& a) const {
   const auto& lanes = model_.net->lanes();
+  return a.kind == ActorKind::kPedestrian && a.lane >= 0 && !lanes[a.lane].allows_car &&
+         model_.net->edges()[lanes[a.lane].edge].function != map::EdgeFunction::kCrossing;
+}
 
-  // speed limits and curves
-  Reason limit_reason = Reason::kFreeRoad;
-  const double limit_accel = SpeedLimitAhead(ego_s, v, &limit_reason);
-  consider(limit_accel, limit_reason);
-
-  // the route's end: stop just past it, so the route completes
-  if (path.length_m() - ego_s < horizon) stop_at(path.length_m() + 0.5 * car.length_m + 1.5, Reason::kRouteEnd);
-
-  // actors in the ego's corridor now, or predicted to enter it
-  const Vec2 ego = s.ego.pose.Position();
-  // on a bridge above our path where it would meet us, or on the road under our bridge: it never does
-  const bool levels = model_.net->has_elevation();
-  const auto other_level = [&](const Actor& a, double path_s) {
-    return levels && std::abs(a.z_m - path.ZAt(*model_.net, path_s)) > kLevelSeparation_m;
-  };
-  // a signalled crossing at red for its pedestrians: those at the kerb wait for their green
-  // (SUMO's pedestrians keep to their lights), so only someone already on it counts, unless the
-  // light may turn before we are over it (pulling away at 1.5 m/s^2, 2 s to spare)
-  std::vector<char>& kerb_waits_at = kerb_waits_;
-  kerb_waits_at.assign(path.crossings().size(), 0);
+// one whose forecast meets our path at a crossing whose pedestrians wait: it stops at the kerb
+bool Teacher::StopsAtKerb(const Actor& a, double path_s) const {
+  if (!Kerbside(a)) return false;
+  const map::LanePath& path = model_.path;
+  const auto& lanes = model_.net->lanes();
   for (size_t k = 0; k < path.crossings().size(); ++k) {
     const map::CrossingOnPath& c = path.crossings()[k];
-    if (c.tl.empty() || c.s_m < ego_s - car.length_m || c.s_m > front_s + 60.0) continue;
+    if (kerb_waits_[k] &&
+        std::abs(path_s - c.s_m) < 0.5 * lanes[c.crossing_lane].width_m + config_.kerb_stop_m) {
+      return true;
+    }
+  }
+  return false;
+}
+
+void Teacher::ConsiderLimits(Frame& f) const {
+  // speed limits and curves
+  Reason limit_reason = Reason::kFreeRoad;
+  const double limit_accel = SpeedLimitAhead(f.ego_s, f.v, &limit_reason);
+  f.Consider(limit_accel, limit_reason);
+  // the route's end: stop just past it, so the route completes
+  const map::LanePath& path = model_.path;
+  if (path.length_m() - f.ego_s < f.horizon) {
+    StopAt(f, path.length_m() + 0.5 * model_.vehicle.length_m + config_.route_end_overrun_m,
+           Reason::kRouteEnd);
+  }
+}
+
+void Teacher::MarkKerbWaits(const Frame& f) {
+  // a signalled crossing at red for its pedestrians: those at the kerb wait for their green
+  // (SUMO's pedestrians keep to their lights), so only someone already on it counts, unless the
+  // light may turn before we are over it (pulling away at pull_away_mps2, kerb_spare_s to spare)
+  const map::LanePath& path = model_.path;
+  const auto& lanes = model_.net->lanes();
+  const vehicle::VehicleParams& car = model_.vehicle;
+  const sim::WorldState& s = f.s;
+  const double v = f.v, ego_s = f.ego_s, front_s = f.front_s;
+  kerb_waits_.assign(path.crossings().size(), 0);
+  for (size_t k = 0; k < path.crossings().size(); ++k) {
+    const map::CrossingOnPath& c = path.crossings()[k];
+    if (c.tl.empty() || c.s_m < ego_s - car.length_m || c.s_m > front_s + config_.kerb_horizon_m) continue;
     const char walk = sim::LinkState(s.lights, c.tl, c.link_index);
     if (walk != 'r' && walk != 'u') continue;
     for (const LightState& l : s.lights) {
       if (l.id != c.tl) continue;
-      const double over_m = std::max(0.0, c.s_m + 0.5 * lanes[c.crossing_lane].width_m + car.length_m - front_s);
-      const double over_s = (std::sqrt(v * v + 2.0 * 1.5 * over_m) - v) / 1.5;
-      kerb_waits_at[k] = l.next_switch_s - s.time_s > over_s + 2.0;
+      const double over_m =
+          std::max(0.0, c.s_m + 0.5 * lanes[c.crossing_lane].width_m + car.length_m - front_s);
+      const double over_s =
+          (std::sqrt(v * v + 2.0 * config_.pull_away_mps2 * over_m) - v) / config_.pull_away_mps2;
+      kerb_waits_[k] = l.next_switch_s - s.time_s > over_s + config_.kerb_spare_s;
     }
   }
-  // a pedestrian on a sidewalk or walking area (not on a crossing, not on the road)
-  const auto kerbside = [&](const Actor& a) {
-    return a.kind == ActorKind::kPedestrian && a.lane >= 0 && !lanes[a.lane].allows_car &&
-           model_.net->edges()[lanes[a.lane].edge].function != map::EdgeFunction::kCrossing;
-  };
-  // one whose forecast meets our path at one of those crossings: it stops at the kerb
-  const auto stops_at_kerb = [&](const Actor& a, double path_s) {
-    if (!kerbside(a)) return false;
-    for (size_t k = 0; k < path.crossings().size(); ++k) {
-      const map::CrossingOnPath& c = path.crossings()[k];
-      if (kerb_waits_at[k] && std::abs(path_s - c.s_m) < 0.5 * lanes[c.crossing_lane].width_m + 1.5) return true;
-    }
-    return false;
-  };
-  // where a point lies along our path, and how far across; past the route's end, along its
-  // straight continuation (a car standing just beyond the end is still ahead of us, not beside)
-  double end_heading;
-  const Vec2 end = path.PointAt(path.length_m(), &end_heading);
-  const Vec2 end_dir{std::cos(end_heading), std::sin(end_heading)};
-  const auto project = [&](Vec2 p, double* lat) {
-    double dist;
-    const double sp = path.ProjectWindow(p, ego_s - 5.0, ego_s + config_.horizon_m, lat, &dist);
-    const double beyond = Dot(p - end, end_dir);
-    if (sp < path.length_m() - 1e-6 || beyond <= 0.0) return sp;
-    *lat = Cross(end_dir, p - end);
-    return path.length_m() + beyond;
-  };
-  for (const Actor& a : s.actors) {
-    const Vec2 d = a.pose.Position() - ego;
-    if (Dot(d, d) > config_.horizon_m * config_.horizon_m) continue;
-    if (s.ego.pose.ToBody(a.pose.Position()).x < -2.0) continue;  // behind us
-    double lat;
-    const double sa = project(a.pose.Position(), &lat);
-    if (other_level(a, sa)) continue;
-    double path_heading;
-    path.PointAt(sa, &path_heading);
-    // the actor's footprint across and along the path, as it is turned
-    const double rel = WrapAngle(a.pose.yaw_rad - path_heading);
-    const double across = 0.5 * (a.length_m * std::abs(std::sin(rel)) + a.width_m * std::abs(std::cos(rel)));
-    const double lengthwise = 0.5 * (a.length_m * std::abs(std::cos(rel)) + a.width_m * std::abs(std::sin(rel)));
-    // in creep mode (a deadlock) only what truly overlaps our swept footprint holds us
-    // a pedestrian on the sidewalk is off the road: standing at the kerb by our lane it is passed,
-    // not stopped for (were it to step off, the forecast sees it)
-    const double margin = a.kind == ActorKind::kPedestrian ? (kerbside(a) ? 0.3 : 0.9) : (creeping ? 0.1 : 0.4);
-    const double half = 0.5 * car.width_m + across + margin;
-    const Reason why = a.kind == ActorKind::kPedestrian ? Reason::kPedestrian : Reason::kLeader;
-    if (sa > ego_s && std::abs(lat) < half) {
-      const double along = a.speed_mps * std::cos(rel);
-      const double gap = sa - ego_s - 0.5 * car.length_m - lengthwise;
-      // a pedestrian walking across leaves the corridor before we get there: let it
-      const double across_speed = a.speed_mps * std::sin(rel);
-      if (a.kind == ActorKind::kPedestrian && std::abs(across_speed) > 0.5 && gap > 3.0) {
-        const double to_leave_s = (half + (across_speed > 0 ? -lat : lat)) / std::abs(across_speed);
-        if (gap / std::max(v, 0.5) > to_leave_s + 1.5) continue;
-      }
-      const double s0 = a.kind == ActorKind::kPedestrian ? 2.0 : config_.gap_min_m;
-      if (along < 0.5) {
-        stop_at(front_s + gap - s0 + config_.stop_gap_m, why);  // standing: a stop line before it
-      } else {
-        consider(Idm(v, v0, gap, along, s0), why);
-      }
-      continue;
-    }
-    // crossing movers: where they will be in the next 3 s, at constant velocity
-    if (a.speed_mps < 0.3) continue;
-    double heading;
-    path.PointAt(std::max(sa, ego_s), &heading);
-    const double crossing_angle = std::abs(WrapAngle(a.pose.yaw_rad - heading));
-    const map::Lane* own = a.lane >= 0 && a.kind == ActorKind::kVehicle ? &lanes[a.lane] : nullptr;
-    // without a lane to follow, a vehicle's straight-line forecast is trusted only when it crosses us
-    if (!own && a.kind == ActorKind::kVehicle && (crossing_angle < 0.5 || crossing_angle > kPi - 0.5)) continue;
-    const double own_s = own ? own->Project(a.pose.Position()) : 0.0;
-    for (double t = 0.5; t <= 3.0; t += 0.5) {
-      Vec2 p = a.pose.Position() + (a.speed_mps * t) * a.pose.Heading();
-      if (own) {
-        const double ahead_s = own_s + a.speed_mps * t;
-        double end_heading;
-        p = own->PointAt(ahead_s, &end_heading);
-        const double beyond = ahead_s - own->shape_s.back();
-        if (beyond > 0.0) p = p + beyond * Vec2{std::cos(end_heading), std::sin(end_heading)};
-      }
-      double lat_t;
-      const double st = project(p, &lat_t);
-      if (other_level(a, st)) continue;
-      if (st > ego_s && std::abs(lat_t) < half) {
-        if (stops_at_kerb(a, st)) break;
-        // we would meet it if we reach st around then: keep a stop before its path
-        if (st - front_s < v * t + 3.0 * car.length_m) {
-          stop_at(st - 0.5 * a.length_m - 2.0 + config_.stop_gap_m, why);
-        }
-        break;
-      }
-    }
-  }
+}
 
-  // junctions ahead: lights, stop signs, yielding
+void Teacher::ConsiderActor(Frame& f, const Actor& a) const {
+  const map::LanePath& path = model_.path;
+  const auto& lanes = model_.net->lanes();
+  const vehicle::VehicleParams& car = model_.vehicle;
+  const sim::WorldState& s = f.s;
+  const double v = f.v, ego_s = f.ego_s, front_s = f.front_s;
+  const Vec2 d = a.pose.Position() - f.ego;
+  if (Dot(d, d) > config_.horizon_m * config_.horizon_m) return;
+  if (s.ego.pose.ToBody(a.pose.Position()).x < -config_.behind_m) return;  // behind us
+  double lat;
+  const double sa = Project(f, a.pose.Position(), &lat);
+  if (OtherLevel(a, sa)) return;
+  double path_heading;
+  path.PointAt(sa, &path_heading);
+  // the actor's footprint across and along the path, as it is turned
+  const double rel = WrapAngle(a.pose.yaw_rad - path_heading);
+  const double across = 0.5 * (a.length_m * std::abs(std::sin(rel)) + a.width_m * std::abs(std::cos(rel)));
+  const double lengthwise =
+      0.5 * (a.length_m * std::abs(std::cos(rel)) + a.width_m * std::abs(std::sin(rel)));
+  // in creep mode (a deadlock) only what truly overlaps our swept footprint holds us
+  // a pedestrian on the sidewalk is off the road: standing at the kerb by our lane it is passed,
+  // not stopped for (were it to step off, the forecast sees it)
+  const double margin = a.kind == ActorKind::kPedestrian
+                            ? (Kerbside(a) ? config_.kerbside_margin_m : config_.pedestrian_margin_m)
+                            : (f.creeping ? config_.creep_margin_m : config_.vehicle_margin_m);
+  const double half = 0.5 * car.width_m + across + margin;
+  const Reason why = a.kind == ActorKind::kPedestrian ? Reason::kPedestrian : Reason::kLeader;
+  if (sa > ego_s && std::abs(lat) < half) {
+    const double along = a.speed_mps * std::cos(rel);
+    const double gap = sa - ego_s - 0.5 * car.length_m - lengthwise;
+    // a pedestrian walking across leaves the corridor before we get there: let it
+    const double across_speed = a.speed_mps * std::sin(rel);
+    if (a.kind == ActorKind::kPedestrian && std::abs(across_speed) > config_.walk_across_mps &&
+        gap > config_.walk_across_gap_m) {
+      const double to_leave_s = (half + (across_speed > 0 ? -lat : lat)) / std::abs(across_speed);
+      if (gap / std::max(v, config_.plan_speed_min_mps) > to_leave_s + config_.walk_across_spare_s) return;
+    }
+    const double s0 = a.kind == ActorKind::kPedestrian ? config_.pedestrian_gap_m : config_.gap_min_m;
+    if (along < config_.standing_mps) {
+      StopAt(f, front_s + gap - s0 + config_.stop_gap_m, why);  // standing: a stop line before it
+    } else {
+      f.Consider(Idm(v, f.v0, gap, along, s0), why);
+    }
+    return;
+  }
+  // crossing movers: where they will be in the next forecast_s, at constant velocity
+  if (a.speed_mps < config_.moving_mps) return;
+  double heading;
+  path.PointAt(std::max(sa, ego_s), &heading);
+  const double crossing_angle = std::abs(WrapAngle(a.pose.yaw_rad - heading));
+  const map::Lane* own = a.lane >= 0 && a.kind == ActorKind::kVehicle ? &lanes[a.lane] : nullptr;
+  // without a lane to follow, a vehicle's straight-line forecast is trusted only when it crosses us
+  const double min_angle = config_.forecast_min_angle_rad;
+  if (!own && a.kind == ActorKind::kVehicle &&
+      (crossing_angle < min_angle || crossing_angle > kPi - min_angle))
+    return;
+  const double own_s = own ? own->Project(a.pose.Position()) : 0.0;
+  for (double t = config_.forecast_step_s; t <= config_.forecast_s; t += config_.forecast_step_s) {
+    Vec2 p = a.pose.Position() + (a.speed_mps * t) * a.pose.Heading();
+    if (own) {
+      const double ahead_s = own_s + a.speed_mps * t;
+      double end_heading;
+      p = own->PointAt(ahead_s, &end_heading);
+      const double beyond = ahead_s - own->shape_s.back();
+      if (beyond > 0.0) p = p + beyond * Vec2{std::cos(end_heading), std::sin(end_heading)};
+    }
+    double lat_t;
+    const double st = Project(f, p, &lat_t);
+    if (OtherLevel(a, st)) continue;
+    if (st > ego_s && std::abs(lat_t) < half) {
+      if (StopsAtKerb(a, st)) break;
+      // we would meet it if we reach st around then: keep a stop before its path
+      if (st - front_s < v * t + config_.forecast_reach_lengths * car.length_m) {
+        StopAt(f, st - 0.5 * a.length_m - config_.forecast_stop_gap_m + config_.stop_gap_m, why);
+      }
+      break;
+    }
+  }
+}
+
+void Teacher::ConsiderJunctions(Frame& f) {
+  const map::LanePath& path = model_.path;
+  const sim::WorldState& s = f.s;
+  const double v = f.v, front_s = f.front_s, horizon = f.horizon, dt = model_.dt_s;
+  const auto stop_at = [&](double line_s, Reason reason) { StopAt(f, line_s, reason); };
   const auto& junctions = path.junctions();
   for (size_t i = 0; i < junctions.size(); ++i) {
     const map::JunctionEntry& j = junctions[i];
     const double to_line = j.s_m - front_s;
-    if (to_line < -0.3 || to_line > horizon) {
-      if (to_line < -0.3) waiting_s_[i] = 0.0;
+    if (to_line < -config_.junction_passed_m || to_line > horizon) {
+      if (to_line < -config_.junction_passed_m) waiting_s_[i] = 0.0;
       continue;
     }
     bool must_yield = j.control == Control::kYield;
@@ -355,7 +452,8 @@ TeacherOutput Teacher::Plan(const sim::WorldState& s) {
       }
       if (light == 'y' || light == 'Y') {
         // amber: stop when it can be done comfortably
-        if (v * v / (2.0 * (config_.decel_comfort_mps2 + 1.0)) < to_line) stop_at(j.s_m, Reason::kRedLight);
+        const double amber_decel = config_.decel_comfort_mps2 + config_.amber_extra_decel_mps2;
+        if (v * v / (2.0 * amber_decel) < to_line) stop_at(j.s_m, Reason::kRedLight);
         continue;
       }
       must_yield = light == 'g';  // permissive green: yield to oncoming traffic
@@ -363,151 +461,172 @@ TeacherOutput Teacher::Plan(const sim::WorldState& s) {
     if (j.control == Control::kStop || j.control == Control::kAllWayStop) {
       if (!stop_done_[i]) {
         stop_at(j.s_m, Reason::kStopSign);
-        if (to_line < 3.5 && v < 0.05) stop_done_[i] = 1;
+        if (to_line < config_.stop_sign_reach_m && v < config_.stopped_mps) stop_done_[i] = 1;
         continue;
       }
       must_yield = true;
     }
     if (must_yield && FoesComing(i, s)) {
-      waiting_s_[i] += v < 0.1 ? dt : 0.0;
+      waiting_s_[i] += v < config_.standstill_mps ? dt : 0.0;
       if (waiting_s_[i] < config_.deadlock_s) stop_at(j.s_m, Reason::kYield);
     }
   }
+}
 
-  // pedestrians on the crossings ahead
+void Teacher::ConsiderCrossings(Frame& f) const {
+  const map::LanePath& path = model_.path;
   for (const map::CrossingOnPath& c : path.crossings()) {
-    const double to_crossing = c.s_m - front_s;
-    if (to_crossing < -1.0 || to_crossing > 40.0) continue;
-    const map::Lane& crossing = lanes[c.crossing_lane];
+    const double to_crossing = c.s_m - f.front_s;
+    if (to_crossing < -config_.crossing_behind_m || to_crossing > config_.crossing_ahead_m) continue;
     const Vec2 meet = path.PointAt(c.s_m);
-    const bool kerb_waits = kerb_waits_at[&c - path.crossings().data()];
-    for (const Actor& a : s.actors) {
+    const bool kerb_waits = kerb_waits_[&c - path.crossings().data()];
+    for (const Actor& a : f.s.actors) {
       if (a.kind != ActorKind::kPedestrian) continue;
-      if (Norm(a.pose.Position() - meet) > 9.0) continue;  // far along the crossing
-      double d;
-      const double along = crossing.Project(a.pose.Position(), &d);
-      // on it: not one standing at the kerb past either end (waiting for its own green, it would
-      // hold us through every cycle of the light); one who steps off the kerb is `stepping_on`
-      const bool on_crossing = a.lane == c.crossing_lane ||
-                               (d < 0.5 * crossing.width_m && along > 0.25 && along < crossing.shape_s.back() - 0.25);
-      // before entering the junction whose exit the crossing guards, look wider: do not enter
-      // to stop inside it for someone about to step on
-      bool before_junction = false;
-      for (const map::JunctionEntry& j : path.junctions()) {
-        before_junction |= front_s < j.s_m && c.s_m >= j.s_m && c.s_m <= j.exit_s_m + 6.0;
-      }
-      // (when pulling away, e.g. from a stop line; at speed, a late stop would leave us on the crossing)
-      const bool stepping_on = d < 0.5 * crossing.width_m + 1.5 && a.speed_mps > 0.3;
-      // ... and only for someone walking towards the crossing
-      bool approaching = false;
-      if (before_junction && v < 2.0 && d < 0.5 * crossing.width_m + 4.0 && d > 1e-3) {
-        const Vec2 q = crossing.PointAt(crossing.Project(a.pose.Position()));
-        approaching = Dot(a.speed_mps * a.pose.Heading(), (1.0 / d) * (q - a.pose.Position())) > 0.3;
-      }
-      // one still far along the crossing is let be if we are over it well before it reaches us
-      const double to_us_s = std::max(0.0, Norm(a.pose.Position() - meet) - 2.5) / std::max(a.speed_mps, 0.3);
-      const double clear_s = (c.s_m + 0.5 * crossing.width_m + car.length_m - front_s) / std::max(v, 0.5);
-      if (v > 2.0 && clear_s + 1.5 < to_us_s) continue;
-      if (on_crossing || (!kerb_waits && (stepping_on || approaching))) {
-        // stop with the bumper a metre before the crossing's near edge, wider where it is oblique
-        double heading, crossing_heading;
-        path.PointAt(c.s_m, &heading);
-        crossing.PointAt(crossing.Project(meet), &crossing_heading);
-        const double sine = std::max(0.5, std::abs(std::sin(WrapAngle(crossing_heading - heading))));
-        double line = c.s_m - 0.5 * crossing.width_m / sine - 1.5;
-        // a crossing we are already on is cleared, not blocked
-        if (front_s > line + config_.stop_gap_m - 0.5) continue;
-        // never come to rest on an earlier crossing: stop before it instead
-        for (const map::CrossingOnPath& e : path.crossings()) {
-          const double start = e.s_m - 0.5 * lanes[e.crossing_lane].width_m - 0.5;
-          const double end = e.s_m + 0.5 * lanes[e.crossing_lane].width_m + 0.5;
-          const double rest = line - config_.stop_gap_m;
-          if (e.s_m < c.s_m && rest > start && rest < end && front_s < start - 0.5) line = start - 0.5 + config_.stop_gap_m;
-        }
-        stop_at(line, Reason::kPedestrian);
-      }
+      if (Norm(a.pose.Position() - meet) > config_.crossing_watch_m) continue;  // far along the crossing
+      ConsiderPedestrian(f, c, meet, kerb_waits, a);
     }
   }
+}
 
-  if (creeping) consider(longitudinal_.TowardSpeed(2.0, v), best.reason);  // slowly through
-  standstill_s_ = v < 0.1 && best.reason == Reason::kLeader ? standstill_s_ + dt : 0.0;
+void Teacher::ConsiderPedestrian(Frame& f, const map::CrossingOnPath& c, Vec2 meet, bool kerb_waits,
+                                 const Actor& a) const {
+  const map::LanePath& path = model_.path;
+  const map::Lane& crossing = model_.net->lanes()[c.crossing_lane];
+  const vehicle::VehicleParams& car = model_.vehicle;
+  const double v = f.v, front_s = f.front_s;
+  double d;
+  const double along = crossing.Project(a.pose.Position(), &d);
+  // on it: not one standing at the kerb past either end (waiting for its own green, it would
+  // hold us through every cycle of the light); one who steps off the kerb is `stepping_on`
+  const double end_margin = config_.crossing_end_margin_m;
+  const bool on_crossing = a.lane == c.crossing_lane || (d < 0.5 * crossing.width_m && along > end_margin &&
+                                                         along < crossing.shape_s.back() - end_margin);
+  // before entering the junction whose exit the crossing guards, look wider: do not enter
+  // to stop inside it for someone about to step on
+  bool before_junction = false;
+  for (const map::JunctionEntry& j : path.junctions()) {
+    before_junction |=
+        front_s < j.s_m && c.s_m >= j.s_m && c.s_m <= j.exit_s_m + config_.crossing_after_junction_m;
+  }
+  // (when pulling away, e.g. from a stop line; at speed, a late stop would leave us on the crossing)
+  const bool stepping_on =
+      d < 0.5 * crossing.width_m + config_.stepping_on_m && a.speed_mps > config_.moving_mps;
+  // ... and only for someone walking towards the crossing
+  bool approaching = false;
+  if (before_junction && v < config_.pulling_away_mps && d < 0.5 * crossing.width_m + config_.approach_m &&
+      d > 1e-3) {
+    const Vec2 q = crossing.PointAt(crossing.Project(a.pose.Position()));
+    approaching =
+        Dot(a.speed_mps * a.pose.Heading(), (1.0 / d) * (q - a.pose.Position())) > config_.approach_mps;
+  }
+  // one still far along the crossing is let be if we are over it well before it reaches us
+  const double to_us_s = std::max(0.0, Norm(a.pose.Position() - meet) - config_.pedestrian_reach_m) /
+                         std::max(a.speed_mps, config_.moving_mps);
+  const double clear_s =
+      (c.s_m + 0.5 * crossing.width_m + car.length_m - front_s) / std::max(v, config_.plan_speed_min_mps);
+  if (v > config_.pulling_away_mps && clear_s + config_.clear_spare_s < to_us_s) return;
+  if (!on_crossing && (kerb_waits || (!stepping_on && !approaching))) return;
+  // stop with the bumper before the crossing's near edge, wider where it is oblique
+  double heading, crossing_heading;
+  path.PointAt(c.s_m, &heading);
+  crossing.PointAt(crossing.Project(meet), &crossing_heading);
+  const double sine =
+      std::max(config_.oblique_min_sine, std::abs(std::sin(WrapAngle(crossing_heading - heading))));
+  double line = c.s_m - 0.5 * crossing.width_m / sine - config_.crossing_stop_m;
+  // a crossing we are already on is cleared, not blocked
+  if (front_s > line + config_.stop_gap_m - config_.crossing_cleared_m) return;
+  // never come to rest on an earlier crossing: stop before it instead
+  for (const map::CrossingOnPath& e : path.crossings()) {
+    if (e.s_m >= c.s_m) continue;
+    double start, end;
+    CrossingZone(e, &start, &end);
+    line = BeforeZone(line, front_s, start, end, config_.earlier_crossing_back_m);
+  }
+  StopAt(f, line, Reason::kPedestrian);
+}
+
+void Teacher::UpdateDeadlock(Frame& f) {
+  const double v = f.v, dt = model_.dt_s;
+  if (f.creeping)
+    f.Consider(longitudinal_.TowardSpeed(config_.creep_speed_mps, v), f.best.reason);  // slowly through
+  standstill_s_ = v < config_.standstill_mps && f.best.reason == Reason::kLeader ? standstill_s_ + dt : 0.0;
   if (creep_s_ > 0.0) {
     creep_s_ = std::max(0.0, creep_s_ - dt);
   } else if (standstill_s_ > config_.deadlock_s) {
-    creep_s_ = 4.0;
+    creep_s_ = config_.creep_s;
     standstill_s_ = 0.0;
   }
+}
 
-  TeacherOutput out;
-  out.reason = best.reason;
-  out.target_accel_mps2 = std::clamp(best.accel, -config_.decel_max_mps2, config_.accel_max_mps2);
-
-  // lane changes: keep to the current lane until the target lane has a gap
-  const map::LaneChange* change = nullptr;
+void Teacher::HoldLaneChange(Frame& f) {
+  const map::LanePath& path = model_.path;
+  const auto& lanes = model_.net->lanes();
+  const double v = f.v, ego_s = f.ego_s, front_s = f.front_s, dt = model_.dt_s;
+  const Vec2 ego = f.ego;
   for (const map::LaneChange& lc : path.lane_changes()) {
-    if (lc.s_m - 30.0 >= front_s + 15.0) continue;
+    if (lc.s_m - config_.lane_change_before_m >= front_s + config_.lane_change_lookahead_m) continue;
     // past the manoeuvre's window but still held on the old lane: the change is not over (the
     // path is already on the new lane, and following it would cut in without a gap)
     const auto still_on_from = [&] {
       double off;
       const map::Lane& from = lanes[lc.from_lane];
-      return from.Project(ego, &off) < from.length_m - 0.5 && off < 0.5 * from.width_m;
+      return from.Project(ego, &off) < from.length_m - config_.lane_end_margin_m && off < 0.5 * from.width_m;
     };
-    if (lc.s_m + 15.0 > ego_s || still_on_from()) {
-      change = &lc;
+    if (lc.s_m + config_.lane_change_after_m > ego_s || still_on_from()) {
+      f.change = &lc;
       break;
     }
   }
-  bool hold = false;
-  double from_lane_s = 0.0;
-  if (change) {
-    const map::Lane& from = lanes[change->from_lane];
-    double d_from;
-    from_lane_s = from.Project(ego, &d_from);
-    const bool committed = d_from > 0.5 * from.width_m;  // mostly over already
-    hold = !committed && !GapOnLane(change->to_lane, s) && lane_change_wait_s_ < config_.deadlock_s;
-    lane_change_wait_s_ = hold && v < 0.1 ? lane_change_wait_s_ + dt : (hold ? lane_change_wait_s_ : 0.0);
-    if (hold) {
-      // the current lane ends (or leaves the route) where its segment of the path ends
-      for (const map::PathSegment& seg : path.segments()) {
-        if (seg.lane == change->from_lane) {
-          stop_at(seg.path_s0_m + (from.length_m - seg.lane_s0_m) - 1.0, Reason::kYield);
-        }
-      }
-      out.reason = best.reason;
-      out.target_accel_mps2 = std::clamp(best.accel, -config_.decel_max_mps2, config_.accel_max_mps2);
+  if (!f.change) return;
+  const map::Lane& from = lanes[f.change->from_lane];
+  double d_from;
+  f.from_lane_s = from.Project(ego, &d_from);
+  const bool committed = d_from > 0.5 * from.width_m;  // mostly over already
+  f.hold = !committed && !GapOnLane(f.change->to_lane, f.s) && lane_change_wait_s_ < config_.deadlock_s;
+  lane_change_wait_s_ =
+      f.hold && v < config_.standstill_mps ? lane_change_wait_s_ + dt : (f.hold ? lane_change_wait_s_ : 0.0);
+  if (!f.hold) return;
+  // the current lane ends (or leaves the route) where its segment of the path ends
+  for (const map::PathSegment& seg : path.segments()) {
+    if (seg.lane == f.change->from_lane) {
+      StopAt(f, seg.path_s0_m + (from.length_m - seg.lane_s0_m) - config_.lane_end_stop_m, Reason::kYield);
     }
   }
+}
 
-  // lateral: pure pursuit on the route ahead (or on the current lane while holding), in the ego frame
+void Teacher::Steer(const Frame& f, TeacherOutput* out) {
+  // pure pursuit on the route ahead (or on the current lane while holding), in the ego frame
+  const map::LanePath& path = model_.path;
+  const vehicle::VehicleParams& car = model_.vehicle;
+  const double ego_s = f.ego_s;
   centreline_.clear();
-  for (double d = 0.0; d <= 30.0; d += 1.5) {
-    Vec2 p = hold ? lanes[change->from_lane].PointAt(from_lane_s + d) : path.PointAt(ego_s + d);
-    if (!hold && ego_s + d > path.length_m()) {
-      // past the route's end: straight on along its last heading
-      double end_heading;
-      const Vec2 last = path.PointAt(path.length_m(), &end_heading);  // sets end_heading: before it is read
-      p = last + (ego_s + d - path.length_m()) * Vec2{std::cos(end_heading), std::sin(end_heading)};
-    }
-    centreline_.push_back(s.ego.pose.ToBody(p));
+  for (double d = 0.0; d <= config_.pursuit_reach_m; d += config_.pursuit_step_m) {
+    Vec2 p = f.hold ? model_.net->lanes()[f.change->from_lane].PointAt(f.from_lane_s + d)
+                    : path.PointAt(ego_s + d);
+    // past the route's end: straight on along its last heading
+    if (!f.hold && ego_s + d > path.length_m()) p = f.end + (ego_s + d - path.length_m()) * f.end_dir;
+    centreline_.push_back(f.s.ego.pose.ToBody(p));
   }
-  out.controls = longitudinal_.Accelerate(out.target_accel_mps2, v, car);
-  out.controls.steer = lateral_.Steer(centreline_, v, car);
+  out->controls = longitudinal_.Accelerate(out->target_accel_mps2, f.v, car);
+  out->controls.steer = lateral_.Steer(centreline_, f.v, car);
+}
 
+void Teacher::PlanTrajectory(const Frame& f, TeacherOutput* out) const {
   // the planned trajectory: the accel held, speed kept in [0, v0]
-  double sp = ego_s, vp = v;
-  const int sub = 5;
+  const map::LanePath& path = model_.path;
+  double sp = f.ego_s, vp = f.v;
+  const int sub = config_.waypoint_substeps;
   for (int k = 1; k <= config_.waypoints; ++k) {
     for (int q = 0; q < sub; ++q) {
       const double h = config_.waypoint_dt_s / sub;
-      vp = std::clamp(vp + out.target_accel_mps2 * h, 0.0, std::max(v0, v));
+      vp = std::clamp(vp + out->target_accel_mps2 * h, 0.0, std::max(f.v0, f.v));
       sp += vp * h;
     }
     // where it means to go: on its own lane while a lane change is held (the path is on the next)
-    const Vec2 p = hold ? lanes[change->from_lane].PointAt(from_lane_s + (sp - ego_s)) : path.PointAt(sp);
-    out.waypoints.push_back(s.ego.pose.ToBody(p));
+    const Vec2 p = f.hold ? model_.net->lanes()[f.change->from_lane].PointAt(f.from_lane_s + (sp - f.ego_s))
+                          : path.PointAt(sp);
+    out->waypoints.push_back(f.s.ego.pose.ToBody(p));
   }
-  return out;
 }
 
 }  // namespace roadschool::planner

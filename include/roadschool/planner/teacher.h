@@ -20,20 +20,110 @@ namespace roadschool::planner {
 enum class Reason { kFreeRoad, kCurve, kLeader, kRedLight, kStopSign, kYield, kPedestrian, kRouteEnd };
 const char* ReasonName(Reason r);
 
+/// The teacher's tuning: every number its plan uses (docs/teacher.md says why each is what it is).
 struct TeacherConfig {
-  double accel_max_mps2 = 2.0;        // [m/s^2] IDM a
-  double decel_comfort_mps2 = 3.0;    // [m/s^2] IDM b
-  double decel_max_mps2 = 7.5;        // [m/s^2] emergency braking bound
-  double time_headway_s = 1.4;        // [s] IDM T
-  double gap_min_m = 3.0;             // [m] IDM s0 behind vehicles
-  double stop_gap_m = 1.0;            // [m] s0 before stop lines
-  double lat_accel_max_mps2 = 2.5;    // [m/s^2] in curves
-  double speed_fraction = 0.95;       // of the lane's speed limit
-  double yield_horizon_s = 4.5;       // [s] foes arriving sooner are yielded to
-  double deadlock_s = 12.0;           // [s] waiting at a yield this long: go, carefully
-  double horizon_m = 90.0;            // [m] what is considered ahead
-  int waypoints = 8;                  // planned trajectory points
-  double waypoint_dt_s = 0.5;         // [s] between them
+  // the intelligent driver model (IDM) behind every constraint
+  double accel_max_mps2 = 2.0;         // [m/s^2] IDM a
+  double decel_comfort_mps2 = 3.0;     // [m/s^2] IDM b
+  double decel_max_mps2 = 7.5;         // [m/s^2] emergency braking bound
+  double time_headway_s = 1.4;         // [s] IDM T
+  double gap_min_m = 3.0;              // [m] IDM s0 behind vehicles
+  double pedestrian_gap_m = 2.0;       // [m] IDM s0 behind pedestrians in the corridor
+  double stop_gap_m = 1.0;             // [m] s0 before stop lines
+  double min_desired_speed_mps = 1.0;  // [m/s] IDM v0 never below this (a lane with a tiny limit)
+
+  // what is looked at
+  double horizon_m = 90.0;         // [m] what is considered ahead
+  double horizon_margin_m = 30.0;  // [m] ... at least this past the comfortable stopping distance
+  double behind_m = 2.0;           // [m] actors whose centre is this far behind ours are ignored
+  double project_behind_m = 5.0;   // [m] points are projected onto the path from this far behind us
+
+  // speed limits and curves
+  double speed_fraction = 0.95;             // [-] of the lane's speed limit
+  double lat_accel_max_mps2 = 2.5;          // [m/s^2] in curves
+  double limit_horizon_margin_m = 15.0;     // [m] lower limits looked for this past the comfortable stop
+  double limit_step_m = 2.0;                // [m] between the points the limits ahead are sampled at
+  double curvature_chord_m = 3.0;           // [m] between the three lane points a curvature is measured from
+  double curve_min_curvature_per_m = 1e-3;  // [1/m] flatter is no curve
+
+  // actors in the corridor, and those forecast to enter it
+  double vehicle_margin_m = 0.4;     // [m] corridor margin around a vehicle's footprint
+  double pedestrian_margin_m = 0.9;  // [m] ... around a pedestrian on the road
+  double kerbside_margin_m = 0.3;    // [m] ... around one on a sidewalk or walking area (passed)
+  double creep_margin_m = 0.1;       // [m] ... around a vehicle while creeping out of a deadlock
+  double moving_mps = 0.3;           // [m/s] an actor slower than this stands (forecasts, foes, pedestrians)
+  double standing_mps = 0.5;         // [m/s] a leader slower than this along the path is a stop line
+  double walk_across_mps = 0.5;      // [m/s] a pedestrian crossing the corridor faster is let leave it...
+  double walk_across_gap_m = 3.0;    // [m] ... when at least this far ahead
+  double walk_across_spare_s = 1.5;  // [s] ... and out of it this long before we arrive
+  double plan_speed_min_mps = 0.5;   // [m/s] arrival times are reckoned at no less than this speed
+  double forecast_step_s = 0.5;      // [s] a mover's forecast positions are this far apart...
+  double forecast_s = 3.0;           // [s] ... up to this far ahead, at constant speed
+  double forecast_min_angle_rad = 0.5;  // [rad] a laneless vehicle's forecast counts only crossing us at more
+  double forecast_reach_lengths =
+      3.0;  // [lengths] a forecast meeting counts if we are within v t + this many car lengths
+  double forecast_stop_gap_m = 2.0;  // [m] the stop before a forecast meeting, behind the mover's back
+
+  // junctions: lights, stop signs, yielding
+  double junction_passed_m = 0.3;       // [m] a junction's line this far behind the bumper is passed
+  double amber_extra_decel_mps2 = 1.0;  // [m/s^2] at amber, stop if it takes at most decel_comfort + this
+  double stop_sign_reach_m = 3.5;       // [m] a stop sign's stop counts within this of its line...
+  double stopped_mps = 0.05;            // [m/s] ... below this speed
+  double standstill_mps = 0.1;          // [m/s] slower: waiting (yield, deadlock and lane-change clocks run)
+  double yield_horizon_s = 4.5;         // [s] foes arriving sooner are yielded to
+  double yield_clear_margin_s = 2.0;    // [s] ... as are those arriving before we clear the junction + this
+  double foe_timed_mps = 1.0;           // [m/s] foes slower than this are not timed to the junction
+  double foe_pulling_away_m = 6.0;      // [m] a foe moving this near its line is on its way in
+  double deadlock_s = 12.0;             // [s] waiting at a yield this long: go, carefully
+  double junction_box_min_m = 3.0;      // [m] junctions at least this long are keep-clear boxes
+
+  // keep-clear zones: crossings and junction boxes
+  double crossing_zone_margin_m = 0.5;  // [m] a crossing's zone reaches this past its edges
+  double keep_clear_back_m = 0.3;       // [m] a stop moved out of a zone leaves the bumper this far before it
+  double earlier_crossing_back_m = 0.5;  // [m] ... for a pedestrian's stop, before an earlier crossing
+
+  // pedestrians at crossings
+  double crossing_behind_m = 1.0;  // [m] crossings whose middle is this far behind the bumper are passed
+  double crossing_ahead_m = 40.0;  // [m] crossings farther ahead are not watched yet
+  double crossing_watch_m = 9.0;   // [m] pedestrians this near where the route meets a crossing are watched
+  double crossing_end_margin_m = 0.25;     // [m] on the crossing's lane, not this near its ends (the kerb)
+  double crossing_after_junction_m = 6.0;  // [m] a crossing this far past a junction's exit guards it
+  double stepping_on_m = 1.5;              // [m] a moving pedestrian this near the crossing steps on
+  double approach_m = 4.0;                 // [m] one walking towards it from this near approaches...
+  double approach_mps = 0.3;               // [m/s] ... at more than this towards it
+  double pulling_away_mps = 2.0;  // [m/s] slower, we are pulling away (approachers count; no clearing ahead)
+  double pedestrian_reach_m = 2.5;  // [m] a pedestrian reaches our path this far before the meeting point
+  double clear_spare_s = 1.5;       // [s] we pass one still far if over the crossing this long before it
+  double crossing_stop_m = 1.5;     // [m] the stop line for a crossing, before its near edge
+  double oblique_min_sine = 0.5;    // [-] the crossing's half-width is widened by 1/sine, to at most 2x
+  double crossing_cleared_m = 0.5;  // [m] a bumper past the stop line by this is on the crossing: clear it
+  double kerb_horizon_m = 60.0;     // [m] signalled crossings this near: pedestrians wait at the kerb if
+  double pull_away_mps2 = 1.5;      // [m/s^2] ... our time to be over it, pulling away at this,
+  double kerb_spare_s = 2.0;        // [s] ... plus this, ends before their light turns
+  double kerb_stop_m = 1.5;         // [m] a forecast meeting this near such a crossing ends at its kerb
+
+  // the route's end, lane changes, deadlocks
+  double route_end_overrun_m = 1.5;  // [m] stop this far past the route's end (with the bumper half a car on)
+  double lane_change_before_m = 30.0;     // [m] a lane change's window starts this before its point...
+  double lane_change_lookahead_m = 15.0;  // [m] ... and is looked at once that start is this near the bumper
+  double lane_change_after_m = 15.0;      // [m] ... until our centre is this past its point
+  double gap_beside_m = 2.0;              // [m] no gap on the target lane: a car beside us (or this near)...
+  double gap_behind_min_m = 5.0;          // [m] ... one behind nearer than max(this,
+  double gap_behind_s = 0.8;              // [s]    this times its speed)
+  double gap_closing_s = 3.0;             // [s] ... or closing in on us within this
+  double gap_ahead_min_m = 4.0;           // [m] ... or one ahead nearer than max(this,
+  double gap_ahead_s = 0.5;               // [s]    this times our speed)
+  double lane_end_margin_m = 0.5;         // [m] still on the old lane up to this before its end
+  double lane_end_stop_m = 1.0;           // [m] a held lane change stops this before its lane's end
+  double creep_speed_mps = 2.0;           // [m/s] creeping out of a deadlock
+  double creep_s = 4.0;                   // [s] for this long
+
+  // steering and the planned trajectory
+  double pursuit_reach_m = 30.0;  // [m] the centreline handed to pure pursuit reaches this far...
+  double pursuit_step_m = 1.5;    // [m] ... in points this far apart
+  int waypoints = 8;              // planned trajectory points
+  double waypoint_dt_s = 0.5;     // [s] between them
+  int waypoint_substeps = 5;      // integration steps between two waypoints
 };
 
 struct TeacherOutput {
@@ -54,10 +144,35 @@ class Teacher {
     double accel;
     Reason reason;
   };
+  struct Frame;  // what one Plan call's steps share (teacher.cc)
   double Idm(double v, double v0, double gap, double lead_speed, double s0) const;
   double SpeedLimitAhead(double ego_s, double v, Reason* reason) const;
   bool FoesComing(size_t junction, const sim::WorldState& s) const;
   bool GapOnLane(int lane, const sim::WorldState& s) const;
+
+  // the steps of Plan, in order
+  Frame Begin(const sim::WorldState& s) const;
+  void ConsiderLimits(Frame& f) const;
+  void MarkKerbWaits(const Frame& f);
+  void ConsiderActor(Frame& f, const Actor& a) const;
+  void ConsiderJunctions(Frame& f);
+  void ConsiderCrossings(Frame& f) const;
+  void ConsiderPedestrian(Frame& f, const map::CrossingOnPath& c, Vec2 meet, bool kerb_waits,
+                          const Actor& a) const;
+  void UpdateDeadlock(Frame& f);
+  void HoldLaneChange(Frame& f);
+  void Steer(const Frame& f, TeacherOutput* out);
+  void PlanTrajectory(const Frame& f, TeacherOutput* out) const;
+
+  // what the steps share
+  void CrossingZone(const map::CrossingOnPath& e, double* start, double* end) const;
+  double BeforeZone(double line_s, double front_s, double start, double end, double back_m) const;
+  double KeepClear(const Frame& f, double line_s) const;
+  void StopAt(Frame& f, double line_s, Reason reason) const;
+  double Project(const Frame& f, Vec2 p, double* lat) const;
+  bool OtherLevel(const Actor& a, double path_s) const;
+  bool Kerbside(const Actor& a) const;
+  bool StopsAtKerb(const Actor& a, double path_s) const;
 
   const sim::WorldModel& model_;
   TeacherConfig config_;
