@@ -360,6 +360,10 @@ bool PrepareFolder(const CollectOptions& o) {
   }
   if (fs::exists(out / "manifest.json")) {
     if (!o.resume) throw InputError(o.out + ": holds a dataset already; choose another --out");
+    if (ReadText(out / "manifest.json").find("\"config\": " + o.config.Json()) == std::string::npos) {
+      throw InputError((out / "manifest.json").string() + ": that dataset had other options (its config); "
+                       "--resume needs the same ones");
+    }
     return true;
   }
   if (fs::exists(out / kMarker)) {

@@ -131,6 +131,9 @@ TEST(Collect, ResumeAfterAKillGivesTheUninterruptedDataset) {
   const auto done = RunCli(Collect(killed) + " --resume");
   EXPECT_EQ(done.code, 0) << done.out;
   EXPECT_EQ(Bytes(killed / "manifest.json"), b);
+  const auto other_dataset = RunCli(Collect(killed) + " --resume --noise 0.5");
+  EXPECT_EQ(other_dataset.code, 2) << other_dataset.out;
+  EXPECT_NE(other_dataset.out.find("other options"), std::string::npos) << other_dataset.out;
   // other options than the stopped collect's are refused
   fs::remove(killed / "manifest.json");
   std::ofstream(killed / "collecting.json") << "{\"noise\": 0.5}\n";
