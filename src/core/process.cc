@@ -50,14 +50,42 @@ void Unregister(pid_t pid) {
   }
 }
 
-// on SIGTERM / SIGINT / SIGHUP: kill every worker, then die of the signal as if unhandled
+// files to remove when this process ends of a signal (the held lock files), as C strings
+constexpr int kMaxRemovals = 8;
+char g_removals[kMaxRemovals][4096];
+std::atomic<bool> g_removal_used[kMaxRemovals];
+
+void RemoveAtTermination(const std::string& path, bool add) {
+  for (int i = 0; i < kMaxRemovals; ++i) {
+    if (add && !g_removal_used[i].load() && path.size() < sizeof g_removals[i]) {
+      std::memcpy(g_removals[i], path.c_str(), path.size() + 1);
+      g_removal_used[i] = true;
+      return;
+    }
+    if (!add && g_removal_used[i].load() && path == g_removals[i]) {
+      g_removal_used[i] = false;
+      return;
+    }
+  }
+}
+
+// the end signal received (0: none)
+std::atomic<int> g_end_signal{0};
+
+// on SIGTERM / SIGINT / SIGHUP: kill every worker at once; the pool's next poll removes their
+// temporary files and the lock files, then lets the signal end the process (a second signal,
+// or no poll within 3 s (SIGALRM), ends it at once)
 void OnEndSignal(int sig) {
   for (auto& slot : g_workers) {
     const pid_t p = slot.load();
     if (p > 0) kill(p, SIGKILL);
   }
-  signal(sig, SIG_DFL);
-  raise(sig);  // delivered when the handler returns
+  if (g_end_signal.exchange(sig) != 0) {
+    signal(sig, SIG_DFL);
+    raise(sig);  // delivered when the handler returns
+    return;
+  }
+  alarm(3);
 }
 
 void InstallHandlers() {
@@ -260,14 +288,29 @@ void WorkerPool::Finish(Running* r, int status, TaskEnd* end) {
     r->last_line.pop_back();
   end->stderr_tail = r->last_line.substr(0, 400);
   if (!end->ok()) {
-    for (const std::string& out : r->task.outputs) {
-      const std::string tmp = out + ".tmp." + std::to_string(r->pid);
+    const std::string pid = std::to_string(r->pid);
+    for (std::string tmp : r->task.outputs) {
+      const size_t at = tmp.find("{pid}");
+      if (at == std::string::npos) {
+        tmp += ".tmp." + pid;
+      } else {
+        tmp.replace(at, 5, pid);
+      }
       std::remove(tmp.c_str());
     }
   }
 }
 
 std::vector<TaskEnd> WorkerPool::Poll() {
+  if (const int sig = g_end_signal.load()) {
+    // told to end: reap the killed workers (their temporaries go), remove the lock files, die of it
+    KillAll();
+    for (int i = 0; i < kMaxRemovals; ++i) {
+      if (g_removal_used[i].load()) unlink(g_removals[i]);
+    }
+    signal(sig, SIG_DFL);
+    raise(sig);
+  }
   std::vector<TaskEnd> ends;
   // start what fits
   while (!queue_.empty() && static_cast<int>(running_.size()) < settings_.max_jobs) {
@@ -360,9 +403,10 @@ FileLock::FileLock(const std::string& path) : path_(path) {
     if (fstat(fd, &ours) == 0 && stat(path.c_str(), &now) == 0 && ours.st_ino == now.st_ino &&
         ours.st_dev == now.st_dev) {
       const std::string pid = std::to_string(getpid());
-      if (ftruncate(fd, 0) == 0) [[maybe_unused]]
-        auto w = pwrite(fd, pid.data(), pid.size(), 0);
+      // the holder's pid, for the message a second process gets
+      [[maybe_unused]] const bool noted = ftruncate(fd, 0) == 0 && pwrite(fd, pid.data(), pid.size(), 0) > 0;
       fd_ = fd;
+      RemoveAtTermination(path_, true);
       return;
     }
     close(fd);
@@ -372,6 +416,7 @@ FileLock::FileLock(const std::string& path) : path_(path) {
 
 FileLock::~FileLock() {
   if (fd_ < 0) return;
+  RemoveAtTermination(path_, false);
   unlink(path_.c_str());  // while still holding it, so that no one locks a file about to go
   close(fd_);
 }

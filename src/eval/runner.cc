@@ -331,6 +331,11 @@ Task WorkerTask(const EvalRun& run, int todo_index) {
   const double limit = o.route_wall_limit_s > 0 ? o.route_wall_limit_s : 60.0 + 2.0 * m.time_limit_s;
   t.wall_limit_s = std::isfinite(limit) ? std::min(limit, kMaxRouteWall_s) : kMaxRouteWall_s;
   t.outputs = {record, r.run_log};
+  if (!r.video.empty()) {
+    // the video's temporary, as io names it (src/io/media.h TempPath): FOLDER/.STEM.tmpPID.EXT
+    const fs::path v(r.video);
+    t.outputs.push_back((v.parent_path() / ("." + v.stem().string() + ".tmp{pid}" + v.extension().string())).string());
+  }
   return t;
 }
 

@@ -140,22 +140,21 @@ TEST(WorkerPool, RemovesTheTemporaryFilesOfAFailedTask) {
   const fs::path dir = fs::temp_directory_path() / ("roadschool_pool_" + std::to_string(getpid()));
   fs::create_directories(dir);
   const std::string failed = (dir / "a.json").string(), fine = (dir / "b.json").string();
+  const std::string video = (dir / ".v.tmp{pid}.mp4").string();
   WorkerPool pool({.max_jobs = 2});
-  Task bad = Sh(1, "echo partial > '" + failed + ".tmp.'$$; exit 1");
-  bad.outputs = {failed};
+  // the failed one leaves PATH.tmp.PID and a temporary of its own naming
+  Task bad = Sh(1, "echo partial > '" + failed + ".tmp.'$$; echo frames > '" + dir.string() + "/.v.tmp'$$'.mp4'; exit 1");
+  bad.outputs = {failed, video};
   Task good = Sh(2, "echo done > '" + fine + ".tmp.'$$; exit 0");
   good.outputs = {fine};
   pool.Add(std::move(bad));
   pool.Add(std::move(good));
   const std::vector<TaskEnd> ends = RunAll(pool);
   ASSERT_EQ(ends.size(), 2u);
-  int left = 0, good_left = 0;
-  for (const auto& f : fs::directory_iterator(dir)) {
-    ++left;
-    good_left += f.path().filename().string().rfind("b.json.tmp.", 0) == 0;
-  }
-  EXPECT_EQ(left, 1) << "the failed task's temporary file is removed";
-  EXPECT_EQ(good_left, 1) << "a task that ended well keeps its files";
+  std::vector<std::string> left;
+  for (const auto& f : fs::directory_iterator(dir)) left.push_back(f.path().filename().string());
+  ASSERT_EQ(left.size(), 1u) << "the failed task's temporary files are removed";
+  EXPECT_EQ(left[0].rfind("b.json.tmp.", 0), 0u) << "a task that ended well keeps its files";
   fs::remove_all(dir);
 }
 
@@ -173,7 +172,7 @@ TEST(WorkerPool, DestroyingThePoolKillsItsTasks) {
 }
 
 // a parent process with a pool and a long task; the test kills the parent and looks for the task
-void WorkersDieWithTheirParent(int sig) {
+void WorkersDieWithTheirParent(int sig, bool polls = true, int dies_of = 0) {
   int fds[2];
   ASSERT_EQ(pipe(fds), 0);
   const pid_t parent = fork();
@@ -186,7 +185,10 @@ void WorkersDieWithTheirParent(int sig) {
     pool.Poll();
     for (pid_t p : pool.pids()) [[maybe_unused]] auto n = write(fds[1], &p, sizeof p);
     close(fds[1]);
-    for (;;) pause();
+    for (;;) {
+      if (polls) pool.Wait();  // as a real parent: polling its workers
+      if (!polls) pause();     // a parent busy elsewhere
+    }
   }
   close(fds[1]);
   pid_t workers[2] = {-1, -1};
@@ -196,13 +198,16 @@ void WorkersDieWithTheirParent(int sig) {
   kill(parent, sig);
   int status = 0;
   waitpid(parent, &status, 0);
-  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << "the parent dies of the signal";
+  const int expected = dies_of ? dies_of : sig;
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == expected) << "the parent dies of the signal";
   for (pid_t w : workers) EXPECT_TRUE(DiesWithin(w, 2.0)) << "worker " << w << " outlived its parent";
 }
 
 TEST(WorkerPool, WorkersDieWhenTheirParentIsKilled) { WorkersDieWithTheirParent(SIGKILL); }
 TEST(WorkerPool, WorkersDieWhenTheirParentIsTerminated) { WorkersDieWithTheirParent(SIGTERM); }
 TEST(WorkerPool, WorkersDieWhenTheirParentIsInterrupted) { WorkersDieWithTheirParent(SIGINT); }
+// a parent that does not poll: its workers die at once, the parent 3 s later (SIGALRM)
+TEST(WorkerPool, WorkersDieWhenTheirBusyParentIsTerminated) { WorkersDieWithTheirParent(SIGTERM, false, SIGALRM); }
 
 TEST(DeferTermination, DeliversSIGTERMOnlyAfterTheScope) {
   int fds[2];

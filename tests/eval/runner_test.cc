@@ -324,7 +324,11 @@ void NoWorkerOutlivesItsParent(int sig) {
     workers = ChildrenRunning(parent, "eval-worker");
   }
   ASSERT_EQ(workers.size(), 2u) << "the eval started no two workers";
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // until the workers write their run logs (PATH.tmp.PID until a route ends)
+  for (int i = 0; i < 500 && FilesWith(dir, ".rslog.tmp.").size() < 2; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_EQ(FilesWith(dir, ".rslog.tmp.").size(), 2u);
   kill(parent, sig);
   int status = 0;
   waitpid(parent, &status, 0);
@@ -339,6 +343,11 @@ void NoWorkerOutlivesItsParent(int sig) {
   }
   // what was written stays valid
   EXPECT_NO_THROW(ReadResults(out));
+  if (sig == SIGTERM) {
+    // told to end, the parent removed its workers' temporaries and its lock
+    EXPECT_EQ(FilesWith(dir, ".tmp."), std::vector<std::string>{});
+    EXPECT_FALSE(fs::exists(out + ".lock"));
+  }
 }
 
 TEST(Eval, NoWorkerOutlivesAKilledParent) { NoWorkerOutlivesItsParent(SIGKILL); }

@@ -11,9 +11,11 @@
 //   }
 //
 // Workers die with their parent: each child sets PR_SET_PDEATHSIG(SIGKILL)
-// before exec and exits at once if its parent is already gone, and the
-// parent, on SIGTERM, SIGINT or SIGHUP, kills its workers before it dies of
-// the signal. The pool must live on the thread that made it (the death
+// before exec and exits at once if its parent is already gone. While a pool
+// lives, SIGTERM, SIGINT and SIGHUP kill the workers at once; the next
+// Poll()/Wait() reaps them (removing their temporaries), removes the held
+// FileLocks' files and lets the signal end the process (a second signal, or
+// no poll within 3 s, ends it at once). The pool must live on the thread that made it (the death
 // signal follows the forking thread), normally the main thread.
 
 #include <signal.h>
@@ -46,8 +48,9 @@ struct Task {
   std::vector<std::string> argv = {};
   std::vector<std::string> env = {};  // "NAME=VALUE" set on top of this process's environment
   double wall_limit_s = -1.0;         // < 0: the pool's; 0: none
-  /// Files the task writes by temp + rename (as PATH.tmp.PID, with the task's pid): when the task
-  /// does not end well (non-zero exit, signal, time limit), the pool removes PATH.tmp.PID.
+  /// Files the task writes by temp + rename: when the task does not end well (non-zero exit,
+  /// signal, time limit), the pool removes their temporaries: PATH.tmp.PID for an entry PATH (PID:
+  /// the task's), or the entry itself with "{pid}" replaced by the PID when it holds "{pid}".
   std::vector<std::string> outputs = {};
 };
 
