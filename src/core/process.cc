@@ -6,7 +6,9 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/prctl.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -48,14 +50,42 @@ void Unregister(pid_t pid) {
   }
 }
 
-// on SIGTERM / SIGINT / SIGHUP: kill every worker, then die of the signal as if unhandled
+// files to remove when this process ends of a signal (the held lock files), as C strings
+constexpr int kMaxRemovals = 8;
+char g_removals[kMaxRemovals][4096];
+std::atomic<bool> g_removal_used[kMaxRemovals];
+
+void RemoveAtTermination(const std::string& path, bool add) {
+  for (int i = 0; i < kMaxRemovals; ++i) {
+    if (add && !g_removal_used[i].load() && path.size() < sizeof g_removals[i]) {
+      std::memcpy(g_removals[i], path.c_str(), path.size() + 1);
+      g_removal_used[i] = true;
+      return;
+    }
+    if (!add && g_removal_used[i].load() && path == g_removals[i]) {
+      g_removal_used[i] = false;
+      return;
+    }
+  }
+}
+
+// the end signal received (0: none)
+std::atomic<int> g_end_signal{0};
+
+// on SIGTERM / SIGINT / SIGHUP: kill every worker at once; the pool's next poll removes their
+// temporary files and the lock files, then lets the signal end the process (a second signal,
+// or no poll within 3 s (SIGALRM), ends it at once)
 void OnEndSignal(int sig) {
   for (auto& slot : g_workers) {
     const pid_t p = slot.load();
     if (p > 0) kill(p, SIGKILL);
   }
-  signal(sig, SIG_DFL);
-  raise(sig);  // delivered when the handler returns
+  if (g_end_signal.exchange(sig) != 0) {
+    signal(sig, SIG_DFL);
+    raise(sig);  // delivered when the handler returns
+    return;
+  }
+  alarm(3);
 }
 
 void InstallHandlers() {
@@ -227,7 +257,8 @@ void WorkerPool::ReadStderr(Running* r) {
       if (settings_.forward_stderr) {
         [[maybe_unused]] const ssize_t w = write(STDERR_FILENO, line.data(), line.size());
       }
-      if (line.find_first_not_of(" \t\r\n") != std::string::npos) r->last_line = line.substr(0, line.size() - 1);
+      if (line.find_first_not_of(" \t\r\n") != std::string::npos)
+        r->last_line = line.substr(0, line.size() - 1);
     }
   }
 }
@@ -253,17 +284,33 @@ void WorkerPool::Finish(Running* r, int status, TaskEnd* end) {
   } else if (WIFSIGNALED(status)) {
     end->signal = WTERMSIG(status);
   }
-  while (!r->last_line.empty() && (r->last_line.back() == '\r' || r->last_line.back() == ' ')) r->last_line.pop_back();
+  while (!r->last_line.empty() && (r->last_line.back() == '\r' || r->last_line.back() == ' '))
+    r->last_line.pop_back();
   end->stderr_tail = r->last_line.substr(0, 400);
   if (!end->ok()) {
-    for (const std::string& out : r->task.outputs) {
-      const std::string tmp = out + ".tmp." + std::to_string(r->pid);
+    const std::string pid = std::to_string(r->pid);
+    for (std::string tmp : r->task.outputs) {
+      const size_t at = tmp.find("{pid}");
+      if (at == std::string::npos) {
+        tmp += ".tmp." + pid;
+      } else {
+        tmp.replace(at, 5, pid);
+      }
       std::remove(tmp.c_str());
     }
   }
 }
 
 std::vector<TaskEnd> WorkerPool::Poll() {
+  if (const int sig = g_end_signal.load()) {
+    // told to end: reap the killed workers (their temporaries go), remove the lock files, die of it
+    KillAll();
+    for (int i = 0; i < kMaxRemovals; ++i) {
+      if (g_removal_used[i].load()) unlink(g_removals[i]);
+    }
+    signal(sig, SIG_DFL);
+    raise(sig);
+  }
   std::vector<TaskEnd> ends;
   // start what fits
   while (!queue_.empty() && static_cast<int>(running_.size()) < settings_.max_jobs) {
@@ -278,7 +325,8 @@ std::vector<TaskEnd> WorkerPool::Poll() {
     ReadStderr(&r);
     siginfo_t info{};
     // peek without reaping, so that the signal handler never kills a pid already given back
-    if (waitid(P_PID, static_cast<id_t>(r.pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0 && info.si_pid == r.pid) {
+    if (waitid(P_PID, static_cast<id_t>(r.pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0 &&
+        info.si_pid == r.pid) {
       Unregister(r.pid);
       int status = 0;
       waitpid(r.pid, &status, 0);
@@ -333,5 +381,44 @@ DeferTermination::DeferTermination() {
 }
 
 DeferTermination::~DeferTermination() { pthread_sigmask(SIG_SETMASK, &saved_, nullptr); }
+
+FileLock::FileLock(const std::string& path) : path_(path) {
+  for (int attempt = 0; attempt < 10; ++attempt) {
+    const int fd = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd < 0) {
+      why_not_ = std::string("cannot create ") + path + ": " + std::strerror(errno);
+      return;
+    }
+    if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      char buf[32] = {};
+      const ssize_t n = pread(fd, buf, sizeof buf - 1, 0);
+      const std::string holder = n > 0 ? std::string(buf, static_cast<size_t>(n)) : "";
+      why_not_ = holder.empty() ? "another process holds " + path : "process " + holder + " holds " + path;
+      close(fd);
+      return;
+    }
+    // the file may have been removed by its previous holder between our open and our lock: retry
+    struct stat ours {
+    }, now{};
+    if (fstat(fd, &ours) == 0 && stat(path.c_str(), &now) == 0 && ours.st_ino == now.st_ino &&
+        ours.st_dev == now.st_dev) {
+      const std::string pid = std::to_string(getpid());
+      // the holder's pid, for the message a second process gets
+      [[maybe_unused]] const bool noted = ftruncate(fd, 0) == 0 && pwrite(fd, pid.data(), pid.size(), 0) > 0;
+      fd_ = fd;
+      RemoveAtTermination(path_, true);
+      return;
+    }
+    close(fd);
+  }
+  why_not_ = "cannot lock " + path;
+}
+
+FileLock::~FileLock() {
+  if (fd_ < 0) return;
+  RemoveAtTermination(path_, false);
+  unlink(path_.c_str());  // while still holding it, so that no one locks a file about to go
+  close(fd_);
+}
 
 }  // namespace roadschool
