@@ -368,6 +368,11 @@ Task WorkerTask(const EvalRun& run, int todo_index) {
   t.env = {"OPENBLAS_NUM_THREADS=1", "LP_NUM_THREADS=0", "OMP_NUM_THREADS=1"};
   t.wall_limit_s = RouteWallLimit_s(o.route_wall_limit_s, m.time_limit_s);
   t.outputs = {record, r.run_log};
+  if (!r.video.empty()) {
+    // the video's temporary, as io names it (src/io/media.h TempPath): FOLDER/.STEM.tmpPID.EXT
+    const fs::path v(r.video);
+    t.outputs.push_back((v.parent_path() / ("." + v.stem().string() + ".tmp{pid}" + v.extension().string())).string());
+  }
   return t;
 }
 
