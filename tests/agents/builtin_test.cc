@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <type_traits>
+
 #include "test_util.h"
 
 namespace roadschool::agents {
@@ -9,6 +11,11 @@ namespace {
 
 using roadschool::testing::Net;
 using roadschool::testing::Route;
+
+// the driver keeps pointers into its model: a temporary does not compile
+static_assert(std::is_constructible_v<AgentDriver, Agent*, const sim::WorldModel&>);
+static_assert(!std::is_constructible_v<AgentDriver, Agent*, sim::WorldModel&&>);
+static_assert(!std::is_constructible_v<AgentDriver, Agent*, sim::WorldModel&&, const std::vector<render::Image>*>);
 
 TEST(ScriptedAgent, ParsesSegments) {
   const auto segs = ScriptedAgent::Parse("0,0.5,0@2;-0.25,0,1@1.5");

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <type_traits>
 
 #include "roadschool/agents/builtin.h"
 #include "test_util.h"
@@ -15,6 +16,11 @@ namespace {
 
 using roadschool::testing::Net;
 using roadschool::testing::Route;
+
+// the criteria keep a reference to their model: a temporary does not compile
+static_assert(std::is_constructible_v<Criteria, const sim::WorldModel&>);
+static_assert(!std::is_constructible_v<Criteria, sim::WorldModel&&>);
+static_assert(!std::is_constructible_v<Criteria, sim::WorldModel&&, CriteriaConfig>);
 
 // A test driver with privileged knowledge: follows the route's centreline
 // (plus a lateral offset) at a target speed, stops at stop lines and waits at

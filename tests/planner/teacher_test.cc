@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <type_traits>
 
 #include "roadschool/agents/builtin.h"
 #include "roadschool/eval/criteria.h"
@@ -16,6 +17,11 @@ namespace {
 
 using roadschool::testing::Net;
 using roadschool::testing::Route;
+
+// the teacher keeps a reference to its model: a temporary does not compile
+static_assert(std::is_constructible_v<Teacher, const sim::WorldModel&>);
+static_assert(!std::is_constructible_v<Teacher, sim::WorldModel&&>);
+static_assert(!std::is_constructible_v<Teacher, sim::WorldModel&&, TeacherConfig>);
 
 // closed loop in the real co-simulation, with the criteria watching
 struct Drive {

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <type_traits>
+
 #include "roadschool/agents/builtin.h"
+#include "roadschool/core/timer.h"
 #include "test_util.h"
 
 namespace roadschool::sim {
@@ -10,6 +13,11 @@ namespace {
 
 using roadschool::testing::Net;
 using roadschool::testing::Route;
+
+// a Simulation keeps a reference to its model: a temporary does not compile
+static_assert(std::is_constructible_v<Simulation, const WorldModel&>);
+static_assert(!std::is_constructible_v<Simulation, WorldModel&&>);
+static_assert(!std::is_constructible_v<Simulation, WorldModel>);
 
 RouteSpec Busy(uint64_t seed) {
   RouteSpec r = Route("grid", "A0B0", "B1C1", seed);
@@ -71,13 +79,22 @@ TEST(Simulation, DrivingStraightMakesProgressAlongTheRoute) {
   Simulation sim(model);
   auto agent = agents::MakeAgent("scripted:0,0.6,0@4;0,0,0@4");
   agents::AgentDriver driver(agent.get(), model);
+  Timer wall;
   sim.Run(driver, 160);
+  const double wall_s = wall.Seconds();
   const WorldState& s = sim.state();
   EXPECT_GT(s.progress_m, 30.0);
   EXPECT_NEAR(s.progress_m, s.distance_m, 2.0);
   EXPECT_LT(std::abs(s.route_lateral_m), 1.0);
   EXPECT_EQ(s.collisions, 0);
-  for (double t : s.phase_s) EXPECT_GE(t, 0.0);
+  // every phase ran 160 times and is timed: each took some time, together no more than the run
+  double phases_s = 0.0;
+  for (double t : s.phase_s) {
+    EXPECT_GT(t, 0.0);
+    phases_s += t;
+  }
+  EXPECT_LE(phases_s, wall_s);
+  EXPECT_GT(phases_s, 0.5 * wall_s) << "the phases leave most of the step untimed";
 }
 
 TEST(Simulation, DrivingThroughParkedCarsCountsEachOnce) {

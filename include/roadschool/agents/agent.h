@@ -144,6 +144,9 @@ class AgentDriver : public sim::Driver {
   /// first cameras, then the tele if the agent asks for it, as Observation::cameras);
   /// null: the driver renders what the agent asks for.
   AgentDriver(Agent* agent, const sim::WorldModel& model, const std::vector<render::Image>* cameras = nullptr);
+  /// The driver keeps pointers into the model (its vehicle): a temporary one would dangle.
+  AgentDriver(Agent* agent, const sim::WorldModel&& model,
+              const std::vector<render::Image>* cameras = nullptr) = delete;
   ~AgentDriver() override;
   vehicle::Controls Act(const sim::WorldModel& model, const sim::WorldState& state) override;
   const std::vector<PlanPoint>& plan() const { return plan_; }

@@ -91,6 +91,8 @@ struct CriteriaConfig {
 class Criteria {
  public:
   explicit Criteria(const sim::WorldModel& model, CriteriaConfig config = {});
+  /// The criteria keep a reference to the model: a temporary one would dangle.
+  explicit Criteria(const sim::WorldModel&& model, CriteriaConfig config = {}) = delete;
   /// After each step.
   void Update(const sim::WorldState& state);
   /// After the last step: the end-of-route events (failures, percentages).

@@ -136,6 +136,8 @@ struct TeacherOutput {
 class Teacher {
  public:
   explicit Teacher(const sim::WorldModel& model, TeacherConfig config = {});
+  /// The teacher keeps a reference to the model: a temporary one would dangle.
+  explicit Teacher(const sim::WorldModel&& model, TeacherConfig config = {}) = delete;
   /// One step's plan; call once per step, in order (it keeps stop-sign and deadlock state).
   TeacherOutput Plan(const sim::WorldState& state);
 

@@ -89,6 +89,8 @@ class Simulation {
  public:
   /// Starts SUMO, places the ego, fills the network with traffic.
   explicit Simulation(const WorldModel& model);
+  /// The simulation keeps a reference to the model: a temporary one would dangle.
+  explicit Simulation(const WorldModel&& model) = delete;
   ~Simulation();
 
   /// One step of dt: SUMO, mirror, act, dynamics, push, criteria.
