@@ -14,265 +14,11 @@
 #include "gl.h"
 #include "roadschool/core/timer.h"
 #include "scene.h"
+#include "shaders.h"
 
 namespace roadschool::render {
 
 namespace {
-
-// ---------------------------------------------------------------- shaders
-// llvmpipe runs shaders on the CPU, 8 pixels at a time, and executes both
-// sides of every branch: the camera lights and fogs per vertex and keeps the
-// per-pixel work to what needs it (the facades' windows, the headlights at night).
-
-// BEV: 2D triangles (static, or a unit quad placed by an instance) into one
-// channel's viewport of a tall single-channel target: [C, H, W] as read back
-const char* kBevVertex = R"(#version 330 core
-layout(location = 0) in vec2 a_pos;
-layout(location = 3) in vec4 i_pose;   // x, y, z, cos(yaw)
-layout(location = 4) in vec4 i_scale;  // length, width, height, sin(yaw)
-uniform vec4 u_ego;   // x, y, cos(yaw), sin(yaw)
-uniform vec3 u_px;    // pixels per metre, ego column, ego row (from the top)
-uniform vec2 u_size;  // width, height [px]
-void main() {
-  float c = i_pose.w, s = i_scale.w;
-  vec2 p = a_pos * i_scale.xy;
-  vec2 w = vec2(c * p.x - s * p.y, s * p.x + c * p.y) + i_pose.xy;
-  vec2 d = w - u_ego.xy;
-  float fwd = u_ego.z * d.x + u_ego.w * d.y;
-  float left = -u_ego.w * d.x + u_ego.z * d.y;
-  float col = u_px.y - left * u_px.x;
-  float row = u_px.z - fwd * u_px.x;
-  // GL row 0 is the first row read back: the top of the picture
-  gl_Position = vec4(col / u_size.x * 2.0 - 1.0, row / u_size.y * 2.0 - 1.0, 0.0, 1.0);
-}
-)";
-
-const char* kBevFragment = R"(#version 330 core
-uniform float u_value;
-out vec4 o_color;
-void main() { o_color = vec4(u_value); }
-)";
-
-// shared by the camera's shaders
-const char* kCommon = R"(
-uniform vec3 u_sky_zenith;
-uniform vec3 u_sky_horizon;
-uniform vec3 u_sun_dir;
-uniform vec3 u_sun;
-uniform vec3 u_fog;
-uniform float u_night;
-uniform float u_exposure;
-vec3 sky(vec3 d) { return mix(u_sky_horizon, u_sky_zenith, clamp(d.z * 1.6, 0.0, 1.0)); }
-float hash(vec2 p) {  // cheap, no sin: D. Hoskins' hash12
-  vec3 p3 = fract(vec3(p.xyx) * 0.1031);
-  p3 += dot(p3, p3.yzx + 33.33);
-  return fract((p3.x + p3.y) * p3.z);
-}
-)";
-
-// camera surfaces: lit, reflected and fogged per vertex. STATIC: the map's
-// triangles, in world coordinates, lit once per condition on the CPU (a_lit);
-// INSTANCED: unit meshes placed, tinted and lit here. FACADE adds window
-// coordinates, WET reflections of the sky on roads, NIGHT the varyings the
-// fragment shader's headlights need.
-const char* kLitVertex = R"(
-layout(location = 0) in vec3 a_pos;
-layout(location = 1) in vec3 a_normal;
-layout(location = 2) in vec4 a_color;  // albedo rgb, material / 255
-#ifdef INSTANCED
-layout(location = 3) in vec4 i_pose;   // x, y, z, cos(yaw)
-layout(location = 4) in vec4 i_scale;  // length, width, height, sin(yaw)
-layout(location = 5) in vec4 i_tint;   // rgb, _
-uniform vec3 u_ambient;
-uniform vec3 u_bounce;
-#else
-layout(location = 6) in vec4 a_lit;    // lit colour / 2, reflectivity (facades: light / 2)
-#endif
-uniform mat4 u_view_proj;
-uniform vec3 u_cam;
-uniform float u_fog_density;
-uniform vec2 u_fade;   // distance haze: start, end [m]
-uniform float u_wet;
-out vec3 v_color;
-#ifndef FACADE
-out float v_alpha;
-#endif
-#if defined(NIGHT) && !defined(FACADE)
-out vec3 v_albedo;
-out vec3 v_world;
-out vec3 v_normal;
-#endif
-#ifdef FACADE
-out vec2 v_uv;      // window texture: one tile is 8 x 8 windows of 3 m x 3.2 m
-out vec3 v_glass;   // a window's colour, lit and fogged
-#endif
-void main() {
-  int m = int(a_color.a * 255.0 + 0.5);
-  vec3 albedo = a_color.rgb;
-  float spec = 0.0;
-#ifdef INSTANCED
-  float c = i_pose.w, s = i_scale.w;
-  vec3 p = a_pos * i_scale.xyz;
-  vec3 w = vec3(c * p.x - s * p.y, s * p.x + c * p.y, p.z) + i_pose.xyz;
-  vec3 n0 = a_normal / i_scale.xyz;
-  vec3 n = normalize(vec3(c * n0.x - s * n0.y, s * n0.x + c * n0.y, n0.z));
-  vec3 emit = vec3(0.0);
-  if (m == 0) {
-    albedo *= i_tint.rgb;                    // paint
-  } else if (m == 2) {                       // signal lamps glow in their colour
-    emit = i_tint.rgb * (1.0 + 1.4 * u_night);
-    albedo = i_tint.rgb * 0.15;
-  } else if (m == 11) {
-    emit = u_night * vec3(0.9, 0.06, 0.04);  // tail lights
-  } else if (m == 12) {
-    emit = u_night * vec3(1.4, 1.35, 1.2);   // headlights
-  } else if (m == 9) {
-    spec = 0.5;                              // car glass
-  }
-  float ndl = max(dot(n, u_sun_dir), 0.0);
-  vec3 light = u_ambient * (0.55 + 0.45 * n.z) + u_bounce * (0.5 - 0.5 * n.z) + u_sun * ndl;
-  vec3 col = albedo * light + emit;
-#else
-  vec3 w = a_pos;
-  vec3 n = a_normal;
-  vec3 col = a_lit.rgb * 2.0;
-#ifndef FACADE
-  spec = a_lit.a;
-  if (m == 6) {  // a facade too far for its windows: their average
-    col = mix(col, vec3(0.10, 0.12, 0.15) * a_lit.a * 2.0, 0.22) + u_night * 0.09 * vec3(1.0, 0.78, 0.45);
-    spec = 0.0;
-  }
-#endif
-#endif
-  vec3 to_cam = u_cam - w;
-  float dist = length(to_cam);
-#if defined(WET) || defined(INSTANCED)
-  if (spec > 0.0) {
-    vec3 v = to_cam / max(dist, 1e-3);
-    vec3 r = reflect(-v, n);
-    float k = 1.0 - max(dot(n, v), 0.0);
-    k *= k;
-    float fres = spec * (0.25 + 0.75 * k * k);
-    col = mix(col, sky(r) * (0.8 - 0.7 * u_night), fres) + u_sun * pow(max(dot(r, u_sun_dir), 0.0), 24.0) * spec;
-  }
-#endif
-  float fog = max(1.0 - exp(-u_fog_density * dist), smoothstep(u_fade.x, u_fade.y, dist));
-  v_color = mix(col, u_fog, fog) * u_exposure;
-#ifndef FACADE
-  v_alpha = 1.0;
-#ifdef INSTANCED
-  if (m == 8) {                              // blob shadow
-    v_color = vec3(0.0);
-    v_alpha = 0.5 * (1.0 - fog) * (1.0 - 0.6 * u_night);
-  }
-#endif
-#endif
-#if defined(NIGHT) && !defined(FACADE)
-  v_albedo = albedo * (1.0 - 0.3 * u_wet) * (1.0 - fog) * u_exposure;
-  v_world = w;
-  v_normal = n;
-#endif
-#ifdef FACADE
-  vec2 t = vec2(-n.y, n.x);
-  v_uv = vec2(dot(w.xy, t) / 24.0, w.z / 25.6);
-  vec3 glass = vec3(0.10, 0.12, 0.15) * a_lit.a * 2.0 + 0.22 * u_sky_horizon * (1.0 - 0.9 * u_night);
-  v_glass = mix(glass, u_fog, fog) * u_exposure;
-#endif
-  gl_Position = u_view_proj * vec4(w, 1.0);
-}
-)";
-
-const char* kLitFragment = R"(
-in vec3 v_color;
-in float v_alpha;
-#ifdef NIGHT
-in vec3 v_albedo;
-in vec3 v_world;
-in vec3 v_normal;
-uniform vec3 u_head_pos;   // the ego's headlights
-uniform vec3 u_head_dir;
-#endif
-out vec4 o_color;
-void main() {
-  vec3 c = v_color;
-#ifdef NIGHT
-  vec3 l = u_head_pos - v_world;
-  float d2 = dot(l, l);
-  l *= inversesqrt(d2);
-  float cone = smoothstep(0.82, 0.97, dot(-l, u_head_dir));
-  c += v_albedo * vec3(2.2, 2.1, 1.9) * (cone / (1.0 + d2 / 500.0) * max(dot(v_normal, l), 0.0));
-#endif
-  o_color = vec4(c, v_alpha);
-}
-)";
-
-// facades: a grid of windows over the lit wall, some lit at night (a few ALU
-// operations: cheaper in llvmpipe than a texture fetch)
-const char* kFacadeFragment = R"(
-in vec3 v_color;
-in vec2 v_uv;
-out vec4 o_color;
-in vec3 v_glass;
-void main() {
-  vec2 cell = v_uv * 8.0;   // one window every 3 m along, every 3.2 m up
-  vec2 f = fract(cell);
-  float window = step(0.25, f.x) * step(f.x, 0.75) * step(0.375, f.y) * step(f.y, 0.875);
-  vec3 glass = v_glass;
-#ifdef NIGHT
-  vec2 k = floor(cell);
-  glass += step(0.58, hash(k)) * vec3(1.0, 0.78, 0.45) * u_exposure;
-#endif
-  o_color = vec4(mix(v_color, glass, window), 1.0);
-}
-)";
-
-// sky: a screen-covering grid whose vertex colours the CPU computes per frame
-// (gradient, sun glow, clouds, fog), drawn last at depth 1 where nothing else is
-const char* kSkyVertex = R"(#version 330 core
-layout(location = 0) in vec2 a_ndc;
-layout(location = 1) in vec3 a_color;
-out vec3 v_color;
-void main() {
-  v_color = a_color;
-  gl_Position = vec4(a_ndc, 1.0, 1.0);
-}
-)";
-
-const char* kSkyFragment = R"(#version 330 core
-in vec3 v_color;
-out vec4 o_color;
-void main() { o_color = vec4(v_color, 1.0); }
-)";
-
-// rain: streaks as thin quads made from gl_VertexID, falling with time
-const char* kRainVertex = R"(#version 330 core
-uniform float u_time;
-uniform float u_aspect;
-out float v_alpha;
-float h1(float x) { return fract(sin(x * 12.9898) * 43758.5453); }
-void main() {
-  int streak = gl_VertexID / 6;
-  int corner = gl_VertexID % 6;
-  float id = float(streak);
-  float x = h1(id) * 2.2 - 1.1;
-  float speed = 1.6 + h1(id + 0.5) * 1.2;   // screen heights per second
-  float y = 1.2 - fract(h1(id + 0.25) + u_time * speed) * 2.4;
-  float len = 0.10 + 0.12 * h1(id + 0.75);
-  float wid = 0.006;
-  vec2 a = vec2(x, y), b = vec2(x - 0.03 * len, y - len);  // slanted down
-  vec2 side = vec2(wid, 0.0);
-  vec2 q[6] = vec2[](a - side, a + side, b + side, a - side, b + side, b - side);
-  v_alpha = 0.18 + 0.12 * h1(id + 0.9);
-  gl_Position = vec4(q[corner].x, -q[corner].y, 0.0, 1.0);  // y flipped as the scene
-}
-)";
-
-const char* kRainFragment = R"(#version 330 core
-uniform vec3 u_tint;
-in float v_alpha;
-out vec4 o_color;
-void main() { o_color = vec4(u_tint, v_alpha); }
-)";
 
 GLuint CompileShader(const Gl& gl, GLenum type, const std::string& src) {
   const GLuint s = gl.glCreateShader(type);
@@ -999,6 +745,34 @@ struct Renderer::Impl {
     gl.glUniform1f(p["u_exposure"], static_cast<float>(cond.exposure));
   }
 
+  // visible cells: those near the ground wedge the camera sees, up to the haze's end
+  // (what llvmpipe draws costs ~70 ns a triangle: the haze ends the view at 150 m)
+  static constexpr double kFadeStart_m = 90.0, kFadeEnd_m = 150.0;
+  static constexpr double kDetail_m = 55.0;     // markings, kerbs and signals: not drawn farther (~1 px)
+  static constexpr double kCarDetail_m = 40.0;  // farther vehicles are single boxes
+  static constexpr double kWindows_m = 60.0;    // farther facades have their windows averaged
+
+  // what the steps of one camera frame share
+  struct CameraView {
+    const CameraConfig* cam = nullptr;
+    Pose2 ego;                      // the ego, relative to the scene origin
+    Vec2 at;                        // [m] the camera on the ground, relative to the origin
+    double yaw = 0.0;               // [rad] its heading
+    double F[3], R[3], U[3], P[3];  // forward, right, up; its position [m]
+    double aspect = 1.0, tan_x = 1.0, tan_y = 1.0;
+    Mat4 view_proj;
+    double reach = 0.0;                     // [m] how far it sees
+    Vec2 f2, r2;                            // forward and right on the ground
+    double half_fov = 0.0, tan_half = 0.0;  // half its field of view on the ground
+    float sun[3];                           // towards the sun, map frame
+  };
+  // the instance buffer's groups of one camera frame
+  enum VehicleGroup { kNearCar, kNearBox, kFar };
+  struct CameraInstances {
+    std::array<int, 3> veh_first{}, veh_count{};  // [VehicleGroup]
+    int ped_first = 0, ped_count = 0, lamp_first = 0, lamp_count = 0;
+  };
+
   void RenderCamera(const sim::WorldState& state, size_t index, Image* out) {
     if (index >= config.cameras.size()) throw std::out_of_range("render: no camera " + std::to_string(index));
     Timer timer;
@@ -1007,18 +781,81 @@ struct Renderer::Impl {
     const CameraConfig& cam = config.cameras[index];
     Target& target = CameraTarget(index);
     const Condition& cond = *condition;
+    const CameraView view = ViewOf(state, cam, cond);
+    CullCells(view);
 
-    // the camera's pose in the map (relative to the origin)
-    const Pose2 ego{state.ego.pose.x - scene.origin.x, state.ego.pose.y - scene.origin.y,
-                    state.ego.pose.yaw_rad};
-    const Vec2 at = ego.ToWorld({cam.x_m, cam.y_m});
-    const double yaw = ego.yaw_rad + cam.yaw_deg * kPi / 180.0, pitch = cam.pitch_deg * kPi / 180.0;
-    const double F[3] = {std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), std::sin(pitch)};
-    const double R[3] = {std::sin(yaw), -std::cos(yaw), 0.0};
-    const double U[3] = {R[1] * F[2] - R[2] * F[1], R[2] * F[0] - R[0] * F[2], R[0] * F[1] - R[1] * F[0]};
-    const double P[3] = {at.x, at.y, cam.z_m};
-    const double aspect = static_cast<double>(cam.width_px) / cam.height_px;
-    const double tan_x = std::tan(cam.fov_deg * kPi / 360.0), tan_y = tan_x / aspect;
+    // instances: vehicles (near ones detailed), pedestrians, signal lamps
+    inst.clear();
+    inst.push_back(kIdentity);
+    CameraInstances groups;
+    PlaceVehicles(state, view, &groups);
+    PlacePedestrians(state, view, &groups);
+    PlaceLamps(state, view, &groups);
+
+    // state: depth, blending (shadows, rain), back faces culled (the flip makes front faces clockwise)
+    gl.glBindFramebuffer(GL_FRAMEBUFFER, target.fbo);
+    gl.glViewport(0, 0, target.w, target.h);
+    gl.glEnable(GL_DEPTH_TEST);
+    gl.glDepthFunc(GL_LESS);
+    gl.glDepthMask(GL_TRUE);
+    gl.glClearDepth(1.0);
+    gl.glClear(GL_DEPTH_BUFFER_BIT);
+    gl.glDisable(GL_BLEND);
+    gl.glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    gl.glEnable(GL_CULL_FACE);
+    gl.glCullFace(GL_BACK);
+    gl.glFrontFace(GL_CW);
+    gl.glBindVertexArray(cam_vao);
+    UploadInstances();
+
+    ++prof.camera_frames;
+    prof.camera_instances += static_cast<int64_t>(inst.size()) - 1;
+    Lap(&timer, &prof.camera_prepare_s);
+    GLuint query = 0;
+    if (config.profile) {
+      gl.glGenQueries(1, &query);
+      gl.glBeginQuery(GL_CLIPPING_OUTPUT_PRIMITIVES_ARB, query);
+    }
+    DrawSurfaces(view, cond, groups, &timer);
+    if (config.profile) {
+      gl.glEndQuery(GL_CLIPPING_OUTPUT_PRIMITIVES_ARB);
+      GLuint n = 0;
+      gl.glGetQueryObjectuiv(query, GL_QUERY_RESULT, &n);
+      prof.camera_rasterised += n;
+    }
+    // the sky and the ground fill what nothing covered
+    gl.glDisable(GL_CULL_FACE);
+    gl.glDisable(GL_BLEND);
+    gl.glDepthFunc(GL_LEQUAL);
+    gl.glDepthMask(GL_FALSE);
+    DrawBackground(view, cond);
+    DrawRain(state, cond);
+    gl.glDepthMask(GL_TRUE);
+    Lap(&timer, &prof.camera_sky_s);
+
+    out->Resize(target.w, target.h);
+    gl.glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    gl.glReadPixels(0, 0, target.w, target.h, GL_RGB, GL_UNSIGNED_BYTE, out->rgb.data());
+    CheckError("RenderCamera");
+    Lap(&timer, &prof.camera_read_s);
+  }
+
+  // the camera's pose and projection in the map (relative to the origin), and the sun
+  CameraView ViewOf(const sim::WorldState& state, const CameraConfig& cam, const Condition& cond) const {
+    CameraView v;
+    v.cam = &cam;
+    v.ego =
+        Pose2{state.ego.pose.x - scene.origin.x, state.ego.pose.y - scene.origin.y, state.ego.pose.yaw_rad};
+    const Pose2& ego = v.ego;
+    const Vec2 at = v.at = ego.ToWorld({cam.x_m, cam.y_m});
+    const double yaw = v.yaw = ego.yaw_rad + cam.yaw_deg * kPi / 180.0, pitch = cam.pitch_deg * kPi / 180.0;
+    double *F = v.F, *R = v.R, *U = v.U, *P = v.P;
+    F[0] = std::cos(pitch) * std::cos(yaw), F[1] = std::cos(pitch) * std::sin(yaw), F[2] = std::sin(pitch);
+    R[0] = std::sin(yaw), R[1] = -std::cos(yaw), R[2] = 0.0;
+    U[0] = R[1] * F[2] - R[2] * F[1], U[1] = R[2] * F[0] - R[0] * F[2], U[2] = R[0] * F[1] - R[1] * F[0];
+    P[0] = at.x, P[1] = at.y, P[2] = cam.z_m;
+    v.aspect = static_cast<double>(cam.width_px) / cam.height_px;
+    const double tan_x = v.tan_x = std::tan(cam.fov_deg * kPi / 360.0), tan_y = v.tan_y = tan_x / v.aspect;
     const double n = cam.near_m, f = cam.far_m;
     const auto dot3 = [](const double* a, const double* b) {
       return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
@@ -1032,18 +869,23 @@ struct Renderer::Impl {
                                {0, -1.0 / tan_y, 0, 0},
                                {0, 0, (f + n) / (n - f), 2 * f * n / (n - f)},
                                {0, 0, -1, 0}};
-    const Mat4 view_proj = Multiply(proj, view);
+    v.view_proj = Multiply(proj, view);
+    v.reach = std::min(f, kFadeEnd_m);
+    v.f2 = Vec2{std::cos(yaw), std::sin(yaw)}, v.r2 = Vec2{R[0], R[1]};
+    v.half_fov = std::min(std::atan(tan_x), 85.0 * kPi / 180.0);
+    v.tan_half = std::tan(v.half_fov);
+    const float sun_el = static_cast<float>(cond.sun_elevation_deg * kPi / 180.0);
+    const float sun_az = static_cast<float>(cond.sun_azimuth_deg * kPi / 180.0);
+    v.sun[0] = std::cos(sun_el) * std::cos(sun_az);
+    v.sun[1] = std::cos(sun_el) * std::sin(sun_az);
+    v.sun[2] = std::sin(sun_el);
+    return v;
+  }
 
-    // visible cells: those near the ground wedge the camera sees, up to the haze's end
-    // (what llvmpipe draws costs ~70 ns a triangle: the haze ends the view at 150 m)
-    constexpr double kFadeStart_m = 90.0, kFadeEnd_m = 150.0;
-    constexpr double kDetail_m = 55.0;     // markings, kerbs and signals: not drawn farther (~1 px)
-    constexpr double kCarDetail_m = 40.0;  // farther vehicles are single boxes
-    constexpr double kWindows_m = 60.0;    // farther facades have their windows averaged
-    const double reach = std::min(f, kFadeEnd_m);
-    const Vec2 f2 = Vec2{std::cos(yaw), std::sin(yaw)}, r2 = Vec2{R[0], R[1]};
-    const double half_fov = std::min(std::atan(tan_x), 85.0 * kPi / 180.0);
-    const double tan_half = std::tan(half_fov);
+  // the cells near the ground wedge the camera sees, into `visible`
+  void CullCells(const CameraView& v) {
+    const Vec2 at = v.at, f2 = v.f2, r2 = v.r2;
+    const double reach = v.reach, tan_half = v.tan_half;
     const double side = reach * tan_half + 1.0;
     Vec2 lo = at, hi = at;
     for (Vec2 c : {at + reach * f2 + side * r2, at + reach * f2 - side * r2, at - 5.0 * f2 + 5.0 * r2,
@@ -1053,40 +895,39 @@ struct Renderer::Impl {
     }
     const double mm = scene.mesh_margin_m;
     CellsIn(lo - Vec2{mm, mm}, hi + Vec2{mm, mm});
-    {
-      const double r = scene.cell_m * 0.7072 + mm;
-      const double ct = std::cos(half_fov);
-      size_t keep = 0;
-      for (int c : visible) {
-        const Vec2 d = scene.CellCentre(c) - at;
-        const double fwd = Dot(d, f2), lat = std::abs(Dot(d, r2));
-        if (fwd < -r || fwd > reach + r || lat > std::max(fwd, 0.0) * tan_half + r / ct) continue;
-        visible[keep++] = c;
-      }
-      visible.resize(keep);
+    const double r = scene.cell_m * 0.7072 + mm;
+    const double ct = std::cos(v.half_fov);
+    size_t keep = 0;
+    for (int c : visible) {
+      const Vec2 d = scene.CellCentre(c) - at;
+      const double fwd = Dot(d, f2), lat = std::abs(Dot(d, r2));
+      if (fwd < -r || fwd > reach + r || lat > std::max(fwd, 0.0) * tan_half + r / ct) continue;
+      visible[keep++] = c;
     }
+    visible.resize(keep);
+  }
 
-    // instances: vehicles (near ones detailed), pedestrians, signal lamps
-    inst.clear();
-    inst.push_back(kIdentity);
-    const auto seen = [&](double x, double y, double r) {
-      const Vec2 d = Vec2{x, y} - at;
-      const double fwd = Dot(d, f2);
-      return fwd > -r && fwd < reach + r && std::abs(Dot(d, r2)) < std::max(fwd, 0.0) * tan_half + r + 2.0;
-    };
-    // vehicles: near cars detailed, near trucks, buses and obstacles as boxes, far ones as plain boxes
-    enum { kNearCar, kNearBox, kFar };
-    std::array<int, 3> veh_first{}, veh_count{};
+  // whether a thing of radius r at (x, y) may be in view
+  static bool Seen(const CameraView& v, double x, double y, double r) {
+    const Vec2 d = Vec2{x, y} - v.at;
+    const double fwd = Dot(d, v.f2);
+    return fwd > -r && fwd < v.reach + r &&
+           std::abs(Dot(d, v.r2)) < std::max(fwd, 0.0) * v.tan_half + r + 2.0;
+  }
+
+  // vehicles: near cars detailed, near trucks, buses and obstacles as boxes, far ones as plain boxes
+  void PlaceVehicles(const sim::WorldState& state, const CameraView& v, CameraInstances* g) {
+    const Vec2 at = v.at;
     for (int group = kNearCar; group <= kFar; ++group) {
-      veh_first[group] = static_cast<int>(inst.size());
+      g->veh_first[group] = static_cast<int>(inst.size());
       for (const Actor& a : state.actors) {
         if (a.kind == ActorKind::kPedestrian) continue;
         const float x = static_cast<float>(a.pose.x - scene.origin.x),
                     y = static_cast<float>(a.pose.y - scene.origin.y);
         const bool big = a.kind == ActorKind::kStatic || a.length_m >= 7.0;
         const bool near = Norm(Vec2{x, y} - at) < kCarDetail_m;
-        const int g = !near ? kFar : big ? kNearBox : kNearCar;
-        if (g != group || !seen(x, y, a.length_m)) continue;
+        const int k = !near ? kFar : big ? kNearBox : kNearCar;
+        if (k != group || !Seen(v, x, y, a.length_m)) continue;
         const auto& paint = a.kind == ActorKind::kStatic
                                 ? kPaints[2]
                                 : kPaints[Mix(static_cast<uint64_t>(a.handle)) % std::size(kPaints)];
@@ -1097,14 +938,18 @@ struct Renderer::Impl {
         inst.push_back(Place(x, y, 0, a.pose.yaw_rad, static_cast<float>(a.length_m),
                              static_cast<float>(std::max(a.width_m, 0.8)), h, paint));
       }
-      veh_count[group] = static_cast<int>(inst.size()) - veh_first[group];
+      g->veh_count[group] = static_cast<int>(inst.size()) - g->veh_first[group];
     }
+  }
+
+  void PlacePedestrians(const sim::WorldState& state, const CameraView& v, CameraInstances* g) {
+    const Vec2 at = v.at;
     const int ped_first = static_cast<int>(inst.size());
     for (const Actor& a : state.actors) {
       if (a.kind != ActorKind::kPedestrian) continue;
       const float x = static_cast<float>(a.pose.x - scene.origin.x),
                   y = static_cast<float>(a.pose.y - scene.origin.y);
-      if (Norm(Vec2{x, y} - at) > kDetail_m || !seen(x, y, 1.0)) continue;
+      if (Norm(Vec2{x, y} - at) > kDetail_m || !Seen(v, x, y, 1.0)) continue;
       const auto& cloth = kClothes[Mix(static_cast<uint64_t>(a.handle)) % std::size(kClothes)];
       // on a sidewalk (raised by its kerb) or on the road
       const bool raised = a.lane >= 0 && a.lane < static_cast<int>(net->lanes().size()) &&
@@ -1114,12 +959,18 @@ struct Renderer::Impl {
                            std::max(0.3f, static_cast<float>(a.length_m)),
                            std::max(0.5f, static_cast<float>(a.width_m)), 1.75f, cloth));
     }
-    const int ped_count = static_cast<int>(inst.size()) - ped_first;
+    g->ped_first = ped_first;
+    g->ped_count = static_cast<int>(inst.size()) - ped_first;
+  }
+
+  void PlaceLamps(const sim::WorldState& state, const CameraView& v, CameraInstances* g) {
+    const Vec2 at = v.at;
+    const CameraConfig& cam = *v.cam;
     const int lamp_first = static_cast<int>(inst.size());
     MatchLights(state.lights);
-    const double focal_px = cam.width_px / (2.0 * tan_x);
+    const double focal_px = cam.width_px / (2.0 * v.tan_x);
     for (const LightHead& head : scene.heads) {
-      if (!seen(head.x, head.y, 2.0)) continue;
+      if (!Seen(v, head.x, head.y, 2.0)) continue;
       // the most permissive of the lane's links: green > amber > red > off
       int best = 0;
       for (const LightLink& link : head.links)
@@ -1145,224 +996,200 @@ struct Renderer::Impl {
         inst.push_back(Place(head.x + 0.19f * cf, head.y + 0.19f * sf, z, head.facing, 1, size, size, rgb));
       }
     }
-    const int lamp_count = static_cast<int>(inst.size()) - lamp_first;
+    g->lamp_first = lamp_first;
+    g->lamp_count = static_cast<int>(inst.size()) - lamp_first;
+  }
 
-    // state: depth, blending (shadows, rain), back faces culled (the flip makes front faces clockwise)
-    gl.glBindFramebuffer(GL_FRAMEBUFFER, target.fbo);
-    gl.glViewport(0, 0, target.w, target.h);
-    gl.glEnable(GL_DEPTH_TEST);
-    gl.glDepthFunc(GL_LESS);
-    gl.glDepthMask(GL_TRUE);
-    gl.glClearDepth(1.0);
-    gl.glClear(GL_DEPTH_BUFFER_BIT);
-    gl.glDisable(GL_BLEND);
-    gl.glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-    gl.glEnable(GL_CULL_FACE);
-    gl.glCullFace(GL_BACK);
-    gl.glFrontFace(GL_CW);
-    gl.glBindVertexArray(cam_vao);
-    UploadInstances();
+  // the lit shaders' uniforms for this frame
+  void LitUniforms(Program& p, const CameraView& v, const Condition& cond) {
+    const Gl& gl = ctx.gl();
+    const Vec2 lamp_at = v.ego.ToWorld({vehicle_length / 2, 0.0});
+    SetCommon(p, cond, v.sun);
+    gl.glUniformMatrix4fv(p["u_view_proj"], 1, GL_FALSE, v.view_proj.m);
+    gl.glUniform3f(p["u_cam"], static_cast<float>(v.P[0]), static_cast<float>(v.P[1]),
+                   static_cast<float>(v.P[2]));
+    gl.glUniform3f(p["u_ambient"], cond.ambient.r, cond.ambient.g, cond.ambient.b);
+    gl.glUniform3f(p["u_bounce"], cond.ground_bounce.r, cond.ground_bounce.g, cond.ground_bounce.b);
+    gl.glUniform1f(p["u_fog_density"], static_cast<float>(cond.fog_density_per_m));
+    gl.glUniform2f(p["u_fade"], static_cast<float>(kFadeStart_m), static_cast<float>(kFadeEnd_m));
+    gl.glUniform1f(p["u_wet"], static_cast<float>(cond.wetness));
+    gl.glUniform3f(p["u_head_pos"], static_cast<float>(lamp_at.x), static_cast<float>(lamp_at.y), 0.7f);
+    gl.glUniform3f(p["u_head_dir"], static_cast<float>(0.998 * std::cos(v.ego.yaw_rad)),
+                   static_cast<float>(0.998 * std::sin(v.ego.yaw_rad)), -0.06f);
+  }
 
-    const float sun_el = static_cast<float>(cond.sun_elevation_deg * kPi / 180.0);
-    const float sun_az = static_cast<float>(cond.sun_azimuth_deg * kPi / 180.0);
-    const float sun[3] = {std::cos(sun_el) * std::cos(sun_az), std::cos(sun_el) * std::sin(sun_az),
-                          std::sin(sun_el)};
-    const Vec2 lamp_at = ego.ToWorld({vehicle_length / 2, 0.0});
-    const auto lit_uniforms = [&](Program& p) {
-      SetCommon(p, cond, sun);
-      gl.glUniformMatrix4fv(p["u_view_proj"], 1, GL_FALSE, view_proj.m);
-      gl.glUniform3f(p["u_cam"], static_cast<float>(P[0]), static_cast<float>(P[1]),
-                     static_cast<float>(P[2]));
-      gl.glUniform3f(p["u_ambient"], cond.ambient.r, cond.ambient.g, cond.ambient.b);
-      gl.glUniform3f(p["u_bounce"], cond.ground_bounce.r, cond.ground_bounce.g, cond.ground_bounce.b);
-      gl.glUniform1f(p["u_fog_density"], static_cast<float>(cond.fog_density_per_m));
-      gl.glUniform2f(p["u_fade"], static_cast<float>(kFadeStart_m), static_cast<float>(kFadeEnd_m));
-      gl.glUniform1f(p["u_wet"], static_cast<float>(cond.wetness));
-      gl.glUniform3f(p["u_head_pos"], static_cast<float>(lamp_at.x), static_cast<float>(lamp_at.y), 0.7f);
-      gl.glUniform3f(p["u_head_dir"], static_cast<float>(0.998 * std::cos(ego.yaw_rad)),
-                     static_cast<float>(0.998 * std::sin(ego.yaw_rad)), -0.06f);
-    };
-    const auto draw_ranges = [&]() {
-      if (firsts.empty()) return;
-      offsets.resize(firsts.size());
-      for (size_t i = 0; i < firsts.size(); ++i) {
-        offsets[i] = reinterpret_cast<const void*>(static_cast<uintptr_t>(firsts[i]) * sizeof(uint32_t));
-      }
-      gl.glMultiDrawElements(GL_TRIANGLES, counts.data(), GL_UNSIGNED_INT, offsets.data(),
-                             static_cast<GLsizei>(firsts.size()));
-    };
-    const auto instanced = [&](const Range& mesh, int first, int count) {
-      if (count > 0) {
-        gl.glDrawElementsInstancedBaseInstance(
-            GL_TRIANGLES, mesh.count, GL_UNSIGNED_INT,
-            reinterpret_cast<const void*>(static_cast<uintptr_t>(mesh.first) * sizeof(uint32_t)), count,
-            static_cast<GLuint>(first));
-      }
-    };
-
-    const auto submitted = [&]() {
-      for (GLsizei c : counts) prof.camera_triangles += c / 3;
-      prof.camera_draws += static_cast<int64_t>(counts.size());
-    };
-    ++prof.camera_frames;
-    prof.camera_instances += static_cast<int64_t>(inst.size()) - 1;
-    Lap(&timer, &prof.camera_prepare_s);
-    GLuint query = 0;
-    if (config.profile) {
-      gl.glGenQueries(1, &query);
-      gl.glBeginQuery(GL_CLIPPING_OUTPUT_PRIMITIVES_ARB, query);
+  // the static ranges gathered in firsts/counts, in one call
+  void DrawRanges() {
+    if (firsts.empty()) return;
+    offsets.resize(firsts.size());
+    for (size_t i = 0; i < firsts.size(); ++i) {
+      offsets[i] = reinterpret_cast<const void*>(static_cast<uintptr_t>(firsts[i]) * sizeof(uint32_t));
     }
+    ctx.gl().glMultiDrawElements(GL_TRIANGLES, counts.data(), GL_UNSIGNED_INT, offsets.data(),
+                                 static_cast<GLsizei>(firsts.size()));
+  }
+  // `count` instances of a mesh from instance `first`
+  void DrawInstanced(const Range& mesh, int first, int count) {
+    if (count <= 0) return;
+    ctx.gl().glDrawElementsInstancedBaseInstance(
+        GL_TRIANGLES, mesh.count, GL_UNSIGNED_INT,
+        reinterpret_cast<const void*>(static_cast<uintptr_t>(mesh.first) * sizeof(uint32_t)), count,
+        static_cast<GLuint>(first));
+  }
+  void CountSubmitted() {
+    for (GLsizei c : counts) prof.camera_triangles += c / 3;
+    prof.camera_draws += static_cast<int64_t>(counts.size());
+  }
 
+  // the map's surfaces and the moving things, lit
+  void DrawSurfaces(const CameraView& v, const Condition& cond, const CameraInstances& g, Timer* timer) {
+    const Gl& gl = ctx.gl();
+    const Vec2 at = v.at;
     // facades first: what they hide is then rejected before shading
     BakeLight(cond);
     const int night = cond.night ? kNight : 0, wet = cond.wetness > 0.0 ? kWet : 0;
     Program& facade_prog = Lit(kFacade | night);
-    lit_uniforms(facade_prog);
+    LitUniforms(facade_prog, v, cond);
     firsts.clear();
     counts.clear();
     Ranges(scene.facade_ranges.data(), at, kWindows_m, true);
-    draw_ranges();
-    submitted();
-    Lap(&timer, &prof.camera_facades_s);
+    DrawRanges();
+    CountSubmitted();
+    Lap(timer, &prof.camera_facades_s);
     // surfaces, details near the camera, the ground beyond the map, then the moving things
-    lit_uniforms(Lit(night | wet));
+    LitUniforms(Lit(night | wet), v, cond);
     firsts.clear();
     counts.clear();
     Ranges(scene.main_ranges.data(), at, 0.0, true);
     Ranges(scene.detail_ranges.data(), at, kDetail_m, true);
     Ranges(scene.facade_ranges.data(), at, -kWindows_m, true);  // the far facades, windows averaged
-    draw_ranges();
-    submitted();
+    DrawRanges();
+    CountSubmitted();
     // vehicles and pedestrians: their meshes start with a blob shadow (6 vertices), blended
-    lit_uniforms(Lit(kInstanced | night));
+    LitUniforms(Lit(kInstanced | night), v, cond);
     const auto body = [](Range r) { return Range{r.first + 6, r.count - 6}; };
     const auto shadow = [](Range r) { return Range{r.first, 6}; };
-    instanced(body(car_mesh), veh_first[kNearCar], veh_count[kNearCar]);
-    instanced(body(box_mesh), veh_first[kNearBox], veh_count[kNearBox]);
-    instanced(body(far_mesh), veh_first[kFar], veh_count[kFar]);
-    instanced(body(ped_mesh), ped_first, ped_count);
-    instanced(lamp_mesh, lamp_first, lamp_count);
+    DrawInstanced(body(car_mesh), g.veh_first[kNearCar], g.veh_count[kNearCar]);
+    DrawInstanced(body(box_mesh), g.veh_first[kNearBox], g.veh_count[kNearBox]);
+    DrawInstanced(body(far_mesh), g.veh_first[kFar], g.veh_count[kFar]);
+    DrawInstanced(body(ped_mesh), g.ped_first, g.ped_count);
+    DrawInstanced(lamp_mesh, g.lamp_first, g.lamp_count);
     gl.glEnable(GL_BLEND);
     gl.glDepthMask(GL_FALSE);
-    instanced(shadow(car_mesh), veh_first[kNearCar], veh_count[kNearCar]);
-    instanced(shadow(box_mesh), veh_first[kNearBox], veh_count[kNearBox]);
-    instanced(shadow(far_mesh), veh_first[kFar], veh_count[kFar]);
-    instanced(shadow(ped_mesh), ped_first, ped_count);
+    DrawInstanced(shadow(car_mesh), g.veh_first[kNearCar], g.veh_count[kNearCar]);
+    DrawInstanced(shadow(box_mesh), g.veh_first[kNearBox], g.veh_count[kNearBox]);
+    DrawInstanced(shadow(far_mesh), g.veh_first[kFar], g.veh_count[kFar]);
+    DrawInstanced(shadow(ped_mesh), g.ped_first, g.ped_count);
     gl.glDepthMask(GL_TRUE);
     gl.glDisable(GL_BLEND);
-    Lap(&timer, &prof.camera_surfaces_s);
+    Lap(timer, &prof.camera_surfaces_s);
+  }
 
-    if (config.profile) {
-      gl.glEndQuery(GL_CLIPPING_OUTPUT_PRIMITIVES_ARB);
-      GLuint n = 0;
-      gl.glGetQueryObjectuiv(query, GL_QUERY_RESULT, &n);
-      prof.camera_rasterised += n;
-    }
-    // the sky and the ground fill what nothing covered
-    gl.glDisable(GL_CULL_FACE);
-    gl.glDisable(GL_BLEND);
-    gl.glDepthFunc(GL_LEQUAL);
-    gl.glDepthMask(GL_FALSE);
-    {
-      // the background: a screen grid whose rows meet at the horizon (the camera never
-      // rolls), sky colours above it, hazed grass below; each vertex's colour is computed
-      // here along its view ray, and the pass only paints pixels nothing else covered
-      constexpr int kGx = 8, kGy = 5;
-      const auto ray = [&](double nx, double ny, double d[3]) {
-        double len = 0;
-        for (int k = 0; k < 3; ++k) {
-          d[k] = F[k] + nx * tan_x * R[k] - ny * tan_y * U[k];  // NDC y runs down the picture (the flip)
-          len += d[k] * d[k];
-        }
-        len = std::sqrt(len);
-        for (int k = 0; k < 3; ++k) d[k] /= len;
-      };
-      double horizon = 2.0;  // NDC y of the horizon; > 1: below the picture
-      if (std::abs(U[2]) > 1e-6) horizon = std::clamp(F[2] / (tan_y * U[2]), -2.0, 2.0);
-      // the grass, lit as a surface facing up, then hazed by its distance along the ray
-      const float wet_dark = static_cast<float>(1.0 - 0.25 * cond.wetness);
-      const Rgb grass{(82.0f / 255) * wet_dark * (cond.ambient.r + cond.sun_color.r * sun[2]),
-                      (104.0f / 255) * wet_dark * (cond.ambient.g + cond.sun_color.g * sun[2]),
-                      (60.0f / 255) * wet_dark * (cond.ambient.b + cond.sun_color.b * sun[2])};
-      const auto ground_colour = [&](const double d[3]) {
-        const double dist = d[2] < -1e-6 ? cam.z_m / -d[2] : 1e9;
-        const double t = std::clamp((dist - kFadeStart_m) / (kFadeEnd_m - kFadeStart_m), 0.0, 1.0);
-        const double fog = std::max(1.0 - std::exp(-cond.fog_density_per_m * dist), t * t * (3 - 2 * t));
-        const double e = cond.exposure;
-        return Rgb{static_cast<float>((grass.r + fog * (cond.fog_color.r - grass.r)) * e),
-                   static_cast<float>((grass.g + fog * (cond.fog_color.g - grass.g)) * e),
-                   static_cast<float>((grass.b + fog * (cond.fog_color.b - grass.b)) * e)};
-      };
-      sky.clear();
-      const auto band = [&](double y0, double y1, bool is_sky) {
-        if (y1 <= y0) return;
-        SkyVertex grid[(kGx + 1) * (kGy + 1)];
-        for (int j = 0; j <= kGy; ++j) {
-          // ground rows crowd towards the horizon, where the haze changes fastest
-          const double u = static_cast<double>(j) / kGy;
-          const double ny = is_sky ? y0 + (y1 - y0) * u : y0 + (y1 - y0) * u * u;
-          for (int i = 0; i <= kGx; ++i) {
-            const double nx = -1.0 + 2.0 * i / kGx;
-            double d[3];
-            ray(nx, is_sky ? std::min(ny, horizon - 1e-4) : std::max(ny, horizon + 1e-4), d);
-            const Rgb c = is_sky ? SkyColour(cond, d, sun) : ground_colour(d);
-            grid[j * (kGx + 1) + i] = {static_cast<float>(nx), static_cast<float>(ny), c.r, c.g, c.b};
-          }
-        }
-        for (int j = 0; j < kGy; ++j) {
-          for (int i = 0; i < kGx; ++i) {
-            const int a = j * (kGx + 1) + i, b = a + 1, c = a + kGx + 1, d = c + 1;
-            for (int k : {a, b, d, a, d, c}) sky.push_back(grid[k]);
-          }
-        }
-      };
-      band(-1.0, std::min(horizon, 1.0), true);
-      band(std::max(horizon, -1.0), 1.0, false);
-      // the sun's disc, 0.6 deg across, if it is in view
-      const double sr = sun[0] * R[0] + sun[1] * R[1] + sun[2] * R[2];
-      const double su = sun[0] * U[0] + sun[1] * U[1] + sun[2] * U[2];
-      const double sf = sun[0] * F[0] + sun[1] * F[1] + sun[2] * F[2];
-      if (cond.sun_disc && sf > 0.05) {
-        const double cx = sr / sf / tan_x, cy = -su / sf / tan_y;
-        const double rx = std::tan(0.3 * kPi / 180.0) / tan_x * 1.6, ry = rx * aspect;
-        const float k = static_cast<float>(4.0 * cond.exposure);
-        const SkyVertex centre{static_cast<float>(cx), static_cast<float>(cy), cond.sun_color.r * k,
-                               cond.sun_color.g * k, cond.sun_color.b * k};
-        for (int i = 0; i < 10; ++i) {
-          const double a0 = 2 * kPi * i / 10, a1 = 2 * kPi * (i + 1) / 10;
-          SkyVertex p0 = centre, p1 = centre;
-          p0.x = static_cast<float>(cx + rx * std::cos(a0));
-          p0.y = static_cast<float>(cy + ry * std::sin(a0));
-          p1.x = static_cast<float>(cx + rx * std::cos(a1));
-          p1.y = static_cast<float>(cy + ry * std::sin(a1));
-          sky.insert(sky.end(), {centre, p0, p1});
+  // the background: a screen grid whose rows meet at the horizon (the camera never
+  // rolls), sky colours above it, hazed grass below; each vertex's colour is computed
+  // here along its view ray, and the pass only paints pixels nothing else covered
+  void DrawBackground(const CameraView& v, const Condition& cond) {
+    const Gl& gl = ctx.gl();
+    const CameraConfig& cam = *v.cam;
+    const double *F = v.F, *R = v.R, *U = v.U;
+    const double tan_x = v.tan_x, tan_y = v.tan_y, aspect = v.aspect;
+    const float* sun = v.sun;
+    constexpr int kGx = 8, kGy = 5;
+    const auto ray = [&](double nx, double ny, double d[3]) {
+      double len = 0;
+      for (int k = 0; k < 3; ++k) {
+        d[k] = F[k] + nx * tan_x * R[k] - ny * tan_y * U[k];  // NDC y runs down the picture (the flip)
+        len += d[k] * d[k];
+      }
+      len = std::sqrt(len);
+      for (int k = 0; k < 3; ++k) d[k] /= len;
+    };
+    double horizon = 2.0;  // NDC y of the horizon; > 1: below the picture
+    if (std::abs(U[2]) > 1e-6) horizon = std::clamp(F[2] / (tan_y * U[2]), -2.0, 2.0);
+    // the grass, lit as a surface facing up, then hazed by its distance along the ray
+    const float wet_dark = static_cast<float>(1.0 - 0.25 * cond.wetness);
+    const Rgb grass{(82.0f / 255) * wet_dark * (cond.ambient.r + cond.sun_color.r * sun[2]),
+                    (104.0f / 255) * wet_dark * (cond.ambient.g + cond.sun_color.g * sun[2]),
+                    (60.0f / 255) * wet_dark * (cond.ambient.b + cond.sun_color.b * sun[2])};
+    const auto ground_colour = [&](const double d[3]) {
+      const double dist = d[2] < -1e-6 ? cam.z_m / -d[2] : 1e9;
+      const double t = std::clamp((dist - kFadeStart_m) / (kFadeEnd_m - kFadeStart_m), 0.0, 1.0);
+      const double fog = std::max(1.0 - std::exp(-cond.fog_density_per_m * dist), t * t * (3 - 2 * t));
+      const double e = cond.exposure;
+      return Rgb{static_cast<float>((grass.r + fog * (cond.fog_color.r - grass.r)) * e),
+                 static_cast<float>((grass.g + fog * (cond.fog_color.g - grass.g)) * e),
+                 static_cast<float>((grass.b + fog * (cond.fog_color.b - grass.b)) * e)};
+    };
+    sky.clear();
+    const auto band = [&](double y0, double y1, bool is_sky) {
+      if (y1 <= y0) return;
+      SkyVertex grid[(kGx + 1) * (kGy + 1)];
+      for (int j = 0; j <= kGy; ++j) {
+        // ground rows crowd towards the horizon, where the haze changes fastest
+        const double u = static_cast<double>(j) / kGy;
+        const double ny = is_sky ? y0 + (y1 - y0) * u : y0 + (y1 - y0) * u * u;
+        for (int i = 0; i <= kGx; ++i) {
+          const double nx = -1.0 + 2.0 * i / kGx;
+          double d[3];
+          ray(nx, is_sky ? std::min(ny, horizon - 1e-4) : std::max(ny, horizon + 1e-4), d);
+          const Rgb c = is_sky ? SkyColour(cond, d, sun) : ground_colour(d);
+          grid[j * (kGx + 1) + i] = {static_cast<float>(nx), static_cast<float>(ny), c.r, c.g, c.b};
         }
       }
-      gl.glUseProgram(sky_prog.id());
-      gl.glBindVertexArray(sky_vao);
-      gl.glBindBuffer(GL_ARRAY_BUFFER, sky_vbo);
-      gl.glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(sky.size() * sizeof(SkyVertex)), sky.data(),
-                      GL_STREAM_DRAW);
-      gl.glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(sky.size()));
-    }
+      for (int j = 0; j < kGy; ++j) {
+        for (int i = 0; i < kGx; ++i) {
+          const int a = j * (kGx + 1) + i, b = a + 1, c = a + kGx + 1, d = c + 1;
+          for (int k : {a, b, d, a, d, c}) sky.push_back(grid[k]);
+        }
+      }
+    };
+    band(-1.0, std::min(horizon, 1.0), true);
+    band(std::max(horizon, -1.0), 1.0, false);
+    SunDisc(v, cond, aspect);
+    gl.glUseProgram(sky_prog.id());
+    gl.glBindVertexArray(sky_vao);
+    gl.glBindBuffer(GL_ARRAY_BUFFER, sky_vbo);
+    gl.glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(sky.size() * sizeof(SkyVertex)), sky.data(),
+                    GL_STREAM_DRAW);
+    gl.glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(sky.size()));
+  }
 
-    if (cond.rain > 0.0) {
-      gl.glDisable(GL_DEPTH_TEST);
-      gl.glEnable(GL_BLEND);
-      gl.glUseProgram(rain_prog.id());
-      gl.glUniform1f(rain_prog["u_time"], static_cast<float>(std::fmod(state.time_s, 100.0)));
-      const float tint = cond.night ? 0.25f : 0.82f;
-      gl.glUniform3f(rain_prog["u_tint"], tint, tint, tint * 1.04f);
-      gl.glDrawArrays(GL_TRIANGLES, 0, 6 * static_cast<int>(110 * cond.rain));  // streaks
+  // the sun's disc, 0.6 deg across, if it is in view: a fan appended to the sky's triangles
+  void SunDisc(const CameraView& v, const Condition& cond, double aspect) {
+    const double *F = v.F, *R = v.R, *U = v.U;
+    const double tan_x = v.tan_x, tan_y = v.tan_y;
+    const float* sun = v.sun;
+    const double sr = sun[0] * R[0] + sun[1] * R[1] + sun[2] * R[2];
+    const double su = sun[0] * U[0] + sun[1] * U[1] + sun[2] * U[2];
+    const double sf = sun[0] * F[0] + sun[1] * F[1] + sun[2] * F[2];
+    if (!(cond.sun_disc && sf > 0.05)) return;
+    const double cx = sr / sf / tan_x, cy = -su / sf / tan_y;
+    const double rx = std::tan(0.3 * kPi / 180.0) / tan_x * 1.6, ry = rx * aspect;
+    const float k = static_cast<float>(4.0 * cond.exposure);
+    const SkyVertex centre{static_cast<float>(cx), static_cast<float>(cy), cond.sun_color.r * k,
+                           cond.sun_color.g * k, cond.sun_color.b * k};
+    for (int i = 0; i < 10; ++i) {
+      const double a0 = 2 * kPi * i / 10, a1 = 2 * kPi * (i + 1) / 10;
+      SkyVertex p0 = centre, p1 = centre;
+      p0.x = static_cast<float>(cx + rx * std::cos(a0));
+      p0.y = static_cast<float>(cy + ry * std::sin(a0));
+      p1.x = static_cast<float>(cx + rx * std::cos(a1));
+      p1.y = static_cast<float>(cy + ry * std::sin(a1));
+      sky.insert(sky.end(), {centre, p0, p1});
     }
-    gl.glDepthMask(GL_TRUE);
-    Lap(&timer, &prof.camera_sky_s);
+  }
 
-    out->Resize(target.w, target.h);
-    gl.glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    gl.glReadPixels(0, 0, target.w, target.h, GL_RGB, GL_UNSIGNED_BYTE, out->rgb.data());
-    CheckError("RenderCamera");
-    Lap(&timer, &prof.camera_read_s);
+  // rain: streaks over everything
+  void DrawRain(const sim::WorldState& state, const Condition& cond) {
+    if (cond.rain <= 0.0) return;
+    const Gl& gl = ctx.gl();
+    gl.glDisable(GL_DEPTH_TEST);
+    gl.glEnable(GL_BLEND);
+    gl.glUseProgram(rain_prog.id());
+    gl.glUniform1f(rain_prog["u_time"], static_cast<float>(std::fmod(state.time_s, 100.0)));
+    const float tint = cond.night ? 0.25f : 0.82f;
+    gl.glUniform3f(rain_prog["u_tint"], tint, tint, tint * 1.04f);
+    gl.glDrawArrays(GL_TRIANGLES, 0, 6 * static_cast<int>(110 * cond.rain));  // streaks
   }
 };
 

@@ -419,50 +419,84 @@ void PlaceBuildings(const map::RoadNetwork& net, Vec2 origin, Mesh* facades, Mes
   *count = static_cast<int>(placed.size());
 }
 
-}  // namespace
+// builds one StaticScene: the steps, in order, share the scene, its BEV layers and camera meshes
+struct SceneBuild {
+  // line widths in the camera; long straight pieces stay long (llvmpipe pays ~70 ns a
+  // triangle); curves keep their points
+  static constexpr double kCamLine_m = 0.2, kCamStop_m = 0.45;
+  static constexpr double kPiece_m = 24.0;
 
-StaticScene BuildStaticScene(const map::RoadNetwork& net, const map::LanePath& path, const BevConfig& bev) {
+  const map::RoadNetwork& net;
+  const map::LanePath& path;
+  const std::vector<map::Lane>& lanes;
+  const std::vector<map::Edge>& edges;
   StaticScene s;
-  constexpr double kMargin_m = 320.0;  // ground around the map, past the camera's haze
-  s.origin = net.min_corner() - Vec2{kMargin_m, kMargin_m};
-  const Vec2 extent = net.max_corner() - s.origin + Vec2{kMargin_m, kMargin_m};
-  s.nx = std::max(1, static_cast<int>(std::ceil(extent.x / s.cell_m)));
-  s.ny = std::max(1, static_cast<int>(std::ceil(extent.y / s.cell_m)));
-  while ((1 << s.bits) < std::max(s.nx, s.ny)) ++s.bits;
-
-  // line widths: real in the camera, at least ~1.5 px in the BEV
-  const double px_m = 1.0 / bev.pixels_per_m;
-  const double bev_line_m = std::max(0.15, 1.5 * px_m);
-  const double bev_stop_m = std::max(0.5, 2.0 * px_m);
-  const double bev_bar_m = std::max(1.0, 3.0 * px_m);
-  constexpr double kCamLine_m = 0.2, kCamStop_m = 0.45;
-  // long straight pieces stay long (llvmpipe pays ~70 ns a triangle); curves keep their points
-  constexpr double kPiece_m = 24.0;
-
+  double bev_line_m = 0.0, bev_stop_m = 0.0, bev_bar_m = 0.0;  // [m] line widths in the BEV
   std::array<Flat, kBevLayerCount> layers;
   Mesh surfaces, details, facades;
-  surfaces.grain = 0.07;
-  const auto& lanes = net.lanes();
-  const auto& edges = net.edges();
+  std::unordered_map<std::string, std::vector<int>> car_edges_at;  // junction -> car edges from or to it
+  std::unordered_map<std::string, int> tl_index;                   // tl id -> index into s.tl_ids
+  std::vector<std::vector<int>> tl_conns;                          // per lane: its signalled connections
+  std::vector<char> stop_kind;                                     // per lane: 's' stop, 'y' yield, 0
+
+  SceneBuild(const map::RoadNetwork& n, const map::LanePath& p, const BevConfig& bev)
+      : net(n), path(p), lanes(n.lanes()), edges(n.edges()) {
+    constexpr double kMargin_m = 320.0;  // ground around the map, past the camera's haze
+    s.origin = net.min_corner() - Vec2{kMargin_m, kMargin_m};
+    const Vec2 extent = net.max_corner() - s.origin + Vec2{kMargin_m, kMargin_m};
+    s.nx = std::max(1, static_cast<int>(std::ceil(extent.x / s.cell_m)));
+    s.ny = std::max(1, static_cast<int>(std::ceil(extent.y / s.cell_m)));
+    while ((1 << s.bits) < std::max(s.nx, s.ny)) ++s.bits;
+
+    // line widths: real in the camera, at least ~1.5 px in the BEV
+    const double px_m = 1.0 / bev.pixels_per_m;
+    bev_line_m = std::max(0.15, 1.5 * px_m);
+    bev_stop_m = std::max(0.5, 2.0 * px_m);
+    bev_bar_m = std::max(1.0, 3.0 * px_m);
+    surfaces.grain = 0.07;
+  }
+
+  StaticScene Build() {
+    JunctionShapes();
+    IndexCarEdges();
+    for (const auto& edge : edges) {
+      RoadSurface(edge);
+      LaneShapes(edge);
+    }
+    StopLinesAndBars();
+    SignalHeads();
+    // the route: a 2 m band along the driven centreline
+    {
+      std::vector<Vec2> pts = Resample(Dedup(Shifted(path.points(), s.origin)), kPiece_m);
+      if (pts.size() >= 2) layers[kLayerRoute].Band(pts, 2.0);
+    }
+    PlaceBuildings(net, s.origin, &facades, &surfaces, &s.buildings);
+    // (the ground is no mesh: the renderer's background pass paints it where nothing else is)
+    BinAll();
+    return std::move(s);
+  }
 
   // junction shapes: drivable (walking areas, drawn later, take their corners back)
-  for (const auto& j : net.junctions()) {
-    if (j.shape.size() < 3 || j.type == "internal") continue;
-    const auto shape = Shifted(j.shape, s.origin);
-    layers[kLayerJunction].Polygon(shape);
-    surfaces.Polygon(shape, 0.0, kAsphalt, kMatAsphalt);
+  void JunctionShapes() {
+    for (const auto& j : net.junctions()) {
+      if (j.shape.size() < 3 || j.type == "internal") continue;
+      const auto shape = Shifted(j.shape, s.origin);
+      layers[kLayerJunction].Polygon(shape);
+      surfaces.Polygon(shape, 0.0, kAsphalt, kMatAsphalt);
+    }
   }
 
   // for yellow centre lines: an edge has traffic the other way when a car edge that
   // meets it end to end (or through a turn bay's node) runs back alongside its left side
-  std::unordered_map<std::string, std::vector<int>> car_edges_at;  // junction -> car edges from or to it
-  for (size_t ei = 0; ei < edges.size(); ++ei) {
-    const auto& e = edges[ei];
-    if (e.function != EdgeFunction::kNormal || !e.allows_car) continue;
-    car_edges_at[e.from_junction].push_back(static_cast<int>(ei));
-    car_edges_at[e.to_junction].push_back(static_cast<int>(ei));
+  void IndexCarEdges() {
+    for (size_t ei = 0; ei < edges.size(); ++ei) {
+      const auto& e = edges[ei];
+      if (e.function != EdgeFunction::kNormal || !e.allows_car) continue;
+      car_edges_at[e.from_junction].push_back(static_cast<int>(ei));
+      car_edges_at[e.to_junction].push_back(static_cast<int>(ei));
+    }
   }
-  const auto two_way = [&](const map::Edge& e, const map::Lane& leftmost) {
+  bool TwoWay(const map::Edge& e, const map::Lane& leftmost) const {
     double heading = 0.0;
     const Vec2 mid = leftmost.PointAt(leftmost.shape_s.back() / 2, &heading);
     const Vec2 left_side = mid + (leftmost.width_m / 2) * Vec2{-std::sin(heading), std::cos(heading)};
@@ -481,40 +515,43 @@ StaticScene BuildStaticScene(const map::RoadNetwork& net, const map::LanePath& p
       }
     }
     return false;
-  };
-  const auto is_sidewalk = [](const map::Lane& l) { return l.allows_pedestrian && !l.allows_car; };
+  }
+  static bool IsSidewalk(const map::Lane& l) { return l.allows_pedestrian && !l.allows_car; }
 
-  for (const auto& edge : edges) {
-    // the camera's road surface: one strip per run of adjacent non-sidewalk lanes (the
-    // junction-internal lanes lie on their junction's shape, drawn already: drawing them
-    // again would shade the junction ten times over)
-    if (edge.function == EdgeFunction::kNormal || edge.function == EdgeFunction::kConnector) {
-      size_t k = 0;
-      while (k < edge.lanes.size()) {
-        if (is_sidewalk(lanes[edge.lanes[k]])) {
-          ++k;
-          continue;
-        }
-        size_t e = k;
-        while (e + 1 < edge.lanes.size() && !is_sidewalk(lanes[edge.lanes[e + 1]])) ++e;
-        const map::Lane& right_lane = lanes[edge.lanes[k]];
-        const map::Lane& left_lane = lanes[edge.lanes[e]];
-        const auto rc = Resample(Dedup(Shifted(right_lane.shape, s.origin)), kPiece_m);
-        const auto lc = Resample(Dedup(Shifted(left_lane.shape, s.origin)), kPiece_m);
-        if (rc.size() == lc.size() && rc.size() >= 2) {
-          surfaces.Strip(Offset(lc, left_lane.width_m / 2), Offset(rc, -right_lane.width_m / 2), 0.0,
-                         kAsphalt, kMatAsphalt);
-        } else {  // lanes with different shapes: one strip each
-          for (size_t q = k; q <= e; ++q) {
-            const map::Lane& l = lanes[edge.lanes[q]];
-            const auto c = Resample(Dedup(Shifted(l.shape, s.origin)), kPiece_m);
-            if (c.size() >= 2)
-              surfaces.Strip(Offset(c, l.width_m / 2), Offset(c, -l.width_m / 2), 0.0, kAsphalt, kMatAsphalt);
-          }
-        }
-        k = e + 1;
+  // the camera's road surface: one strip per run of adjacent non-sidewalk lanes (the
+  // junction-internal lanes lie on their junction's shape, drawn already: drawing them
+  // again would shade the junction ten times over)
+  void RoadSurface(const map::Edge& edge) {
+    if (edge.function != EdgeFunction::kNormal && edge.function != EdgeFunction::kConnector) return;
+    size_t k = 0;
+    while (k < edge.lanes.size()) {
+      if (IsSidewalk(lanes[edge.lanes[k]])) {
+        ++k;
+        continue;
       }
+      size_t e = k;
+      while (e + 1 < edge.lanes.size() && !IsSidewalk(lanes[edge.lanes[e + 1]])) ++e;
+      const map::Lane& right_lane = lanes[edge.lanes[k]];
+      const map::Lane& left_lane = lanes[edge.lanes[e]];
+      const auto rc = Resample(Dedup(Shifted(right_lane.shape, s.origin)), kPiece_m);
+      const auto lc = Resample(Dedup(Shifted(left_lane.shape, s.origin)), kPiece_m);
+      if (rc.size() == lc.size() && rc.size() >= 2) {
+        surfaces.Strip(Offset(lc, left_lane.width_m / 2), Offset(rc, -right_lane.width_m / 2), 0.0, kAsphalt,
+                       kMatAsphalt);
+      } else {  // lanes with different shapes: one strip each
+        for (size_t q = k; q <= e; ++q) {
+          const map::Lane& l = lanes[edge.lanes[q]];
+          const auto c = Resample(Dedup(Shifted(l.shape, s.origin)), kPiece_m);
+          if (c.size() >= 2)
+            surfaces.Strip(Offset(c, l.width_m / 2), Offset(c, -l.width_m / 2), 0.0, kAsphalt, kMatAsphalt);
+        }
+      }
+      k = e + 1;
     }
+  }
+
+  // each lane of an edge: walking areas, crossings, sidewalks, car lanes and their markings
+  void LaneShapes(const map::Edge& edge) {
     for (size_t k = 0; k < edge.lanes.size(); ++k) {
       const map::Lane& lane = lanes[edge.lanes[k]];
       const std::vector<Vec2> centre = Resample(Dedup(Shifted(lane.shape, s.origin)), kPiece_m);
@@ -522,98 +559,113 @@ StaticScene BuildStaticScene(const map::RoadNetwork& net, const map::LanePath& p
       const double hw = lane.width_m / 2;
       const auto left = Offset(centre, hw), right = Offset(centre, -hw);
       switch (edge.function) {
-        case EdgeFunction::kWalkingArea: {
-          layers[kLayerWalkErase].Polygon(centre);
-          layers[kLayerSidewalk].Polygon(centre);
-          std::vector<Vec2> p;
-          surfaces.Polygon(centre, kKerb_m, kSidewalk, kMatConcrete, &p);
-          // kerbs around it (those against sidewalks are hidden inside them)
-          if (p.size() >= 3) {
-            p.push_back(p.front());
-            details.Wall(p, 0.0, kKerb_m, SignedArea2(p) > 0 ? -1.0 : 1.0, kKerb, kMatConcrete);
-          }
+        case EdgeFunction::kWalkingArea:
+          WalkingArea(centre);
           break;
-        }
-        case EdgeFunction::kCrossing: {
-          layers[kLayerCrossing].Strip(left, right);
-          // zebra: bars across the walking direction, 0.5 m wide, 1 m apart
-          const double len = Length(centre);
-          for (double a = 0.5; a + 0.5 < len; a += 1.0) {
-            const auto bar = Cut(centre, a, a + 0.5);
-            if (bar.size() < 2) continue;
-            details.Strip(Offset(bar, hw - 0.25), Offset(bar, -(hw - 0.25)), kMarkZ_m, kWhitePaint,
-                          kMatMarking);
-          }
+        case EdgeFunction::kCrossing:
+          Crossing(centre, left, right, hw);
           break;
-        }
         case EdgeFunction::kInternal:
         case EdgeFunction::kNormal:
-        case EdgeFunction::kConnector: {
-          if (is_sidewalk(lane)) {
-            if (edge.function == EdgeFunction::kInternal) break;
-            layers[kLayerSidewalk].Strip(left, right);
-            surfaces.Strip(left, right, kKerb_m, kSidewalk, kMatConcrete);
-            // kerbs on the sides that face a road of the same edge (the outer sides face away from it)
-            if (k + 1 < edge.lanes.size() && !is_sidewalk(lanes[edge.lanes[k + 1]])) {
-              details.Wall(left, 0.0, kKerb_m, 1.0, kKerb, kMatConcrete);
-            }
-            if (k > 0 && !is_sidewalk(lanes[edge.lanes[k - 1]])) {
-              details.Wall(right, 0.0, kKerb_m, -1.0, kKerb, kMatConcrete);
-            }
-            break;
-          }
-          if (lane.allows_car) layers[kLayerCarLane].Strip(left, right);
-          if (edge.function != EdgeFunction::kNormal || !lane.allows_car) break;
-          // markings: solid at the carriageway's borders, dashed between car lanes
-          const bool car_right = k > 0 && lanes[edge.lanes[k - 1]].allows_car;
-          const bool car_left = k + 1 < edge.lanes.size() && lanes[edge.lanes[k + 1]].allows_car;
-          const auto line = [&](const std::vector<Vec2>& border, bool dashed, Color col) {
-            if (dashed) {
-              for (const auto& d : Dashes(border, 3.0, 5.0)) {
-                layers[kLayerLaneDashed].Band(d, bev_line_m);
-                details.Strip(Offset(d, kCamLine_m / 2), Offset(d, -kCamLine_m / 2), kMarkZ_m, col,
-                              kMatMarking);
-              }
-            } else {
-              layers[kLayerLaneSolid].Band(border, bev_line_m);
-              details.Strip(Offset(border, kCamLine_m / 2), Offset(border, -kCamLine_m / 2), kMarkZ_m, col,
-                            kMatMarking);
-            }
-          };
-          // keep the border lines inside the lane by half a line
-          line(Offset(centre, -(hw - kCamLine_m / 2)), car_right, kWhitePaint);
-          if (!car_left) {
-            line(Offset(centre, hw - kCamLine_m / 2), false,
-                 two_way(edge, lane) ? kYellowPaint : kWhitePaint);
-          }
+        case EdgeFunction::kConnector:
+          RoadLane(edge, k, centre, left, right, hw);
           break;
-        }
       }
     }
   }
 
-  // stop and yield lines, light bars and signal heads, per from-lane
-  std::unordered_map<std::string, int> tl_index;
-  std::vector<std::vector<int>> tl_conns(lanes.size());
-  std::vector<char> stop_kind(lanes.size(), 0);
-  for (size_t ci = 0; ci < net.connections().size(); ++ci) {
-    const map::Connection& c = net.connections()[ci];
-    const map::Lane& from = lanes[c.from_lane];
-    if (!from.allows_car || edges[from.edge].function != EdgeFunction::kNormal) continue;
-    if (!c.tl.empty()) {
-      if (!tl_index.count(c.tl)) {
-        tl_index[c.tl] = static_cast<int>(s.tl_ids.size());
-        s.tl_ids.push_back(c.tl);
-      }
-      tl_conns[c.from_lane].push_back(static_cast<int>(ci));
+  void WalkingArea(const std::vector<Vec2>& centre) {
+    layers[kLayerWalkErase].Polygon(centre);
+    layers[kLayerSidewalk].Polygon(centre);
+    std::vector<Vec2> p;
+    surfaces.Polygon(centre, kKerb_m, kSidewalk, kMatConcrete, &p);
+    // kerbs around it (those against sidewalks are hidden inside them)
+    if (p.size() >= 3) {
+      p.push_back(p.front());
+      details.Wall(p, 0.0, kKerb_m, SignedArea2(p) > 0 ? -1.0 : 1.0, kKerb, kMatConcrete);
     }
-    if (c.state == 's' || c.state == 'w') stop_kind[c.from_lane] = 's';
-    if ((c.state == 'm' || c.state == '=') && stop_kind[c.from_lane] != 's') stop_kind[c.from_lane] = 'y';
   }
-  for (size_t li = 0; li < lanes.size(); ++li) {
+
+  void Crossing(const std::vector<Vec2>& centre, const std::vector<Vec2>& left,
+                const std::vector<Vec2>& right, double hw) {
+    layers[kLayerCrossing].Strip(left, right);
+    // zebra: bars across the walking direction, 0.5 m wide, 1 m apart
+    const double len = Length(centre);
+    for (double a = 0.5; a + 0.5 < len; a += 1.0) {
+      const auto bar = Cut(centre, a, a + 0.5);
+      if (bar.size() < 2) continue;
+      details.Strip(Offset(bar, hw - 0.25), Offset(bar, -(hw - 0.25)), kMarkZ_m, kWhitePaint, kMatMarking);
+    }
+  }
+
+  // a sidewalk along a road, or a car lane with its markings (the k-th lane of its edge)
+  void RoadLane(const map::Edge& edge, size_t k, const std::vector<Vec2>& centre,
+                const std::vector<Vec2>& left, const std::vector<Vec2>& right, double hw) {
+    const map::Lane& lane = lanes[edge.lanes[k]];
+    if (IsSidewalk(lane)) {
+      if (edge.function == EdgeFunction::kInternal) return;
+      layers[kLayerSidewalk].Strip(left, right);
+      surfaces.Strip(left, right, kKerb_m, kSidewalk, kMatConcrete);
+      // kerbs on the sides that face a road of the same edge (the outer sides face away from it)
+      if (k + 1 < edge.lanes.size() && !IsSidewalk(lanes[edge.lanes[k + 1]])) {
+        details.Wall(left, 0.0, kKerb_m, 1.0, kKerb, kMatConcrete);
+      }
+      if (k > 0 && !IsSidewalk(lanes[edge.lanes[k - 1]])) {
+        details.Wall(right, 0.0, kKerb_m, -1.0, kKerb, kMatConcrete);
+      }
+      return;
+    }
+    if (lane.allows_car) layers[kLayerCarLane].Strip(left, right);
+    if (edge.function != EdgeFunction::kNormal || !lane.allows_car) return;
+    // markings: solid at the carriageway's borders, dashed between car lanes
+    const bool car_right = k > 0 && lanes[edge.lanes[k - 1]].allows_car;
+    const bool car_left = k + 1 < edge.lanes.size() && lanes[edge.lanes[k + 1]].allows_car;
+    // keep the border lines inside the lane by half a line
+    LaneLine(Offset(centre, -(hw - kCamLine_m / 2)), car_right, kWhitePaint);
+    if (!car_left) {
+      LaneLine(Offset(centre, hw - kCamLine_m / 2), false, TwoWay(edge, lane) ? kYellowPaint : kWhitePaint);
+    }
+  }
+
+  // a lane line along a border: into the BEV's solid or dashed layer and the camera's details
+  void LaneLine(const std::vector<Vec2>& border, bool dashed, Color col) {
+    if (dashed) {
+      for (const auto& d : Dashes(border, 3.0, 5.0)) {
+        layers[kLayerLaneDashed].Band(d, bev_line_m);
+        details.Strip(Offset(d, kCamLine_m / 2), Offset(d, -kCamLine_m / 2), kMarkZ_m, col, kMatMarking);
+      }
+    } else {
+      layers[kLayerLaneSolid].Band(border, bev_line_m);
+      details.Strip(Offset(border, kCamLine_m / 2), Offset(border, -kCamLine_m / 2), kMarkZ_m, col,
+                    kMatMarking);
+    }
+  }
+
+  // stop and yield lines, light bars and signal heads, per from-lane
+  void StopLinesAndBars() {
+    tl_conns.resize(lanes.size());
+    stop_kind.assign(lanes.size(), 0);
+    for (size_t ci = 0; ci < net.connections().size(); ++ci) {
+      const map::Connection& c = net.connections()[ci];
+      const map::Lane& from = lanes[c.from_lane];
+      if (!from.allows_car || edges[from.edge].function != EdgeFunction::kNormal) continue;
+      if (!c.tl.empty()) {
+        if (!tl_index.count(c.tl)) {
+          tl_index[c.tl] = static_cast<int>(s.tl_ids.size());
+          s.tl_ids.push_back(c.tl);
+        }
+        tl_conns[c.from_lane].push_back(static_cast<int>(ci));
+      }
+      if (c.state == 's' || c.state == 'w') stop_kind[c.from_lane] = 's';
+      if ((c.state == 'm' || c.state == '=') && stop_kind[c.from_lane] != 's') stop_kind[c.from_lane] = 'y';
+    }
+    for (size_t li = 0; li < lanes.size(); ++li) StopLineAndBars(li);
+  }
+
+  void StopLineAndBars(size_t li) {
     const map::Lane& lane = lanes[li];
     const std::vector<Vec2> centre = Dedup(Shifted(lane.shape, s.origin));
-    if (centre.size() < 2) continue;
+    if (centre.size() < 2) return;
     const double len = Length(centre), hw = lane.width_m / 2;
     if (stop_kind[li]) {
       const auto bar = Cut(centre, std::max(0.0, len - bev_stop_m), len);
@@ -629,7 +681,7 @@ StaticScene BuildStaticScene(const map::RoadNetwork& net, const map::LanePath& p
       }
     }
     auto& conns = tl_conns[li];
-    if (conns.empty()) continue;
+    if (conns.empty()) return;
     std::sort(conns.begin(), conns.end(), [&](int a, int b) {
       return DirOrder(net.connections()[a].dir) < DirOrder(net.connections()[b].dir);
     });
@@ -654,72 +706,71 @@ StaticScene BuildStaticScene(const map::RoadNetwork& net, const map::LanePath& p
   }
 
   // signal heads: over each signalised lane on the far side of its junction, on a mast arm
-  for (const auto& edge : edges) {
-    if (edge.function != EdgeFunction::kNormal) continue;
-    std::vector<int> signal_lanes;
-    for (int li : edge.lanes) {
-      if (!tl_conns[li].empty()) signal_lanes.push_back(li);
-    }
-    if (signal_lanes.empty()) continue;
-    const int j = net.FindJunction(edge.to_junction);
-    std::vector<Vec2> far;
-    std::vector<double> heads_heading;
-    for (int li : signal_lanes) {
-      const map::Lane& lane = lanes[li];
-      double heading = 0.0;
-      const Vec2 end = lane.PointAt(lane.shape_s.back(), &heading);
-      const Vec2 dir{std::cos(heading), std::sin(heading)};
-      double across = j >= 0 ? 2.0 * Dot(net.junctions()[j].position - end, dir) : 20.0;
-      across = std::clamp(across, 8.0, 60.0);
-      far.push_back(end + (across + 1.5) * dir - s.origin);
-      heads_heading.push_back(heading);
-      LightHead head;
-      head.x = static_cast<float>(far.back().x);
-      head.y = static_cast<float>(far.back().y);
-      head.z = 5.2f;
-      head.facing = static_cast<float>(heading + kPi);
-      for (int ci : tl_conns[li]) {
-        head.links.push_back({tl_index[net.connections()[ci].tl], net.connections()[ci].link_index});
+  void SignalHeads() {
+    for (const auto& edge : edges) {
+      if (edge.function != EdgeFunction::kNormal) continue;
+      std::vector<int> signal_lanes;
+      for (int li : edge.lanes) {
+        if (!tl_conns[li].empty()) signal_lanes.push_back(li);
       }
-      s.heads.push_back(head);
-      details.OrientedBox(far.back(), heading, 0.36, 0.42, 4.62, 5.78, kHead, kMatPlain);
+      if (signal_lanes.empty()) continue;
+      const int j = net.FindJunction(edge.to_junction);
+      std::vector<Vec2> far;
+      std::vector<double> heads_heading;
+      for (int li : signal_lanes) {
+        const map::Lane& lane = lanes[li];
+        double heading = 0.0;
+        const Vec2 end = lane.PointAt(lane.shape_s.back(), &heading);
+        const Vec2 dir{std::cos(heading), std::sin(heading)};
+        double across = j >= 0 ? 2.0 * Dot(net.junctions()[j].position - end, dir) : 20.0;
+        across = std::clamp(across, 8.0, 60.0);
+        far.push_back(end + (across + 1.5) * dir - s.origin);
+        heads_heading.push_back(heading);
+        LightHead head;
+        head.x = static_cast<float>(far.back().x);
+        head.y = static_cast<float>(far.back().y);
+        head.z = 5.2f;
+        head.facing = static_cast<float>(heading + kPi);
+        for (int ci : tl_conns[li]) {
+          head.links.push_back({tl_index[net.connections()[ci].tl], net.connections()[ci].link_index});
+        }
+        s.heads.push_back(head);
+        details.OrientedBox(far.back(), heading, 0.36, 0.42, 4.62, 5.78, kHead, kMatPlain);
+      }
+      // pole at the right of the rightmost head, arm across to the leftmost
+      const double heading = heads_heading.front();
+      const Pose2 right{far.front().x, far.front().y, heading};
+      const double right_w = lanes[signal_lanes.front()].width_m;
+      const Vec2 pole = right.ToWorld({0.0, -(right_w / 2 + 1.6)});
+      details.OrientedBox(pole, heading, 0.26, 0.26, 0.0, 6.1, kPole, kMatPlain);
+      const Vec2 tip = far.back();
+      const Vec2 mid = 0.5 * (pole + tip);
+      const double arm_len = Norm(tip - pole) + 0.4;
+      const double arm_yaw = std::atan2(tip.y - pole.y, tip.x - pole.x);
+      details.OrientedBox(mid, arm_yaw, arm_len, 0.16, 5.8, 5.96, kPole, kMatPlain);
     }
-    // pole at the right of the rightmost head, arm across to the leftmost
-    const double heading = heads_heading.front();
-    const Pose2 right{far.front().x, far.front().y, heading};
-    const double right_w = lanes[signal_lanes.front()].width_m;
-    const Vec2 pole = right.ToWorld({0.0, -(right_w / 2 + 1.6)});
-    details.OrientedBox(pole, heading, 0.26, 0.26, 0.0, 6.1, kPole, kMatPlain);
-    const Vec2 tip = far.back();
-    const Vec2 mid = 0.5 * (pole + tip);
-    const double arm_len = Norm(tip - pole) + 0.4;
-    const double arm_yaw = std::atan2(tip.y - pole.y, tip.x - pole.x);
-    details.OrientedBox(mid, arm_yaw, arm_len, 0.16, 5.8, 5.96, kPole, kMatPlain);
   }
-
-  // the route: a 2 m band along the driven centreline
-  {
-    std::vector<Vec2> pts = Resample(Dedup(Shifted(path.points(), s.origin)), kPiece_m);
-    if (pts.size() >= 2) layers[kLayerRoute].Band(pts, 2.0);
-  }
-
-  PlaceBuildings(net, s.origin, &facades, &surfaces, &s.buildings);
-
-  // (the ground is no mesh: the renderer's background pass paints it where nothing else is)
 
   // bin everything into cells
-  const int cells = s.cell_count();
-  s.bev_ranges.assign(static_cast<size_t>(kBevLayerCount) * cells, {});
-  for (int l = 0; l < kBevLayerCount; ++l) {
-    Bin(layers[l].v, s, &s.bev_vertices, &s.bev_ranges[static_cast<size_t>(l) * cells], &s.bev_margin_m);
+  void BinAll() {
+    const int cells = s.cell_count();
+    s.bev_ranges.assign(static_cast<size_t>(kBevLayerCount) * cells, {});
+    for (int l = 0; l < kBevLayerCount; ++l) {
+      Bin(layers[l].v, s, &s.bev_vertices, &s.bev_ranges[static_cast<size_t>(l) * cells], &s.bev_margin_m);
+    }
+    s.main_ranges.assign(cells, {});
+    s.detail_ranges.assign(cells, {});
+    s.facade_ranges.assign(cells, {});
+    Bin(surfaces.v, s, &s.mesh, s.main_ranges.data(), &s.mesh_margin_m);
+    Bin(details.v, s, &s.mesh, s.detail_ranges.data(), &s.mesh_margin_m);
+    Bin(facades.v, s, &s.mesh, s.facade_ranges.data(), &s.mesh_margin_m);
   }
-  s.main_ranges.assign(cells, {});
-  s.detail_ranges.assign(cells, {});
-  s.facade_ranges.assign(cells, {});
-  Bin(surfaces.v, s, &s.mesh, s.main_ranges.data(), &s.mesh_margin_m);
-  Bin(details.v, s, &s.mesh, s.detail_ranges.data(), &s.mesh_margin_m);
-  Bin(facades.v, s, &s.mesh, s.facade_ranges.data(), &s.mesh_margin_m);
-  return s;
+};
+
+}  // namespace
+
+StaticScene BuildStaticScene(const map::RoadNetwork& net, const map::LanePath& path, const BevConfig& bev) {
+  return SceneBuild(net, path, bev).Build();
 }
 
 std::vector<MeshVertex> CarMesh() {
