@@ -62,13 +62,9 @@ roadschool_module(eval SOURCES src/eval/criteria.cc src/eval/results.cc src/eval
                   src/eval/runner.cc src/eval/leaderboard.cc
                   DEPS roadschool_io roadschool_agents PRIVATE_DEPS nlohmann_json::nlohmann_json)
 target_compile_definitions(roadschool_eval PRIVATE ROADSCHOOL_VERSION="${PROJECT_VERSION}")
-roadschool_module(tools SOURCES src/cli/bench.cc src/cli/agent_bench.cc
-                  DEPS roadschool_eval PRIVATE_DEPS nlohmann_json::nlohmann_json)
-target_compile_definitions(roadschool_tools PRIVATE ROADSCHOOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-
 add_executable(roadschool src/cli/main.cc src/cli/maps.cc src/cli/drive.cc src/cli/bench_verb.cc
   src/cli/eval_verbs.cc)
-target_link_libraries(roadschool PRIVATE roadschool_tools CLI11::CLI11 roadschool_warnings)
+target_link_libraries(roadschool PRIVATE roadschool_bench CLI11::CLI11 roadschool_warnings)
 target_compile_definitions(roadschool PRIVATE ROADSCHOOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            ROADSCHOOL_VERSION="${PROJECT_VERSION}")
 
@@ -84,8 +80,6 @@ roadschool_module(render SOURCES src/render/context.cc src/render/geometry.cc sr
                   DEPS roadschool_sim PRIVATE_DEPS PkgConfig::OSMESA)
 roadschool_module(media SOURCES src/io/image.cc src/io/video.cc
                   DEPS roadschool_render PRIVATE_DEPS opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
-target_sources(roadschool_tools PRIVATE src/cli/render_bench.cc)
-target_link_libraries(roadschool_tools PUBLIC roadschool_render roadschool_media)
 target_sources(roadschool PRIVATE src/cli/snapshot.cc src/cli/run_video.cc src/cli/render_log.cc)
 
 # learn: teacher datasets and students (HDF5 and libtorch are private to it; torch/torch.h is
@@ -103,9 +97,13 @@ roadschool_module(learn SOURCES src/learn/dataset.cc src/learn/frames.cc src/lea
 target_compile_definitions(roadschool_learn PRIVATE ROADSCHOOL_TORCH_PLUGIN="$<TARGET_FILE:roadschool_torch>")
 add_dependencies(roadschool_learn roadschool_torch)
 target_sources(roadschool PRIVATE src/cli/collect.cc src/cli/train.cc src/cli/dagger.cc)
-target_sources(roadschool_tools PRIVATE src/cli/learn_bench.cc)
-target_link_libraries(roadschool_tools PUBLIC roadschool_learn)
 target_link_libraries(roadschool PRIVATE roadschool_learn)
+# bench: the throughput measurements behind `roadschool bench` (co-simulation, agents, eval,
+# rendering, students); cli/bench_verb.cc parses its options and calls it
+roadschool_module(bench SOURCES src/bench/bench.cc src/bench/agent_bench.cc src/bench/render_bench.cc
+                  src/bench/learn_bench.cc
+                  DEPS roadschool_eval roadschool_media roadschool_learn PRIVATE_DEPS nlohmann_json::nlohmann_json)
+target_compile_definitions(roadschool_bench PRIVATE ROADSCHOOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # libsumocpp pulls in libGL.so.1: OSMesa goes first on the link line of a binary with both
 get_target_property(roadschool_exe_libs roadschool LINK_LIBRARIES)
 set_property(TARGET roadschool PROPERTY LINK_LIBRARIES PkgConfig::OSMESA ${roadschool_exe_libs})

@@ -4,7 +4,7 @@ include(GoogleTest)
 # one test program per module; they share the scenario builders in test_util.h
 function(roadschool_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE roadschool_tools GTest::gtest_main roadschool_warnings)
+  target_link_libraries(${name} PRIVATE roadschool_bench GTest::gtest_main roadschool_warnings)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE ROADSCHOOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              ROADSCHOOL_BINARY="$<TARGET_FILE:roadschool>")

@@ -4,13 +4,13 @@
 #include <iostream>
 #include <memory>
 
-#include "bench.h"
+#include "roadschool/bench/bench.h"
 #include "verbs.h"
 
 namespace roadschool::cli {
 
 Verb AddBench(CLI::App& app) {
-  auto options = std::make_shared<tools::BenchOptions>();
+  auto options = std::make_shared<bench::BenchOptions>();
   auto json = std::make_shared<bool>(false);
   options->suite_file = "scenarios/bench.yaml";
   Verb v;
@@ -21,7 +21,7 @@ Verb AddBench(CLI::App& app) {
   v.run = [options, json] {
     options->suite_file = DataFile(options->suite_file);
     options->exe = std::filesystem::canonical("/proc/self/exe").string();
-    const std::string out = tools::RunBench(*options, *json ? std::cerr : std::cout);
+    const std::string out = bench::RunBench(*options, *json ? std::cerr : std::cout);
     if (*json) std::cout << out << "\n";
     return 0;
   };

@@ -8,7 +8,7 @@
 
 #include "roadschool/io/suite.h"
 
-namespace roadschool::tools {
+namespace roadschool::bench {
 
 /// teacher.*: median and 99th-percentile planning milliseconds per step at
 /// regular and dense traffic on the grid town.
@@ -18,4 +18,4 @@ nlohmann::json MeasureTeacher(const io::Suite& bench_suite, std::ostream& log);
 /// smoke and test suites with 1 and 2 worker processes (the teacher).
 nlohmann::json MeasureEval(const std::string& exe, std::ostream& log);
 
-}  // namespace roadschool::tools
+}  // namespace roadschool::bench

@@ -12,7 +12,7 @@
 #include "roadschool/core/timer.h"
 #include "roadschool/render/renderer.h"
 
-namespace roadschool::tools {
+namespace roadschool::bench {
 
 namespace {
 
@@ -113,4 +113,4 @@ nlohmann::json MeasureRender(const io::Suite& suite, const sim::RouteSpec& route
   return out;
 }
 
-}  // namespace roadschool::tools
+}  // namespace roadschool::bench

@@ -7,11 +7,11 @@
 
 #include "roadschool/io/suite.h"
 
-namespace roadschool::tools {
+namespace roadschool::bench {
 
 /// learn.*: training images per second (both cores), student inference
 /// milliseconds per step (one core, median), closed-loop steps per second of a
 /// student driving with its camera rendered (one core), on the grid town.
 nlohmann::json MeasureLearn(const io::Suite& bench_suite, std::ostream& log);
 
-}  // namespace roadschool::tools
+}  // namespace roadschool::bench

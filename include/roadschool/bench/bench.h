@@ -9,7 +9,7 @@
 #include "roadschool/io/suite.h"
 #include "roadschool/sim/world.h"
 
-namespace roadschool::tools {
+namespace roadschool::bench {
 
 struct CosimFigures {
   std::string map;
@@ -40,4 +40,4 @@ std::string RunBench(const BenchOptions& options, std::ostream& log);
 double MeasureDrivePeakRssMb(const std::string& exe, const std::string& suite_file,
                              const std::string& route_id, int max_steps);
 
-}  // namespace roadschool::tools
+}  // namespace roadschool::bench

@@ -12,7 +12,7 @@
 #include "roadschool/eval/runner.h"
 #include "roadschool/planner/teacher.h"
 
-namespace roadschool::tools {
+namespace roadschool::bench {
 
 nlohmann::json MeasureTeacher(const io::Suite& suite, std::ostream& log) {
   nlohmann::json out;
@@ -93,4 +93,4 @@ nlohmann::json MeasureEval(const std::string& exe, std::ostream& log) {
   return out;
 }
 
-}  // namespace roadschool::tools
+}  // namespace roadschool::bench

@@ -10,7 +10,7 @@
 #include "roadschool/core/timer.h"
 #include "roadschool/learn/student.h"
 
-namespace roadschool::tools {
+namespace roadschool::bench {
 
 nlohmann::json MeasureLearn(const io::Suite& suite, std::ostream& log) {
   nlohmann::json out;
@@ -66,4 +66,4 @@ nlohmann::json MeasureLearn(const io::Suite& suite, std::ostream& log) {
   return out;
 }
 
-}  // namespace roadschool::tools
+}  // namespace roadschool::bench

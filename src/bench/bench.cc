@@ -1,4 +1,4 @@
-#include "bench.h"
+#include "roadschool/bench/bench.h"
 
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -17,7 +17,7 @@
 #include "roadschool/core/timer.h"
 
 
-namespace roadschool::tools {
+namespace roadschool::bench {
 
 CosimFigures MeasureCosim(const io::Suite& suite, const sim::RouteSpec& route, int vehicles,
                           int warmup_steps, int steps) {
@@ -139,4 +139,4 @@ std::string RunBench(const BenchOptions& options, std::ostream& log) {
   return out.dump(2);
 }
 
-}  // namespace roadschool::tools
+}  // namespace roadschool::bench
