@@ -1,27 +1,39 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# one test program per module; they share the scenario builders in test_util.h
+# one test program per module, linking only the libraries it tests and uses (LIBS; OSMesa first
+# where render/ is among them: libsumocpp pulls in libGL.so.1); RUNS_CLI: it runs the roadschool
+# binary, which is then built first. They share the helpers in test_util.h.
 function(roadschool_test name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE roadschool_bench GTest::gtest_main roadschool_warnings)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
+  cmake_parse_arguments(T "RUNS_CLI" "" "LIBS" ${ARGN})
+  add_executable(${name} ${T_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main roadschool_warnings)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src
+                             ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE ROADSCHOOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                             ROADSCHOOL_BINARY="$<TARGET_FILE:roadschool>")
-  add_dependencies(${name} roadschool_maps roadschool)
+                             ROADSCHOOL_BINARY="$<TARGET_FILE:roadschool>"
+                             ROADSCHOOL_MAPS_DIR="${ROADSCHOOL_MAPS_DIR}"
+                             ROADSCHOOL_SUMO_HOME="${ROADSCHOOL_SUMO_HOME}")
+  add_dependencies(${name} roadschool_maps)
+  if(T_RUNS_CLI)
+    add_dependencies(${name} roadschool)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
-roadschool_test(map_test map/network_test.cc map/lane_path_test.cc)
-roadschool_test(traffic_test traffic/traffic_test.cc)
-roadschool_test(vehicle_test vehicle/physics_test.cc)
-roadschool_test(sim_test sim/world_test.cc)
-roadschool_test(io_test io/suite_test.cc)
-roadschool_test(agents_test agents/builtin_test.cc agents/radar_test.cc)
-roadschool_test(cli_test cli/cli_test.cc)
-roadschool_test(planner_test planner/teacher_test.cc)
-roadschool_test(learn_test learn/dataset_test.cc learn/student_test.cc)
-target_link_libraries(learn_test PRIVATE roadschool_learn)
-roadschool_test(eval_test eval/criteria_test.cc eval/runner_test.cc eval/leaderboard_test.cc)
-roadschool_test(render_test render/render_test.cc render/geometry_test.cc render/media_test.cc)
-roadschool_test(core_test core/rng_test.cc core/types_test.cc)
+set(WITH_GL PkgConfig::OSMESA)
+roadschool_test(core_test core/rng_test.cc core/types_test.cc LIBS roadschool_core)
+roadschool_test(map_test map/network_test.cc map/lane_path_test.cc LIBS roadschool_map)
+roadschool_test(traffic_test traffic/traffic_test.cc LIBS ${WITH_GL} roadschool_traffic roadschool_agents)
+roadschool_test(vehicle_test vehicle/physics_test.cc LIBS roadschool_vehicle)
+roadschool_test(sim_test sim/world_test.cc LIBS ${WITH_GL} roadschool_sim roadschool_agents)
+roadschool_test(io_test io/suite_test.cc LIBS roadschool_io)
+roadschool_test(agents_test agents/builtin_test.cc agents/radar_test.cc LIBS ${WITH_GL} roadschool_agents)
+roadschool_test(cli_test cli/cli_test.cc RUNS_CLI)
+roadschool_test(planner_test planner/teacher_test.cc LIBS ${WITH_GL} roadschool_planner roadschool_eval)
+roadschool_test(learn_test learn/dataset_test.cc learn/student_test.cc RUNS_CLI
+                LIBS ${WITH_GL} roadschool_learn)
+roadschool_test(eval_test eval/criteria_test.cc eval/runner_test.cc eval/leaderboard_test.cc RUNS_CLI
+                LIBS ${WITH_GL} roadschool_eval roadschool_media)
+roadschool_test(render_test render/render_test.cc render/geometry_test.cc render/media_test.cc RUNS_CLI
+                LIBS ${WITH_GL} roadschool_render roadschool_media)

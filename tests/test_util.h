@@ -1,5 +1,6 @@
 #pragma once
-// Scenario builders shared by the tests (and mirrored by benchmark/).
+// Scenario builders and helpers shared by the tests (and mirrored by benchmark/). Header-only and
+// free of io/: a module's test links only what it uses.
 
 #include <gtest/gtest.h>
 
@@ -8,27 +9,37 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
-#include "roadschool/io/suite.h"
 #include "roadschool/map/network.h"
 #include "roadschool/sim/scenario.h"
 #include "roadschool/sim/world.h"
 
 namespace roadschool::testing {
 
+/// A shipped map's .net.xml in the build's maps folder (as io::ResolveMap finds it, without io/).
+inline std::string MapFile(const std::string& map_name) {
+  const std::filesystem::path file = std::filesystem::path(ROADSCHOOL_MAPS_DIR) / (map_name + ".net.xml");
+  if (!std::filesystem::is_regular_file(file)) throw std::runtime_error("map " + map_name + " is not built");
+  return file.lexically_normal().string();
+}
+
+/// A file shipped with SUMO (SUMO_HOME, or SUMO's data folder found at configure time).
+inline std::string SumoFile(const std::string& relative) {
+  const char* home = std::getenv("SUMO_HOME");
+  return (std::filesystem::path(home && *home ? home : ROADSCHOOL_SUMO_HOME) / relative).lexically_normal().string();
+}
+
 /// A shipped map, loaded once per test program.
 inline std::shared_ptr<const map::RoadNetwork> Net(const std::string& map_name) {
   static std::map<std::string, std::shared_ptr<const map::RoadNetwork>> cache;
   auto& net = cache[map_name];
-  if (!net) {
-    const std::string file = io::ResolveMap(map_name, ".");
-    if (file.empty()) throw std::runtime_error("map " + map_name + " is not built");
-    net = std::make_shared<const map::RoadNetwork>(map::RoadNetwork::Load(file));
-  }
+  if (!net) net = std::make_shared<const map::RoadNetwork>(map::RoadNetwork::Load(MapFile(map_name)));
   return net;
 }
 
@@ -38,7 +49,7 @@ inline sim::RouteSpec Route(const std::string& map_name, const std::string& from
   sim::RouteSpec r;
   r.id = "test";
   r.map = map_name;
-  r.net_file = io::ResolveMap(map_name, ".");
+  r.net_file = MapFile(map_name);
   r.start.edge = from;
   r.end.edge = to;
   r.traffic = "empty";

@@ -108,8 +108,8 @@ TEST(RoadNetwork, TheHighwayBridgeIsRaisedAndTheGridIsFlat) {
 // A network converted from OpenStreetMap and shipped with SUMO: rails, bus and
 // bicycle lanes, internal junction lanes. Cars may use only passenger lanes.
 TEST(RoadNetwork, LoadsAnOpenStreetMapNetworkAndKeepsCarsOffOtherLanes) {
-  const std::string file = io::ResolveMap("sumo:tools/game/DRT/osm.net.xml", ".");
-  ASSERT_FALSE(file.empty()) << "sumo-tools ships tools/game/DRT/osm.net.xml";
+  const std::string file = roadschool::testing::SumoFile("tools/game/DRT/osm.net.xml");
+  ASSERT_TRUE(std::filesystem::is_regular_file(file)) << "sumo-tools ships tools/game/DRT/osm.net.xml";
   const RoadNetwork net = RoadNetwork::Load(file);
   int internal = 0, car = 0, not_car = 0;
   for (const Lane& lane : net.lanes()) {
