@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "roadschool/agents/builtin.h"
 #include "test_util.h"
@@ -16,6 +17,11 @@ namespace {
 
 using roadschool::testing::Net;
 using roadschool::testing::Route;
+
+// the criteria keep a reference to their model: a temporary does not compile
+static_assert(std::is_constructible_v<Criteria, const sim::WorldModel&>);
+static_assert(!std::is_constructible_v<Criteria, sim::WorldModel&&>);
+static_assert(!std::is_constructible_v<Criteria, sim::WorldModel&&, CriteriaConfig>);
 
 // A test driver with privileged knowledge: follows the route's centreline
 // (plus a lateral offset) at a target speed, stops at stop lines and waits at
