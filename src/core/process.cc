@@ -144,6 +144,7 @@ WorkerPool::WorkerPool(const WorkerPoolSettings& settings) : settings_(settings)
 }
 
 WorkerPool::~WorkerPool() {
+  EndIfSignalled();  // a signal taken since the last poll still ends the process
   KillAll();
   RestoreHandlers();
 }
@@ -301,16 +302,20 @@ void WorkerPool::Finish(Running* r, int status, TaskEnd* end) {
   }
 }
 
-std::vector<TaskEnd> WorkerPool::Poll() {
-  if (const int sig = g_end_signal.load()) {
-    // told to end: reap the killed workers (their temporaries go), remove the lock files, die of it
-    KillAll();
-    for (int i = 0; i < kMaxRemovals; ++i) {
-      if (g_removal_used[i].load()) unlink(g_removals[i]);
-    }
-    signal(sig, SIG_DFL);
-    raise(sig);
+void WorkerPool::EndIfSignalled() {
+  const int sig = g_end_signal.load();
+  if (sig == 0) return;
+  // told to end: reap the killed workers (their temporaries go), remove the lock files, die of it
+  KillAll();
+  for (int i = 0; i < kMaxRemovals; ++i) {
+    if (g_removal_used[i].load()) unlink(g_removals[i]);
   }
+  signal(sig, SIG_DFL);
+  raise(sig);
+}
+
+std::vector<TaskEnd> WorkerPool::Poll() {
+  EndIfSignalled();
   std::vector<TaskEnd> ends;
   // start what fits
   while (!queue_.empty() && static_cast<int>(running_.size()) < settings_.max_jobs) {

@@ -183,7 +183,8 @@ void WorkersDieWithTheirParent(int sig, bool polls = true, int dies_of = 0) {
     pool.Add(Task{.id = 1, .argv = {"/bin/sleep", "30"}});
     pool.Add(Task{.id = 2, .argv = {"/bin/sh", "-c", "trap '' TERM INT; exec /bin/sleep 30"}});
     pool.Poll();
-    for (pid_t p : pool.pids()) [[maybe_unused]] auto n = write(fds[1], &p, sizeof p);
+    const std::vector<pid_t> pids = pool.pids();
+    [[maybe_unused]] const auto n = write(fds[1], pids.data(), pids.size() * sizeof(pid_t));
     close(fds[1]);
     for (;;) {
       if (polls) pool.Wait();  // as a real parent: polling its workers
@@ -192,8 +193,14 @@ void WorkersDieWithTheirParent(int sig, bool polls = true, int dies_of = 0) {
   }
   close(fds[1]);
   pid_t workers[2] = {-1, -1};
-  ASSERT_EQ(read(fds[0], workers, sizeof workers), static_cast<ssize_t>(sizeof workers));
+  size_t got = 0;
+  for (ssize_t n; got < sizeof workers && (n = read(fds[0], reinterpret_cast<char*>(workers) + got,
+                                                      sizeof workers - got)) > 0;) {
+    got += static_cast<size_t>(n);
+  }
   close(fds[0]);
+  if (got != sizeof workers) kill(parent, SIGKILL);  // never leave it behind
+  ASSERT_EQ(got, sizeof workers);
   for (pid_t w : workers) ASSERT_FALSE(Dead(w));
   kill(parent, sig);
   int status = 0;

@@ -13,10 +13,11 @@
 // Workers die with their parent: each child sets PR_SET_PDEATHSIG(SIGKILL)
 // before exec and exits at once if its parent is already gone. While a pool
 // lives, SIGTERM, SIGINT and SIGHUP kill the workers at once; the next
-// Poll()/Wait() reaps them (removing their temporaries), removes the held
-// FileLocks' files and lets the signal end the process (a second signal, or
-// no poll within 3 s, ends it at once). The pool must live on the thread that made it (the death
-// signal follows the forking thread), normally the main thread.
+// Poll()/Wait() (or the pool's destructor) reaps them (removing their
+// temporaries), removes the held FileLocks' files and lets the signal end the
+// process (a second signal, or no poll within 3 s, ends it at once). The
+// pool must live on the thread that made it (the death signal follows the
+// forking thread), normally the main thread.
 
 #include <signal.h>
 #include <sys/types.h>
@@ -114,6 +115,7 @@ class WorkerPool {
     std::string partial_line, last_line;
   };
   TaskEnd Start(Task task);  // a TaskEnd with start_failed when it could not start
+  void EndIfSignalled();     // after SIGTERM / SIGINT / SIGHUP: clean up and die of it
   void ReadStderr(Running* r);
   void Finish(Running* r, int status, TaskEnd* end);
 
