@@ -2,10 +2,11 @@
 #   make demo   installs what is missing, builds, runs the default benchmark
 #   make test   installs what is missing, builds, runs every test
 #   make fuzz   fuzzes the suite loader, run-log reader and results reader (FUZZ_SECONDS each, default 600)
+#   make fuzz-libfuzzer   the same under libFuzzer with sanitizers (clang)
 BUILD ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: all deps build demo test fuzz bench clean
+.PHONY: all deps build demo test fuzz fuzz-libfuzzer bench clean
 
 all: build
 
@@ -26,6 +27,10 @@ test: build
 FUZZ_SECONDS ?= 600
 fuzz: build
 	FUZZ_SECONDS=$(FUZZ_SECONDS) FUZZ_OUT=$(abspath $(BUILD))/fuzz nice -n 19 $(BUILD)/tests/fuzz_test
+
+# the same three readers under libFuzzer with ASan and UBSan (clang-14 and libclang-rt-14-dev)
+fuzz-libfuzzer: build
+	FUZZ_SECONDS=$(FUZZ_SECONDS) scripts/fuzz-libfuzzer $(BUILD)
 
 demo: build
 	@scripts/demo $(BUILD)

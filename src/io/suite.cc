@@ -359,7 +359,8 @@ Suite ParseSuite(const std::string& path) {
     for (const auto& f : r.flows) {
       if (net->FindEdge(f.from_edge) < 0 || net->FindEdge(f.to_edge) < 0 ||
           net->FastestCarRoute(net->FindEdge(f.from_edge), net->FindEdge(f.to_edge)).empty()) {
-        ctx.Fail(rn["traffic"], "traffic.flows: no car route from '" + f.from_edge + "' to '" +
+        // the flows are the route's own or the defaults'
+        ctx.Fail(rn["traffic"] ? rn["traffic"] : root["defaults"]["traffic"], "traffic.flows: no car route from '" + f.from_edge + "' to '" +
                                     f.to_edge + "' in map '" + r.map + "'");
       }
     }

@@ -164,6 +164,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"short_route", R("", "{edge: A0B0, pos: 10}", "{edge: A0B0, pos: 15}"), "3", "route a: start and end are 5.0 m apart"},
         BadCase{"key_not_a_word", "suite: t\n? [a, b]\n: c\nroutes: []\n", "2", "plain word"},
         BadCase{"map_control", "suite: t\nroutes:\n  - id: a\n    map: \"gr\\nid\"\n    start: {edge: A0B0}\n    end: {edge: B1C1}\n", "4", "control character"},
+        BadCase{"flow_in_defaults", "suite: t\ndefaults: {traffic: {flows: [{from: A0B0, to: NOPE, per_hour: 60}]}}\n"
+                                    "routes:\n  - {id: a, map: grid, start: {edge: A0B0}, end: {edge: B1C1}}\n",
+                "2", "no car route from 'A0B0' to 'NOPE'"},
         BadCase{"bad_yaml", "suite: t\nroutes: [\n", "3", "YAML"}),
     [](const auto& info) { return std::string(info.param.name); });
 
