@@ -183,11 +183,12 @@ int8_t LightAhead(const sim::WorldModel& m, const sim::WorldState& s) {
   for (const map::JunctionEntry& j : m.path.junctions()) {
     if (j.control != map::Control::kTrafficLight || j.s_m < front - 0.5) continue;
     if (j.s_m - front > 50.0) return learn::kNoLight;
-    const char c = sim::LinkState(s.lights, j.tl, j.link_index);
-    return c == 'r' || c == 'u'   ? learn::kRedLight
-           : c == 'y' || c == 'Y' ? learn::kAmberLight
-           : c == 'g' || c == 'G' ? learn::kGreenLight
-                                  : learn::kNoLight;
+    switch (ShowsColour(sim::LinkState(s.lights, j.tl, j.link_index))) {
+      case LightColour::kRed: return learn::kRedLight;
+      case LightColour::kAmber: return learn::kAmberLight;
+      case LightColour::kGreen: return learn::kGreenLight;
+      case LightColour::kDark: return learn::kNoLight;
+    }
   }
   return learn::kNoLight;
 }

@@ -54,6 +54,8 @@ Verb AddEval(CLI::App& app) {
   v.command->add_flag("--quiet", a->o.quiet, "no progress lines");
   v.command->add_option("--videos", a->o.videos_dir, "write a video of every route into this folder");
   v.command->add_option("--traffic", a->o.traffic, "run every route at this density: empty, regular, dense");
+  v.command->add_option("--rules", a->o.rules,
+                        "scoring rule set: leaderboard-1.0 (default), leaderboard-2.0, bench2drive (docs/results.md)");
   v.run = [a] {
     a->o.suite_file = DataFile(a->o.suite_file);
     if (!a->o.videos_dir.empty()) std::filesystem::create_directories(a->o.videos_dir);
@@ -67,7 +69,7 @@ Verb AddEval(CLI::App& app) {
 
 Verb AddEvalWorker(CLI::App& app) {
   struct Args {
-    std::string suite, agent, track = "sensors", record, log, video, traffic;
+    std::string suite, agent, track = "sensors", record, log, video, traffic, rules;
     int route_index = 0, repetition = 0, index = 0;
   };
   auto a = std::make_shared<Args>();
@@ -83,6 +85,7 @@ Verb AddEvalWorker(CLI::App& app) {
   v.command->add_option("--log", a->log);
   v.command->add_option("--video", a->video);
   v.command->add_option("--traffic", a->traffic);
+  v.command->add_option("--rules", a->rules);
   v.run = [a] {
     const io::Suite suite = io::LoadSuite(a->suite);
     if (a->route_index < 0 || a->route_index >= static_cast<int>(suite.routes.size())) {
@@ -97,6 +100,7 @@ Verb AddEvalWorker(CLI::App& app) {
     run.run_log = a->log;
     run.video = a->video;
     run.traffic = a->traffic;
+    run.rules = a->rules;
     std::unique_ptr<RunVideo> video;
     eval::StepHook hook;
     if (!a->video.empty()) {

@@ -10,19 +10,56 @@ namespace {
 
 using map::Control;
 
-// CARLA Leaderboard 2.0, leaderboard/utils/statistics_manager.py
-constexpr std::array<PenaltyRule, static_cast<size_t>(EventType::kCount)> kTable = {{
-    {EventType::kCollisionPedestrian, "collisions_pedestrian", PenaltyKind::kFactor, 0.50, ""},
-    {EventType::kCollisionVehicle, "collisions_vehicle", PenaltyKind::kFactor, 0.60, ""},
-    {EventType::kCollisionStatic, "collisions_layout", PenaltyKind::kFactor, 0.65, ""},
-    {EventType::kRedLight, "red_light", PenaltyKind::kFactor, 0.70, ""},
-    {EventType::kStopSign, "stop_infraction", PenaltyKind::kFactor, 0.80, ""},
-    {EventType::kOutsideRouteLanes, "outside_route_lanes", PenaltyKind::kPercentIncreases, 0.0, ""},
-    {EventType::kMinSpeed, "min_speed_infractions", PenaltyKind::kUnused, 0.7, ""},
-    {EventType::kRouteDeviation, "route_dev", PenaltyKind::kFailure, 1.0, "Agent deviated from the route"},
-    {EventType::kVehicleBlocked, "vehicle_blocked", PenaltyKind::kFailure, 1.0, "Agent got blocked"},
-    {EventType::kRouteTimeout, "route_timeout", PenaltyKind::kFailure, 1.0, "Agent timed out"},
-}};
+// the penalty table of a rule set, its minimum-speed row apart: the rows every set shares
+constexpr PenaltyTableT Penalties(PenaltyKind min_speed, double min_speed_factor) {
+  return {{
+      {EventType::kCollisionPedestrian, "collisions_pedestrian", PenaltyKind::kFactor, 0.50, ""},
+      {EventType::kCollisionVehicle, "collisions_vehicle", PenaltyKind::kFactor, 0.60, ""},
+      {EventType::kCollisionStatic, "collisions_layout", PenaltyKind::kFactor, 0.65, ""},
+      {EventType::kRedLight, "red_light", PenaltyKind::kFactor, 0.70, ""},
+      {EventType::kStopSign, "stop_infraction", PenaltyKind::kFactor, 0.80, ""},
+      // factor 0 'increases': 1 - % / 100 (Leaderboard 1.0 writes it as that product)
+      {EventType::kOutsideRouteLanes, "outside_route_lanes", PenaltyKind::kPercentIncreases, 0.0, ""},
+      {EventType::kMinSpeed, "min_speed_infractions", min_speed, min_speed_factor, ""},
+      {EventType::kRouteDeviation, "route_dev", PenaltyKind::kFailure, 1.0, "Agent deviated from the route"},
+      {EventType::kVehicleBlocked, "vehicle_blocked", PenaltyKind::kFailure, 1.0, "Agent got blocked"},
+      {EventType::kRouteTimeout, "route_timeout", PenaltyKind::kFailure, 1.0, "Agent timed out"},
+  }};
+}
+
+// Every rule set's constants, with their source. Route deviation is the same in all three
+// (scenario_runner's InRouteTest: 30 m, or 30% of the route driven over 15 m off; sim/world.h).
+const RuleSet kRuleSets[] = {
+    {"leaderboard-1.0",
+     "carla-simulator/leaderboard, branch leaderboard-1.0: leaderboard/utils/statistics_manager.py "
+     "(PENALTY_COLLISION_*, PENALTY_TRAFFIC_LIGHT, PENALTY_STOP; outside lanes x (1 - %/100); no minimum "
+     "speed), leaderboard/scenarios/route_scenario.py (SECONDS_GIVEN_PER_METERS 0.8, INITIAL_SECONDS_DELAY "
+     "5.0, int(); ActorSpeedAboveThresholdTest below_threshold_max_time 180)",
+     Penalties(PenaltyKind::kUnused, 1.0), false, 0, false, 0.8, 5.0, 0.0, 180.0},
+    {"leaderboard-2.0",
+     "carla-simulator/leaderboard, branches leaderboard-2.0 and master: leaderboard/utils/statistics_manager.py "
+     "(PENALTY_VALUE_DICT, PENALTY_PERC_DICT: MIN_SPEED_INFRACTION [0.7, 'decreases']), "
+     "leaderboard/scenarios/route_scenario.py (MinimumSpeedRouteTest checkpoints=4, ActorBlockedTest "
+     "max_time 180); carla-simulator/scenario_runner, branch leaderboard-2.0: srunner/scenariomanager/timer.py "
+     "(RouteTimeoutBehavior MIN_TIMEOUT 300, TIMEOUT_ROUTE_PERC 10)",
+     Penalties(PenaltyKind::kPercentDecreases, 0.7), true, 4, false, 0.0, 300.0, 0.10, 180.0},
+    {"bench2drive",
+     "Thinklab-SJTU/Bench2Drive (v0.0.4): leaderboard/leaderboard/utils/statistics_manager.py "
+     "(MIN_SPEED_INFRACTION [0.7, 'unused']), leaderboard/leaderboard/scenarios/route_scenario.py "
+     "(MinimumSpeedRouteTest checkpoints=20, an event at every checkpoint; ActorBlockedTest max_time 60), "
+     "scenario_runner/srunner/scenariomanager/timer.py (RouteTimeoutBehavior 300 s, 10%)",
+     Penalties(PenaltyKind::kUnused, 0.7), true, 20, true, 0.0, 300.0, 0.10, 60.0},
+};
+
+// Python's str() of a float rounded to 2 digits, as the Leaderboard writes percentages
+std::string PyPercent(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.2f", v);
+  std::string t = buf;
+  while (t.size() > 1 && t.back() == '0') t.pop_back();
+  if (t.back() == '.') t += '0';
+  return t;
+}
 
 constexpr double kComfortWindow_s = 1.0;   // 20 steps, as Bench2Drive's 20-frame segments
 constexpr int kSmoothSteps = 7;            // moving-average width of the comfort signals
@@ -52,18 +89,50 @@ std::vector<float> Smooth(const std::vector<float>& x) {
 
 }  // namespace
 
-const PenaltyRule& Rule(EventType type) { return kTable[static_cast<size_t>(type)]; }
-const std::array<PenaltyRule, static_cast<size_t>(EventType::kCount)>& PenaltyTable() { return kTable; }
+const RuleSet& DefaultRules() { return kRuleSets[0]; }
+
+const RuleSet& Rules(const std::string& name) {
+  for (const RuleSet& r : kRuleSets) {
+    if (name == r.name) return r;
+  }
+  std::string known;
+  for (const std::string& n : RuleSetNames()) known += (known.empty() ? "" : ", ") + n;
+  throw InputError("--rules: unknown rule set '" + name + "' (" + known + ")");
+}
+
+std::vector<std::string> RuleSetNames() {
+  std::vector<std::string> names;
+  for (const RuleSet& r : kRuleSets) names.push_back(r.name);
+  return names;
+}
+
+void ApplyRules(const RuleSet& rules, sim::WorldModel* m) {
+  m->blocked_limit_s = rules.blocked_s;
+  // a suite's own limit stays: policy fixed, or its own numbers
+  const sim::TimeLimit& t = m->route.time_limit;
+  const sim::TimeLimit defaults;
+  if (t.policy != "leaderboard" || t.seconds_per_m != defaults.seconds_per_m || t.initial_s != defaults.initial_s) {
+    return;
+  }
+  m->timeout_speed_fraction = rules.timeout_speed_fraction;
+  m->time_limit_s = rules.timeout_speed_fraction > 0.0
+                        ? rules.timeout_initial_s
+                        : std::floor(rules.timeout_s_per_m * m->path.length_m() + rules.timeout_initial_s);
+}
+
+const PenaltyRule& Rule(EventType type) { return DefaultRules().penalties[static_cast<size_t>(type)]; }
+const PenaltyTableT& PenaltyTable() { return DefaultRules().penalties; }
 std::string EventName(EventType type) { return Rule(type).name; }
 
-Scores ScoreRoute(const std::vector<Event>& events, double route_completion) {
+Scores ScoreRoute(const std::vector<Event>& events, double route_completion, const RuleSet& rules) {
   Scores s;
   s.route = std::clamp(route_completion, 0.0, 100.0);
   for (const Event& e : events) {
-    const PenaltyRule& r = Rule(e.type);
+    const PenaltyRule& r = rules.penalties[static_cast<size_t>(e.type)];
     switch (r.kind) {
       case PenaltyKind::kFactor: s.penalty *= r.factor; break;
       case PenaltyKind::kPercentIncreases: s.penalty *= 1.0 - (1.0 - r.factor) * e.value / 100.0; break;
+      case PenaltyKind::kPercentDecreases: s.penalty *= 1.0 - (1.0 - r.factor) * (1.0 - e.value / 100.0); break;
       case PenaltyKind::kUnused:
       case PenaltyKind::kFailure: break;
     }
@@ -73,8 +142,8 @@ Scores ScoreRoute(const std::vector<Event>& events, double route_completion) {
   return s;
 }
 
-Criteria::Criteria(const sim::WorldModel& model, CriteriaConfig config)
-    : model_(model), config_(config), min_ttc_s_(std::numeric_limits<double>::infinity()) {
+Criteria::Criteria(const sim::WorldModel& model, const RuleSet& rules, CriteriaConfig config)
+    : model_(model), rules_(rules), config_(config), min_ttc_s_(std::numeric_limits<double>::infinity()) {
   const map::RoadNetwork& net = *model.net;
   const auto& edges = model.path.edges();
   // the lanes a route may use: every car lane of its edges, and of the junction
@@ -94,10 +163,11 @@ Criteria::Criteria(const sim::WorldModel& model, CriteriaConfig config)
   const size_t n = model.path.junctions().size();
   stop_min_speed_.assign(n, std::numeric_limits<double>::infinity());
   // the comfort signals grow a sample a step: room for the whole time limit up front
-  const size_t steps = static_cast<size_t>(std::clamp(model.time_limit_s / model.dt_s, 0.0, 1e5)) + 1;
+  const size_t steps = static_cast<size_t>(std::clamp(sim::MaxTimeLimit(model) / model.dt_s, 0.0, 1e5)) + 1;
   lon_accel_.reserve(steps);
   lat_accel_.reserve(steps);
   yaw_rate_.reserve(steps);
+  motion_.reserve(steps);
   entered_.assign(n, 0);
 }
 
@@ -115,7 +185,7 @@ bool Criteria::OnRouteLanes(Vec2 p) const {
 
 // the light the ego faces at a junction entry: the link from the lane it is in
 // towards the route's next edge (or any link from that lane)
-char Criteria::LightAt(const map::JunctionEntry& j, const sim::WorldState& s) const {
+Light Criteria::LightAt(const map::JunctionEntry& j, const sim::WorldState& s) const {
   const map::RoadNetwork& net = *model_.net;
   const map::Connection& planned = net.connections()[j.connection];
   const int from_edge = net.lanes()[planned.from_lane].edge;
@@ -143,6 +213,18 @@ char Criteria::LightAt(const map::JunctionEntry& j, const sim::WorldState& s) co
 void Criteria::Emit(EventType type, const sim::WorldState& s, ActorHandle actor, double value,
                     std::string message) {
   events_.push_back({type, s.time_s, s.ego.pose.Position(), actor, value, std::move(message)});
+}
+
+void Criteria::MinSpeedCheckpoint(const sim::WorldState& s) {
+  double pct = 100.0;
+  if (speed_samples_ > 0 && traffic_speed_sum_ > 0.0) {
+    pct = std::round(100.0 * ego_speed_sum_ / traffic_speed_sum_ * 100.0) / 100.0;
+  }
+  if (pct < 100.0 || rules_.min_speed_every_checkpoint) {
+    Emit(EventType::kMinSpeed, s, -1, pct, "Average speed is " + PyPercent(pct) + "% of the surrounding traffic's one");
+  }
+  ego_speed_sum_ = traffic_speed_sum_ = 0.0;
+  speed_samples_ = 0;
 }
 
 void Criteria::Update(const sim::WorldState& s) {
@@ -174,16 +256,21 @@ void Criteria::Update(const sim::WorldState& s) {
     const map::JunctionEntry& j = junctions[i];
     if (entered_[i]) continue;
     const bool stop = j.control == Control::kStop || j.control == Control::kAllWayStop;
-    if (stop && front_s >= j.s_m - config_.stop_zone_m && front_s <= j.s_m + 0.5) {
+    const bool light = j.control == Control::kTrafficLight;
+    if ((stop || light) && front_s >= j.s_m - config_.stop_zone_m && front_s <= j.s_m + 0.5) {
       stop_min_speed_[i] = std::min(stop_min_speed_[i], std::abs(s.ego.speed_mps));
     }
     if (prev_front_s_ < j.s_m && front_s >= j.s_m && near_route) {
       if (j.control == Control::kTrafficLight) {
         entered_[i] = 1;
-        const char light = LightAt(j, s);
-        if (light == 'r' || light == 'u') {
+        const Light shown = LightAt(j, s);
+        if (MustStop(shown)) {
           Emit(EventType::kRedLight, s, -1, 0.0,
                "Agent ran a red light " + j.tl + Fmt(" at (x=%.3f, y=%.3f, z=0.000)", pos.x, pos.y));
+        } else if (shown == Light::kGreenStop && stop_min_speed_[i] > config_.stop_speed_mps) {
+          // the right-turn arrow ('s') asks for a stop at the line, as a stop sign
+          Emit(EventType::kStopSign, s, -1, 0.0,
+               "Agent ran a stop at junction " + j.junction + Fmt(" at (x=%.3f, y=%.3f, z=0.000)", pos.x, pos.y));
         }
       }
     }
@@ -201,30 +288,23 @@ void Criteria::Update(const sim::WorldState& s) {
   driven_m_ += ds;
   if (ds > 0.0 && !OnRouteLanes(pos)) outside_m_ += ds;
 
-  // minimum speed: the ego's mean speed against nearby traffic's, per route part
-  ego_speed_sum_ += std::abs(s.ego.speed_mps);
-  ++ego_samples_;
-  for (const Actor& a : s.actors) {
-    if (a.kind != ActorKind::kVehicle) continue;
-    const Vec2 d = a.pose.Position() - pos;
-    if (Dot(d, d) < config_.min_speed_radius_m * config_.min_speed_radius_m) {
-      traffic_speed_sum_ += a.speed_mps;
-      ++traffic_samples_;
+  // minimum speed (MinimumSpeedRouteTest): a checkpoint each 1/N of the route, then the
+  // ego's mean speed against the mean speed of every background vehicle, over the steps with any
+  if (rules_.min_speed_measured) {
+    if (s.progress_m - checkpoint_s_ > model_.path.length_m() / rules_.min_speed_checkpoints) {
+      MinSpeedCheckpoint(s);
+      checkpoint_s_ = s.progress_m;
     }
-  }
-  const double part = model_.path.length_m() / config_.min_speed_checkpoints;
-  while (checkpoint_ < config_.min_speed_checkpoints && s.progress_m >= (checkpoint_ + 1) * part) {
-    ++checkpoint_;
-    if (traffic_samples_ > 0 && ego_samples_ > 0) {
-      const double traffic = traffic_speed_sum_ / traffic_samples_;
-      const double pct = traffic > 0.5 ? 100.0 * (ego_speed_sum_ / ego_samples_) / traffic : 100.0;
-      if (pct < 100.0) {
-        Emit(EventType::kMinSpeed, s, -1, pct,
-             Fmt("Average speed is %.2f%% of the surrounding traffic's one", pct));
-      }
+    double sum = 0.0;
+    int vehicles = 0;
+    for (const Actor& a : s.actors) {
+      if (a.kind == ActorKind::kVehicle) sum += std::abs(a.speed_mps), ++vehicles;
     }
-    ego_speed_sum_ = traffic_speed_sum_ = 0.0;
-    ego_samples_ = traffic_samples_ = 0;
+    if (vehicles > 0) {
+      traffic_speed_sum_ += sum / vehicles;
+      ego_speed_sum_ += std::abs(s.ego.speed_mps);
+      ++speed_samples_;
+    }
   }
 
   // time to collision with what is ahead in the ego's corridor, at constant speeds
@@ -241,6 +321,8 @@ void Criteria::Update(const sim::WorldState& s) {
   lon_accel_.push_back(static_cast<float>(s.ego.accel_mps2));
   lat_accel_.push_back(static_cast<float>(s.ego.speed_mps * s.ego.yaw_rate_radps));
   yaw_rate_.push_back(static_cast<float>(s.ego.yaw_rate_radps));
+  motion_.push_back({s.step, static_cast<float>(pos.x), static_cast<float>(pos.y), static_cast<float>(s.ego_z_m),
+                     static_cast<float>(s.ego.pose.yaw_rad), lon_accel_.back(), lat_accel_.back(), yaw_rate_.back()});
 
   prev_front_s_ = front_s;
   prev_pos_ = pos;
@@ -249,6 +331,8 @@ void Criteria::Update(const sim::WorldState& s) {
 void Criteria::Finish(const sim::WorldState& s) {
   new_begin_ = events_.size();
   const Vec2 pos = s.ego.pose.Position();
+  // routes end short of their last point: the last checkpoint counts past 95%
+  if (rules_.min_speed_measured && s.progress_m > 0.95 * model_.path.length_m()) MinSpeedCheckpoint(s);
   if (outside_m_ > 0.0 && driven_m_ > 0.0) {
     const double pct = 100.0 * outside_m_ / driven_m_;
     Emit(EventType::kOutsideRouteLanes, s, -1, pct,

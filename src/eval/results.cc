@@ -91,6 +91,7 @@ json RecordJson(const RouteRecord& r) {
           {"max_abs_yaw_rate_radps", Round(r.comfort.max_abs_yaw_rate_radps, kRound)}}},
         {"min_ttc_s", r.min_ttc_s < 0 ? json(nullptr) : json(Round(r.min_ttc_s, kRound))},
         {"end_reason", r.end_reason},
+        {"crash_message", r.crash_message},
         {"seed", r.seed},
         {"steps", r.steps},
         {"run_log", r.run_log},
@@ -125,6 +126,7 @@ RouteRecord RecordOf(const json& j, const std::string& source) {
                  c.at("max_abs_jerk_mps3").get<double>(),    c.at("max_abs_yaw_rate_radps").get<double>()};
     r.min_ttc_s = x.at("min_ttc_s").is_null() ? -1.0 : x.at("min_ttc_s").get<double>();
     r.end_reason = x.at("end_reason").get<std::string>();
+    r.crash_message = x.value("crash_message", "");
     r.seed = x.at("seed").get<uint64_t>();
     r.steps = x.value("steps", int64_t{0});
     r.run_log = x.value("run_log", "");
@@ -141,6 +143,38 @@ RouteRecord RecordOf(const json& j, const std::string& source) {
 }
 
 }  // namespace
+
+std::vector<std::string> SensorIcons(const agents::SensorSpec& sensors) {
+  if (sensors.privileged) return {"privileged"};
+  std::vector<std::string> icons;
+  for (int i = 0; i < sensors.cameras + (sensors.tele ? 1 : 0); ++i) icons.push_back("carla_camera");
+  if (sensors.bev) icons.push_back("roadschool_bev");
+  if (sensors.radar) icons.push_back("carla_radar");
+  // every agent's measurements: its target point in its own frame (position, heading), its speed
+  icons.insert(icons.end(), {"carla_gnss", "carla_imu", "carla_speedometer"});
+  return icons;
+}
+
+std::string MetricInfoJson(const std::vector<MotionSample>& motion) {
+  // CARLA's frame is left-handed (x forward east, y south here, z up), angles in degrees
+  constexpr double kDeg = 180.0 / 3.14159265358979323846;
+  // in step order (the script reads the frames in the file's order)
+  nlohmann::ordered_json out = nlohmann::ordered_json::object();
+  for (const MotionSample& m : motion) {
+    const double c = std::cos(m.yaw_rad), s = std::sin(m.yaw_rad);
+    const double ax = m.lon_accel_mps2 * c - m.lat_accel_mps2 * s;  // map frame
+    const double ay = m.lon_accel_mps2 * s + m.lat_accel_mps2 * c;
+    out[std::to_string(m.step)] = {
+        {"acceleration", {Round(ax, 6), Round(-ay, 6), 0.0}},
+        {"angular_velocity", {0.0, 0.0, Round(-m.yaw_rate_radps * kDeg, 6)}},
+        {"forward_vector", {Round(c, 6), Round(-s, 6), 0.0}},
+        {"right_vector", {Round(s, 6), Round(c, 6), 0.0}},
+        {"location", {Round(m.x_m, 3), Round(-m.y_m, 3), Round(m.z_m, 3)}},
+        {"rotation", {0.0, 0.0, Round(-m.yaw_rad * kDeg, 6)}},  // roll, pitch, yaw
+    };
+  }
+  return out.dump();
+}
 
 void Finalize(RouteRecord* r, const std::string& failure_message) {
   // the Leaderboard's status: Perfect / Completed when the route was completed, else Failed - why
@@ -306,7 +340,7 @@ std::string ToJson(const Results& in) {
                         {"records", records}};
   out["entry_status"] = entry_status;
   out["eligible"] = entry_status == "Finished";
-  out["sensors"] = json::array();
+  out["sensors"] = results.sensors;
   out["values"] = {s(means["score_composed"]),
                    s(means["score_route"]),
                    s(means["score_penalty"]),
@@ -333,6 +367,7 @@ std::string ToJson(const Results& in) {
                        {"suite_file", results.suite_file},
                        {"agent", results.agent},
                        {"track", results.track},
+                       {"rules", results.rules},
                        {"success_rate", Round(sum.success_rate, kRound)},
                        {"infractions_per_km", Round(sum.infractions_per_km, kRound)},
                        {"km_driven", Round(sum.km_driven, kRound)},
@@ -359,6 +394,8 @@ Results ReadResults(const std::string& path) {
     r.suite_file = x.value("suite_file", "");
     r.agent = x.at("agent").get<std::string>();
     r.track = x.at("track").get<std::string>();
+    r.rules = x.value("rules", "");
+    r.sensors = j.value("sensors", std::vector<std::string>{});
     r.config_json = x.value("config", json::object()).dump();
     r.total = j.at("_checkpoint").at("progress").at(1).get<int>();
     for (const json& rec : j.at("_checkpoint").at("records")) r.records.push_back(RecordOf(rec, path));

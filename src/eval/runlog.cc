@@ -90,8 +90,10 @@ void RunLogWriter::Write(const sim::WorldState& s, const Event* events, size_t n
   }
   Append<uint16_t>(&buf_, static_cast<uint16_t>(s.lights.size()));
   for (const LightState& l : s.lights) {
-    Append<uint8_t>(&buf_, static_cast<uint8_t>(l.state.size()));
-    buf_.insert(buf_.end(), l.state.begin(), l.state.begin() + std::min<size_t>(l.state.size(), 255));
+    // SUMO's letters (docs/runlog.md)
+    const size_t n = std::min<size_t>(l.state.size(), 255);
+    Append<uint8_t>(&buf_, static_cast<uint8_t>(n));
+    for (size_t k = 0; k < n; ++k) buf_.push_back(static_cast<uint8_t>(traffic::SignalLetter(l.state[k])));
   }
   Append<uint16_t>(&buf_, static_cast<uint16_t>(n_events));
   for (size_t i = 0; i < n_events; ++i) {
@@ -209,11 +211,16 @@ bool RunLogReader::Next(RunLogStep* s) {
   uint16_t lights;
   take(&lights);
   s->lights.resize(lights);
-  for (std::string& l : s->lights) {
+  for (std::vector<Light>& l : s->lights) {
     uint8_t len;
     take(&len);
     if (at + len > buf.size()) throw InputError(path_ + ": a run log step is malformed");
-    l.assign(reinterpret_cast<const char*>(buf.data() + at), len);
+    l.resize(len);
+    for (uint8_t k = 0; k < len; ++k) {
+      if (!traffic::DecodeSignalLetter(static_cast<char>(buf[at + k]), &l[k])) {
+        throw InputError(path_ + ": a run log step has a light state that is not a SUMO signal letter");
+      }
+    }
     at += len;
   }
   uint16_t events;

@@ -36,7 +36,9 @@ RouteRecord RunRoute(const io::Suite& suite, const RouteRun& run, const StepHook
     spec.traffic = run.traffic;
     spec.vehicles = -1;
   }
-  const sim::WorldModel model = sim::BuildWorldModel(spec, suite.NetworkOf(spec0));
+  sim::WorldModel model = sim::BuildWorldModel(spec, suite.NetworkOf(spec0));
+  const RuleSet& rules = run.rules.empty() ? DefaultRules() : Rules(run.rules);
+  ApplyRules(rules, &model);
 
   RouteRecord r;
   r.index = run.index;
@@ -56,14 +58,16 @@ RouteRecord RunRoute(const io::Suite& suite, const RouteRun& run, const StepHook
     agents::CheckTrack(*agent, run.track, run.agent);
     agent->Setup({run.agent, spec.id, spec.seed});
   } catch (const std::exception& e) {
-    return FailedRecord(r.index, r.route_id, r.route_name, r.repetition, r.town, r.weather, r.route_length_m,
-                        "Agent couldn't be set up", wall.Seconds());
+    RouteRecord failed = FailedRecord(r.index, r.route_id, r.route_name, r.repetition, r.town, r.weather,
+                                      r.route_length_m, "Agent couldn't be set up", wall.Seconds());
+    failed.crash_message = e.what();
+    return failed;
   }
 
   std::string failure;
   sim::Simulation sim(model);
   agents::AgentDriver driver(agent.get(), model);
-  Criteria criteria(model);
+  Criteria criteria(model, rules);
   std::unique_ptr<RunLogWriter> log;
   if (!run.run_log.empty()) {
     RunLogHeader h;
@@ -91,18 +95,34 @@ RouteRecord RunRoute(const io::Suite& suite, const RouteRun& run, const StepHook
     }
   } catch (const agents::AgentError& e) {
     failure = "Agent crashed";
+    r.crash_message = e.what();
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {
     failure = "Simulation crashed";
+    r.crash_message = e.what();
   }
   if (log) log->Close();
   agent->Destroy();
 
   const sim::WorldState& s = sim.state();
+  if (failure.empty() && s.end == sim::EndReason::kEgoLost) {
+    // SUMO dropped the ego: the rest of the run would have traffic blind to it
+    failure = "Simulation crashed";
+    char msg[160];
+    std::snprintf(msg, sizeof msg, "SUMO removed the ego vehicle at t=%.2f s, (x=%.3f, y=%.3f)", s.time_s,
+                  s.ego.pose.x, s.ego.pose.y);
+    r.crash_message = msg;
+  }
+  // Bench2Drive's metric_info.json beside the run log: NAME.logs/<save_name>/metric_info.json
+  if (!run.run_log.empty()) {
+    const fs::path dir = fs::path(run.run_log).replace_extension("");
+    WriteFileAtomic((dir / "metric_info.json").string(), MetricInfoJson(criteria.motion()));
+  }
   r.events = criteria.events();
-  r.scores = ScoreRoute(r.events, failure.empty() ? criteria.route_completion()
-                                                  : std::min(99.999, criteria.route_completion()));
+  r.scores = ScoreRoute(r.events,
+                        failure.empty() ? criteria.route_completion() : std::min(99.999, criteria.route_completion()),
+                        rules);
   r.duration_game_s = s.time_s;
   r.duration_system_s = wall.Seconds();
   r.distance_m = s.distance_m;
@@ -164,10 +184,13 @@ int RunEval(const EvalOptions& o, std::ostream& log) {
   if (o.shard_count < 1 || o.shard_index < 0 || o.shard_index >= o.shard_count) {
     throw InputError("--shard i/N needs 0 <= i < N");
   }
+  const RuleSet& rules = o.rules.empty() ? DefaultRules() : Rules(o.rules);
   // refuse the agent before any work (unknown name, privileged on the sensors track)
+  std::vector<std::string> sensors;
   {
     auto agent = agents::MakeAgent(o.agent);
     agents::CheckTrack(*agent, o.track, o.agent);
+    sensors = SensorIcons(agent->sensors());
   }
   const std::vector<RouteRun> plan = PlanRuns(static_cast<int>(suite.routes.size()), o.repetitions,
                                               o.shard_index, o.shard_count);
@@ -181,10 +204,13 @@ int RunEval(const EvalOptions& o, std::ostream& log) {
   results.suite_file = suite.file;
   results.agent = o.agent;
   results.track = agents::TrackName(o.track);
+  results.rules = rules.name;
+  results.sensors = sensors;
   results.total = static_cast<int>(plan.size());
   results.config_json = nlohmann::json{{"suite_file", suite.file},
                                        {"agent", o.agent},
                                        {"track", results.track},
+                                       {"rules", results.rules},
                                        {"repetitions", o.repetitions},
                                        {"shard", std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count)},
                                        {"traffic", o.traffic.empty() ? "per route" : o.traffic},
@@ -200,6 +226,9 @@ int RunEval(const EvalOptions& o, std::ostream& log) {
       throw InputError(o.out + ": was a run of suite '" + previous.suite + "' with agent '" + previous.agent +
                        "'; --resume needs the same suite, agent, repetitions and shard");
     }
+    if (previous.rules != results.rules) {
+      throw InputError(o.out + ": was scored with rule set '" + previous.rules + "'; --resume needs the same --rules");
+    }
     for (const RouteRecord& r : previous.records) {
       if (r.status != "Started") results.records.push_back(r);
     }
@@ -212,6 +241,7 @@ int RunEval(const EvalOptions& o, std::ostream& log) {
     run.agent = o.agent;
     run.track = o.track;
     run.traffic = o.traffic;
+    run.rules = rules.name;
     const std::string name = suite.routes[run.route_index].id + "_rep" + std::to_string(run.repetition);
     run.run_log = logs_dir + "/" + name + ".rslog";
     if (!o.videos_dir.empty()) run.video = (fs::path(o.videos_dir) / (name + ".mp4")).string();
@@ -232,7 +262,7 @@ int RunEval(const EvalOptions& o, std::ostream& log) {
   size_t next = 0;
   Timer clock;
   int finished_here = 0;
-  const auto finish = [&](Worker& w, const std::string& crash) {
+  const auto finish = [&](Worker& w, const std::string& crash, const std::string& why) {
     RouteRecord r;
     const sim::RouteSpec& spec = suite.routes[w.run.route_index];
     if (crash.empty()) {
@@ -242,6 +272,7 @@ int RunEval(const EvalOptions& o, std::ostream& log) {
       r = FailedRecord(w.run.index, RouteId(w.run.route_index, w.run.repetition), spec.id, w.run.repetition,
                        spec.map, spec.condition, m.path.length_m(), crash, w.started.Seconds());
       r.seed = spec.seed + w.run.repetition;
+      r.crash_message = why;
     }
     fs::remove(w.record_file, ec);
     results.records.push_back(r);
@@ -267,8 +298,9 @@ int RunEval(const EvalOptions& o, std::ostream& log) {
       Worker w;
       w.run = todo[next++];
       const sim::RouteSpec& spec = suite.routes[w.run.route_index];
-      const sim::WorldModel m = sim::BuildWorldModel(spec, suite.NetworkOf(spec));
-      w.limit_s = o.route_wall_limit_s > 0 ? o.route_wall_limit_s : 60.0 + 2.0 * m.time_limit_s;
+      sim::WorldModel m = sim::BuildWorldModel(spec, suite.NetworkOf(spec));
+      ApplyRules(rules, &m);  // the rule set's timeout may be longer (and grow)
+      w.limit_s = o.route_wall_limit_s > 0 ? o.route_wall_limit_s : 60.0 + 2.0 * sim::MaxTimeLimit(m);
       w.record_file = logs_dir + "/" + spec.id + "_rep" + std::to_string(w.run.repetition) + ".record.json";
       fs::create_directories(logs_dir);
       std::vector<std::string> args = {o.exe, "eval-worker", "--suite", suite.file,
@@ -276,7 +308,8 @@ int RunEval(const EvalOptions& o, std::ostream& log) {
                                        "--repetition", std::to_string(w.run.repetition),
                                        "--index", std::to_string(w.run.index),
                                        "--agent", o.agent, "--track", agents::TrackName(o.track),
-                                       "--record", w.record_file, "--log", w.run.run_log};
+                                       "--record", w.record_file, "--log", w.run.run_log,
+                                       "--rules", w.run.rules};
       if (!w.run.traffic.empty()) {
         args.push_back("--traffic");
         args.push_back(w.run.traffic);
@@ -295,21 +328,28 @@ int RunEval(const EvalOptions& o, std::ostream& log) {
       Worker& w = running[i];
       int status = 0;
       const pid_t got = waitpid(w.pid, &status, WNOHANG);
-      std::string crash;
+      std::string crash, why;
       bool ended = false;
       if (got == w.pid) {
         ended = true;
         if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0 && fs::exists(w.record_file, ec))) {
           crash = "Simulation crashed";
+          why = WIFSIGNALED(status) ? "the worker process died of signal " + std::to_string(WTERMSIG(status))
+                : WIFEXITED(status) && WEXITSTATUS(status) != 0
+                    ? "the worker process exited with code " + std::to_string(WEXITSTATUS(status))
+                    : "the worker process wrote no record";
         }
       } else if (w.started.Seconds() > w.limit_s) {
         kill(w.pid, SIGKILL);
         waitpid(w.pid, &status, 0);
         ended = true;
         crash = "Simulation crashed";
+        char msg[128];
+        std::snprintf(msg, sizeof msg, "the worker was killed after the wall-clock limit of %.0f s", w.limit_s);
+        why = msg;
       }
       if (ended) {
-        finish(w, crash);
+        finish(w, crash, why);
         running.erase(running.begin() + static_cast<long>(i));
       } else {
         ++i;
@@ -340,10 +380,13 @@ Results MergeResults(const std::vector<std::string>& files) {
       merged.suite_file = r.suite_file;
       merged.agent = r.agent;
       merged.track = r.track;
+      merged.rules = r.rules;
+      merged.sensors = r.sensors;
       auto config = nlohmann::json::parse(r.config_json);
       config.erase("shard");
       merged.config_json = config.dump();
-    } else if (r.suite != merged.suite || r.agent != merged.agent || r.track != merged.track) {
+    } else if (r.suite != merged.suite || r.agent != merged.agent || r.track != merged.track ||
+               r.rules != merged.rules) {
       throw InputError(files[i] + ": is suite '" + r.suite + "' with agent '" + r.agent + "', not '" +
                        merged.suite + "' with '" + merged.agent + "'");
     }

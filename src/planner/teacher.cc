@@ -233,8 +233,7 @@ TeacherOutput Teacher::Plan(const sim::WorldState& s) {
   for (size_t k = 0; k < path.crossings().size(); ++k) {
     const map::CrossingOnPath& c = path.crossings()[k];
     if (c.tl.empty() || c.s_m < ego_s - car.length_m || c.s_m > front_s + 60.0) continue;
-    const char walk = sim::LinkState(s.lights, c.tl, c.link_index);
-    if (walk != 'r' && walk != 'u') continue;
+    if (!MustStop(sim::LinkState(s.lights, c.tl, c.link_index))) continue;
     for (const LightState& l : s.lights) {
       if (l.id != c.tl) continue;
       const double over_m = std::max(0.0, c.s_m + 0.5 * lanes[c.crossing_lane].width_m + car.length_m - front_s);
@@ -348,17 +347,23 @@ TeacherOutput Teacher::Plan(const sim::WorldState& s) {
     }
     bool must_yield = j.control == Control::kYield;
     if (j.control == Control::kTrafficLight) {
-      const char light = sim::LinkState(s.lights, j.tl, j.link_index);
-      if (light == 'r' || light == 'u') {
+      const Light light = sim::LinkState(s.lights, j.tl, j.link_index);
+      if (MustStop(light)) {
         stop_at(j.s_m, Reason::kRedLight);
         continue;
       }
-      if (light == 'y' || light == 'Y') {
+      if (IsAmber(light)) {
         // amber: stop when it can be done comfortably
         if (v * v / (2.0 * (config_.decel_comfort_mps2 + 1.0)) < to_line) stop_at(j.s_m, Reason::kRedLight);
         continue;
       }
-      must_yield = light == 'g';  // permissive green: yield to oncoming traffic
+      // the right-turn arrow: a stop, then yield, as at a stop sign
+      if (light == Light::kGreenStop && !stop_done_[i]) {
+        stop_at(j.s_m, Reason::kStopSign);
+        if (to_line < 3.5 && v < 0.05) stop_done_[i] = 1;
+        continue;
+      }
+      must_yield = MustYield(light);  // permissive green, blinking amber: yield to priority traffic
     }
     if (j.control == Control::kStop || j.control == Control::kAllWayStop) {
       if (!stop_done_[i]) {

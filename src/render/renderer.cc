@@ -330,23 +330,7 @@ Instance Place(float x, float y, float z, double yaw, float sx, float sy, float 
 }
 
 // a light link's state, by colour: 0 off, 1 red, 2 amber, 3 green
-int LightColour(char state) {
-  switch (state) {
-    case 'r':
-    case 'R':
-      return 1;
-    case 'y':
-    case 'Y':
-    case 'u':
-      return 2;
-    case 'g':
-    case 'G':
-    case 's':
-      return 3;
-    default:
-      return 0;
-  }
-}
+int LightColour(Light state) { return static_cast<int>(ShowsColour(state)); }
 
 // a signal lamp seen off its axis: full colour within 30 deg, dark beyond 50 (its visor)
 const double kBeamCos = std::cos(30.0 * kPi / 180.0);
@@ -799,12 +783,12 @@ struct Renderer::Impl {
       }
     }
   }
-  char LinkState(const std::vector<LightState>& lights, LightLink link) const {
-    if (link.tl < 0 || link.tl >= static_cast<int>(tl_state.size())) return 'O';
+  Light LinkState(const std::vector<LightState>& lights, LightLink link) const {
+    if (link.tl < 0 || link.tl >= static_cast<int>(tl_state.size())) return Light::kOff;
     const int k = tl_state[link.tl];
     if (k < 0 || k >= static_cast<int>(lights.size()) || link.link < 0 ||
         link.link >= static_cast<int>(lights[k].state.size())) {
-      return 'O';
+      return Light::kOff;
     }
     return lights[k].state[link.link];
   }

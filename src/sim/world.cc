@@ -11,6 +11,7 @@ namespace {
 constexpr double kStoppedSpeed_mps = 0.1;   // below this the ego counts as stopped
 constexpr double kCompletionSlack_m = 2.0;  // reaching this close to the end completes the route
 constexpr double kMaxSnap_m = 20.0;         // a map point may lie this far from a car lane
+constexpr double kMinTimeoutSpeed_mps = 1.0;  // a growing timeout counts a lane at least this fast
 
 struct Resolved {
   int edge;
@@ -67,12 +68,12 @@ double PedestriansPerSidewalkKm(const std::string& density) {
   return 2.0;  // low
 }
 
-char LinkState(const std::vector<LightState>& lights, const std::string& tl, int link_index) {
+Light LinkState(const std::vector<LightState>& lights, const std::string& tl, int link_index) {
   for (const LightState& l : lights) {
     if (l.id != tl) continue;
-    return link_index >= 0 && link_index < static_cast<int>(l.state.size()) ? l.state[link_index] : 'O';
+    return link_index >= 0 && link_index < static_cast<int>(l.state.size()) ? l.state[link_index] : Light::kOff;
   }
-  return 'O';
+  return Light::kOff;
 }
 
 const char* EndReasonName(EndReason r) {
@@ -150,10 +151,22 @@ WorldModel BuildWorldModel(const RouteSpec& route, std::shared_ptr<const map::Ro
                                          net->SidewalkLength_m() / 1000.0));
   m.traffic.flows = route.flows;
 
+  // the Leaderboard 1.0's route timeout, int(0.8 s/m x length + 5 s), unless the suite fixes one;
+  // eval::ApplyRules puts another rule set's in
   m.time_limit_s = route.time_limit.policy == "fixed"
                        ? route.time_limit.fixed_s
-                       : route.time_limit.seconds_per_m * m.path.length_m() + route.time_limit.initial_s;
+                       : std::floor(route.time_limit.seconds_per_m * m.path.length_m() + route.time_limit.initial_s);
   return m;
+}
+
+double MaxTimeLimit(const WorldModel& m) {
+  if (m.timeout_speed_fraction <= 0.0) return m.time_limit_s;
+  double limit = m.time_limit_s;
+  for (const map::PathSegment& seg : m.path.segments()) {
+    const double speed = seg.lane >= 0 ? m.net->lanes()[seg.lane].speed_mps : 0.0;
+    limit += (seg.lane_s1_m - seg.lane_s0_m) / (m.timeout_speed_fraction * std::max(speed, kMinTimeoutSpeed_mps));
+  }
+  return limit;
 }
 
 Simulation::Simulation(const WorldModel& model) : model_(model) {
@@ -171,6 +184,7 @@ Simulation::Simulation(const WorldModel& model) : model_(model) {
   physics_ = std::make_unique<vehicle::PhysicsWorld>(model.vehicle, model.start_pose,
                                                      model.start_speed_mps);
   state_.ego = physics_->ego();
+  state_.time_limit_s = model.time_limit_s;
   PlaceOnRoute();
   state_.actors.reserve(model.traffic.vehicles + model.traffic.pedestrians + 64);
   state_.contacts.reserve(16);
@@ -233,18 +247,29 @@ void Simulation::Step(Driver& driver) {
   s.distance_m += Norm(s.ego.pose.Position() - before);
   // a short window around the last projection keeps s continuous where the route passes near itself
   s.route_s_m = model_.path.Project(s.ego.pose.Position(), s.route_s_m, &s.route_lateral_m, 5.0, 25.0);
+  const double advanced_m = std::max(0.0, s.route_s_m - s.progress_m);
   s.progress_m = std::max(s.progress_m, s.route_s_m);
+  // progress made far off the route counts towards a deviation (InRouteTest)
+  if (std::abs(s.route_lateral_m) >= model_.far_from_route_m) s.far_progress_m += advanced_m;
+  // a growing timeout: each new metre adds its time at a share of the lane's speed limit
+  if (model_.timeout_speed_fraction > 0.0 && advanced_m > 0.0) {
+    const double limit_mps = std::max(RouteSpeedLimit(model_, s.route_s_m), kMinTimeoutSpeed_mps);
+    s.time_limit_s += advanced_m / (model_.timeout_speed_fraction * limit_mps);
+  }
   PlaceOnRoute();
   s.collisions += static_cast<int>(s.contacts.size());
   s.stopped_s = std::abs(s.ego.speed_mps) < kStoppedSpeed_mps ? s.stopped_s + model_.dt_s : 0.0;
   ++s.step;
   if (s.progress_m >= model_.path.length_m() - kCompletionSlack_m) {
     s.end = EndReason::kCompleted;
-  } else if (std::abs(s.route_lateral_m) > model_.deviation_limit_m) {
+  } else if (!traffic_->ego_in_sumo()) {
+    s.end = EndReason::kEgoLost;  // SUMO removed it: traffic would no longer see it
+  } else if (std::abs(s.route_lateral_m) > model_.deviation_limit_m ||
+             s.far_progress_m > model_.far_from_route_fraction * model_.path.length_m()) {
     s.end = EndReason::kDeviated;
   } else if (s.stopped_s >= model_.blocked_limit_s) {
     s.end = EndReason::kBlocked;
-  } else if (s.time_s >= model_.time_limit_s) {
+  } else if (s.time_s >= s.time_limit_s) {
     s.end = EndReason::kTimeout;
   }
   lap(kPhaseCriteria);
@@ -276,7 +301,10 @@ uint64_t Simulation::StateHash() const {
   }
   for (const LightState& l : s.lights) {
     h.Add(l.id);
-    h.Add(l.state);
+    // SUMO's letters, as before the lights were decoded (the pinned hash stays)
+    std::string letters(l.state.size(), 'O');
+    for (size_t k = 0; k < l.state.size(); ++k) letters[k] = traffic::SignalLetter(l.state[k]);
+    h.Add(letters);
     h.Add(l.next_switch_s);
   }
   h.Add(static_cast<int64_t>(s.collisions));

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "roadschool/core/rng.h"
@@ -50,6 +51,7 @@ struct TrafficSim::Impl {
 
   // ego
   bool has_ego = false;
+  bool ego_seen = false;  // SUMO has listed the ego among its vehicles
   Pose2 ego_pose;
   double ego_length_m = 4.8;
 
@@ -340,12 +342,41 @@ void TrafficSim::ReadActors(std::vector<Actor>* out) {
     a.z_m = front.z;
     out->push_back(a);
   };
+  bool ego_seen = false;
   for (const std::string& id : libsumo::Vehicle::getIDList()) {
-    if (id != kEgoId) read(id, false);
+    if (id != kEgoId) {
+      read(id, false);
+    } else {
+      ego_seen = true;
+    }
   }
+  // an ego SUMO had and has no more is lost, however it went
+  if (m.ego_seen && !ego_seen) ego_in_sumo_ = false;
+  m.ego_seen |= ego_seen;
   if (m.persons_alive > 0) {
     for (const std::string& id : libsumo::Person::getIDList()) read(id, true);
   }
+}
+
+bool DecodeSignalLetter(char letter, Light* out) {
+  switch (letter) {
+    case 'r': *out = Light::kRed; return true;
+    case 'u': *out = Light::kRedAmber; return true;
+    case 'y': *out = Light::kAmber; return true;
+    case 'Y': *out = Light::kAmberPriority; return true;
+    case 'g': *out = Light::kGreenMinor; return true;
+    case 'G': *out = Light::kGreenPriority; return true;
+    case 's': *out = Light::kGreenStop; return true;
+    case 'o': *out = Light::kOffBlinking; return true;
+    case 'O': *out = Light::kOff; return true;
+    default: return false;
+  }
+}
+
+char SignalLetter(Light light) {
+  static constexpr char kLetters[] = {'r', 'u', 'y', 'Y', 'g', 'G', 's', 'o', 'O'};
+  const size_t i = static_cast<size_t>(light);
+  return i < sizeof kLetters ? kLetters[i] : 'O';
 }
 
 void TrafficSim::ReadLights(std::vector<LightState>* out) {
@@ -357,7 +388,16 @@ void TrafficSim::ReadLights(std::vector<LightState>* out) {
     // a light's state holds until its next switch: read it again only then
     if (!l.id.empty() && now + 1e-9 < l.next_switch_s) continue;
     l.id = m.light_ids[i];
-    l.state = libsumo::TrafficLight::getRedYellowGreenState(m.light_ids[i]);
+    // SUMO's letters become Lights here, once
+    const std::string letters = libsumo::TrafficLight::getRedYellowGreenState(m.light_ids[i]);
+    l.state.resize(letters.size());
+    for (size_t k = 0; k < letters.size(); ++k) {
+      if (!DecodeSignalLetter(letters[k], &l.state[k])) {
+        throw std::runtime_error("SUMO traffic light '" + l.id + "' link " + std::to_string(k) +
+                                 ": signal letter '" + std::string(1, letters[k]) +
+                                 "' is not one SUMO 1.15 defines (ruyYgGsoO)");
+      }
+    }
     l.next_switch_s = libsumo::TrafficLight::getNextSwitch(m.light_ids[i]);
   }
 }
@@ -374,6 +414,10 @@ void TrafficSim::PushEgo(const Pose2& centre, const std::string& edge_hint) {
   } catch (const libsumo::TraCIException&) {
     ego_in_sumo_ = false;  // not inserted or removed by SUMO; traffic no longer sees it
   }
+}
+
+void TrafficSim::RemoveEgo() {
+  if (impl_->has_ego) libsumo::Vehicle::remove(kEgoId);
 }
 
 double TrafficSim::time_s() const { return libsumo::Simulation::getTime(); }

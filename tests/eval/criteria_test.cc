@@ -41,11 +41,11 @@ class Follower : public sim::Driver {
         if (gap < 1.5 && std::abs(s.ego.speed_mps) < 0.05) stopped_at_[i] = true;
       }
       if (j.control == map::Control::kTrafficLight) {
-        const char light = Light(s, j);
-        const bool green = light == 'G' || light == 'g';
+        const Light light = LightOf(s, j);
+        const bool green = ShowsColour(light) == LightColour::kGreen;
         if (run_only_on_red) {
-          if (light != 'r' && gap > 0.0) target = std::min(target, std::max(0.0, 0.5 * (gap - 15.0)));
-          if (light == 'r') target = 15.0;
+          if (light != Light::kRed && gap > 0.0) target = std::min(target, std::max(0.0, 0.5 * (gap - 15.0)));
+          if (light == Light::kRed) target = 15.0;
         } else if (obey_lights && !green && gap > 0.0) {
           target = std::min(target, std::max(0.0, 0.6 * (gap - 1.0)));
         }
@@ -69,7 +69,7 @@ class Follower : public sim::Driver {
     return c;
   }
 
-  static char Light(const sim::WorldState& s, const map::JunctionEntry& j) {
+  static Light LightOf(const sim::WorldState& s, const map::JunctionEntry& j) {
     return sim::LinkState(s.lights, j.tl, j.link_index);
   }
 
@@ -81,6 +81,7 @@ struct Outcome {
   std::vector<Event> events;
   Scores scores;
   sim::EndReason end = sim::EndReason::kRunning;
+  double time_s = 0.0, time_limit_s = 0.0, progress_m = 0.0, length_m = 0.0;
   int count(EventType t) const {
     int n = 0;
     for (const Event& e : events) n += e.type == t;
@@ -90,11 +91,13 @@ struct Outcome {
 
 // runs a route with a driver until it ends or max_steps, with set-up hooks
 template <typename Setup>
-Outcome RunEpisode(const sim::RouteSpec& r, sim::Driver& driver, int max_steps, Setup setup) {
-  const sim::WorldModel model = sim::BuildWorldModel(r, Net(r.map));
+Outcome RunEpisode(const sim::RouteSpec& r, sim::Driver& driver, int max_steps, Setup setup,
+                   const RuleSet& rules = DefaultRules()) {
+  sim::WorldModel model = sim::BuildWorldModel(r, Net(r.map));
+  ApplyRules(rules, &model);
   sim::Simulation sim(model);
   setup(sim, model);
-  Criteria criteria(model);
+  Criteria criteria(model, rules);
   for (int i = 0; i < max_steps && !sim.done(); ++i) {
     sim.Step(driver);
     criteria.Update(sim.state());
@@ -102,12 +105,16 @@ Outcome RunEpisode(const sim::RouteSpec& r, sim::Driver& driver, int max_steps, 
   criteria.Finish(sim.state());
   Outcome o;
   o.events = criteria.events();
-  o.scores = ScoreRoute(o.events, criteria.route_completion());
+  o.scores = ScoreRoute(o.events, criteria.route_completion(), rules);
   o.end = sim.state().end;
+  o.time_s = sim.state().time_s;
+  o.time_limit_s = sim.state().time_limit_s;
+  o.progress_m = sim.state().progress_m;
+  o.length_m = model.path.length_m();
   return o;
 }
-Outcome RunEpisode(const sim::RouteSpec& r, sim::Driver& driver, int max_steps) {
-  return RunEpisode(r, driver, max_steps, [](sim::Simulation&, const sim::WorldModel&) {});
+Outcome RunEpisode(const sim::RouteSpec& r, sim::Driver& driver, int max_steps, const RuleSet& rules = DefaultRules()) {
+  return RunEpisode(r, driver, max_steps, [](sim::Simulation&, const sim::WorldModel&) {}, rules);
 }
 
 TEST(PenaltyTable, IsTheLeaderboards) {
@@ -246,25 +253,129 @@ TEST(Criteria, TimeoutFailsTheRoute) {
   EXPECT_LT(o.scores.route, 100.0);
 }
 
-TEST(Criteria, MinimumSpeedIsRecordedNotScored) {
-  Follower f;
-  f.speed_mps = 1.5;  // far below the traffic around
-  sim::RouteSpec r = Route("grid", "W1A1", "D1E1");
-  r.traffic = "dense";
-  const Outcome o = RunEpisode(r, f, 2400);
-  ASSERT_GE(o.count(EventType::kMinSpeed), 1);
-  for (const Event& e : o.events) {
-    if (e.type == EventType::kMinSpeed) {
-      EXPECT_GT(e.value, 0.0);
-      EXPECT_LT(e.value, 100.0);
+// The three rule sets score one list of events as their sources do (hand-computed):
+// a vehicle collision (0.6), a red light (0.7), 10% outside the route's lanes (x 0.9) and two
+// minimum-speed checkpoints at 80% and 50%
+TEST(RuleSets, ScoreAsTheirSources) {
+  std::vector<Event> e(5);
+  e[0].type = EventType::kCollisionVehicle;
+  e[1].type = EventType::kRedLight;
+  e[2].type = EventType::kOutsideRouteLanes, e[2].value = 10.0;
+  e[3].type = EventType::kMinSpeed, e[3].value = 80.0;
+  e[4].type = EventType::kMinSpeed, e[4].value = 50.0;
+  // Leaderboard 1.0: no minimum speed; outside lanes x (1 - 10/100)
+  EXPECT_NEAR(ScoreRoute(e, 80.0, Rules("leaderboard-1.0")).penalty, 0.6 * 0.7 * 0.9, 1e-12);
+  // Leaderboard 2.0: min speed 'decreases' at 0.7: x (1 - 0.3 x (1 - 0.8)) x (1 - 0.3 x (1 - 0.5))
+  const Scores lb2 = ScoreRoute(e, 80.0, Rules("leaderboard-2.0"));
+  EXPECT_NEAR(lb2.penalty, 0.6 * 0.7 * 0.9 * 0.94 * 0.85, 1e-12);
+  EXPECT_NEAR(lb2.penalty, 0.302022, 1e-12);
+  EXPECT_NEAR(lb2.composed, 80.0 * 0.302022, 1e-9);
+  // Bench2Drive: min speed 'unused'
+  EXPECT_NEAR(ScoreRoute(e, 80.0, Rules("bench2drive")).penalty, 0.378, 1e-12);
+  EXPECT_EQ(ScoreRoute(e, 80.0).penalty, ScoreRoute(e, 80.0, Rules("leaderboard-1.0")).penalty);  // the default
+  EXPECT_STREQ(DefaultRules().name, "leaderboard-1.0");
+  EXPECT_EQ(RuleSetNames(), (std::vector<std::string>{"leaderboard-1.0", "leaderboard-2.0", "bench2drive"}));
+  EXPECT_THROW(Rules("leaderboard"), InputError);
+}
+
+// Route timeout and blocked limit per rule set: Leaderboard 1.0 int(0.8 s/m x L + 5 s), 180 s;
+// Leaderboard 2.0 and Bench2Drive 300 s growing by a metre's time at 10% of the speed limit,
+// blocked after 180 s and 60 s; a suite's fixed limit is kept
+TEST(RuleSets, TimeoutsAndBlockedLimitsAreTheSources) {
+  const sim::RouteSpec r = Route("grid", "A0B0", "B0C0");
+  const sim::WorldModel base = sim::BuildWorldModel(r, Net("grid"));
+  const double L = base.path.length_m();
+  sim::WorldModel m = base;
+  ApplyRules(Rules("leaderboard-1.0"), &m);
+  EXPECT_DOUBLE_EQ(m.time_limit_s, std::floor(0.8 * L + 5.0));
+  EXPECT_DOUBLE_EQ(m.timeout_speed_fraction, 0.0);
+  EXPECT_DOUBLE_EQ(m.blocked_limit_s, 180.0);
+  m = base;
+  ApplyRules(Rules("leaderboard-2.0"), &m);
+  EXPECT_DOUBLE_EQ(m.time_limit_s, 300.0);
+  EXPECT_DOUBLE_EQ(m.timeout_speed_fraction, 0.10);
+  EXPECT_NEAR(sim::MaxTimeLimit(m), 300.0 + L / (0.10 * 13.89), 1e-6);  // the grid's streets: 13.89 m/s
+  EXPECT_DOUBLE_EQ(m.blocked_limit_s, 180.0);
+  m = base;
+  ApplyRules(Rules("bench2drive"), &m);
+  EXPECT_DOUBLE_EQ(m.time_limit_s, 300.0);
+  EXPECT_DOUBLE_EQ(m.blocked_limit_s, 60.0);
+  sim::RouteSpec fixed = r;
+  fixed.time_limit.policy = "fixed";
+  fixed.time_limit.fixed_s = 42.0;
+  m = sim::BuildWorldModel(fixed, Net("grid"));
+  ApplyRules(Rules("leaderboard-2.0"), &m);
+  EXPECT_DOUBLE_EQ(m.time_limit_s, 42.0);
+  EXPECT_DOUBLE_EQ(m.timeout_speed_fraction, 0.0);
+  // an idle agent under Bench2Drive's rules: blocked after 60 s, not 180 s
+  agents::IdleAgent idle;
+  agents::AgentDriver driver(&idle, base);
+  const Outcome o = RunEpisode(r, driver, 5000, Rules("bench2drive"));
+  EXPECT_EQ(o.end, sim::EndReason::kBlocked);
+  EXPECT_NEAR(o.time_s, 60.0, 0.051);
+  EXPECT_EQ(o.count(EventType::kVehicleBlocked), 1);
+}
+
+// MinimumSpeedRouteTest: a slow ego in dense traffic. Leaderboard 2.0: 4 checkpoints, an event
+// for each below 100%, scored; Bench2Drive: 20 checkpoints, an event at every one, not scored;
+// Leaderboard 1.0: no such criterion
+TEST(RuleSets, MinimumSpeedPerRuleSet) {
+  sim::RouteSpec r = Route("grid", "A0B0", "B0C0");
+  r.traffic = "regular";
+  const auto run = [&](const RuleSet& rules) {
+    Follower f;
+    f.speed_mps = 5.0;  // below the traffic around
+    return RunEpisode(r, f, 4000, rules);
+  };
+  const Outcome lb2 = run(Rules("leaderboard-2.0"));
+  ASSERT_EQ(lb2.end, sim::EndReason::kCompleted);
+  // 4 checkpoints, an event for those below 100% (a car may also run into the slow ego)
+  EXPECT_GE(lb2.count(EventType::kMinSpeed), 1);
+  EXPECT_LE(lb2.count(EventType::kMinSpeed), 4);
+  double expected = 1.0;
+  for (const Event& e : lb2.events) {
+    if (e.type != EventType::kMinSpeed) {
+      ASSERT_EQ(Rules("leaderboard-2.0").penalties[static_cast<size_t>(e.type)].kind, PenaltyKind::kFactor) << e.message;
+      expected *= Rules("leaderboard-2.0").penalties[static_cast<size_t>(e.type)].factor;
+      continue;
     }
+    EXPECT_GT(e.value, 0.0);
+    EXPECT_LT(e.value, 100.0);
+    EXPECT_DOUBLE_EQ(e.value, std::round(e.value * 100.0) / 100.0);  // rounded to 2 digits, as CARLA
+    expected *= 1.0 - 0.3 * (1.0 - e.value / 100.0);
   }
-  // the Leaderboard's current rule: min speed is reported, not penalised
-  std::vector<Event> only_min;
-  for (const Event& e : o.events) {
-    if (e.type == EventType::kMinSpeed) only_min.push_back(e);
+  EXPECT_NEAR(lb2.scores.penalty, expected, 1e-12);
+  EXPECT_LT(lb2.scores.penalty, 1.0);
+  const Outcome b2d = run(Rules("bench2drive"));
+  ASSERT_EQ(b2d.end, sim::EndReason::kCompleted);
+  EXPECT_EQ(b2d.count(EventType::kMinSpeed), 20);
+  for (const Event& e : b2d.events) {
+    if (e.type != EventType::kMinSpeed) continue;
+    // the message Bench2Drive's efficiency script parses (r"\b\d+\.?\d*%")
+    EXPECT_NE(e.message.find("Average speed is "), std::string::npos);
+    EXPECT_NE(e.message.find("% of the surrounding traffic's one"), std::string::npos);
   }
-  EXPECT_DOUBLE_EQ(ScoreRoute(only_min, 50.0).penalty, 1.0);
+  // recorded, not scored: the penalty is the other events' alone, the same as Leaderboard 1.0's
+  std::vector<Event> others;
+  for (const Event& e : b2d.events) {
+    if (e.type != EventType::kMinSpeed) others.push_back(e);
+  }
+  EXPECT_DOUBLE_EQ(b2d.scores.penalty, ScoreRoute(others, 100.0, Rules("leaderboard-1.0")).penalty);
+  const Outcome lb1 = run(Rules("leaderboard-1.0"));
+  EXPECT_EQ(lb1.count(EventType::kMinSpeed), 0);
+}
+
+// InRouteTest: 30% of the route driven 15 m or more off it fails the route, though the ego was
+// never 30 m off (before, only the 30 m rule: it drove on to the end)
+TEST(Criteria, DrivingFarOffTheRouteForLongFailsIt) {
+  Follower f;
+  f.offset_m = 20.0;  // parallel to the route, 20 m to its left
+  f.offset_from_s = 0.0;
+  const Outcome o = RunEpisode(Route("grid", "A0B0", "B0C0"), f, 4000);
+  EXPECT_EQ(o.end, sim::EndReason::kDeviated);
+  EXPECT_EQ(o.count(EventType::kRouteDeviation), 1);
+  EXPECT_GT(o.progress_m, 0.30 * o.length_m);
+  EXPECT_LT(o.progress_m, 0.60 * o.length_m);
 }
 
 TEST(Criteria, ComfortAndTimeToCollision) {

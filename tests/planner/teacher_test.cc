@@ -41,9 +41,9 @@ Drive RunTeacher(const sim::RouteSpec& r, int max_steps = 8000, bool plan = fals
     for (const map::JunctionEntry& j : model.path.junctions()) {
       const double to_line = j.s_m - front;
       if (j.control == map::Control::kTrafficLight && to_line > -0.5 && to_line < 4.0) {
-        const char light = sim::LinkState(s.lights, j.tl, j.link_index);
-        if (light == 'r' && std::abs(s.ego.speed_mps) < 0.1) d.stopped_at_red = true;
-        if ((light == 'G' || light == 'g') && s.ego.speed_mps > 1.0 && to_line < 0.5) d.went_on_green = true;
+        const Light light = sim::LinkState(s.lights, j.tl, j.link_index);
+        if (light == Light::kRed && std::abs(s.ego.speed_mps) < 0.1) d.stopped_at_red = true;
+        if (ShowsColour(light) == LightColour::kGreen && s.ego.speed_mps > 1.0 && to_line < 0.5) d.went_on_green = true;
       }
       if (j.control == map::Control::kStop && to_line > 0.0 && to_line < 4.0 && std::abs(s.ego.speed_mps) < 0.05) {
         d.stopped_at_stop = true;
@@ -263,7 +263,7 @@ TEST(Teacher, EntersTheJunctionWhenThePedestriansPastItHaveALongRed) {
   ASSERT_GE(ped.lane, 0);
 
   // (the crossing's state, seconds to the light's next switch) -> held by the pedestrian?
-  const auto held = [&](char walk, double switch_in_s) {
+  const auto held = [&](Light walk, double switch_in_s) {
     Kinematic k(m, 0.0);
     k.state.route_s_m = j.s_m - 0.5 * m.vehicle.length_m - 2.0;  // at the stop line
     const Vec2 p = m.path.PointAt(k.state.route_s_m, &heading);
@@ -272,8 +272,8 @@ TEST(Teacher, EntersTheJunctionWhenThePedestriansPastItHaveALongRed) {
     for (int i = 0; i < 200 && k.state.route_s_m < exit->s_m + 10.0; ++i) {
       LightState light;
       light.id = j.tl;
-      light.state.assign(64, 'r');
-      light.state[j.link_index] = 'G';
+      light.state.assign(64, Light::kRed);
+      light.state[j.link_index] = Light::kGreenPriority;
       light.state[exit->link_index] = walk;
       light.next_switch_s = k.state.time_s + switch_in_s;  // it never comes, here
       k.state.lights = {light};
@@ -282,9 +282,9 @@ TEST(Teacher, EntersTheJunctionWhenThePedestriansPastItHaveALongRed) {
     }
     return by_pedestrian;
   };
-  EXPECT_FALSE(held('r', 30.0)) << "held by a pedestrian who has red for a long while";
-  EXPECT_TRUE(held('G', 30.0)) << "not held by a pedestrian who has green";
-  EXPECT_TRUE(held('r', 1.0)) << "not held by a pedestrian whose light may turn before we are over";
+  EXPECT_FALSE(held(Light::kRed, 30.0)) << "held by a pedestrian who has red for a long while";
+  EXPECT_TRUE(held(Light::kGreenPriority, 30.0)) << "not held by a pedestrian who has green";
+  EXPECT_TRUE(held(Light::kRed, 1.0)) << "not held by a pedestrian whose light may turn before we are over";
 }
 
 TEST(Teacher, FollowsABrakingLeaderWithoutTouchingIt) {

@@ -55,13 +55,13 @@ sim::WorldState StateBeforeFirstSignal(const sim::WorldModel& m, double before_m
 }
 
 // every light of the network with every link in one state
-std::vector<LightState> AllLights(const map::RoadNetwork& net, char state) {
+std::vector<LightState> AllLights(const map::RoadNetwork& net, Light state) {
   std::map<std::string, int> links;
   for (const auto& c : net.connections()) {
     if (!c.tl.empty()) links[c.tl] = std::max(links[c.tl], c.link_index + 1);
   }
   std::vector<LightState> out;
-  for (const auto& [id, n] : links) out.push_back({id, std::string(n, state), 0.0});
+  for (const auto& [id, n] : links) out.push_back({id, std::vector<Light>(n, state), 0.0});
   return out;
 }
 
@@ -179,23 +179,23 @@ TEST(Bev, ALightFillsItsChannelAtItsStopLine) {
     }
     return n;
   };
-  s.lights = AllLights(*m.net, 'r');
+  s.lights = AllLights(*m.net, Light::kRed);
   GridRenderer().RenderBev(s, &bev);
   EXPECT_EQ(bev.At(kBevLightRed, row, col), 255);
   EXPECT_GT(count(kBevLightRed), 20);
   EXPECT_EQ(count(kBevLightGreen), 0);
   EXPECT_EQ(count(kBevLightAmber), 0);
-  s.lights = AllLights(*m.net, 'G');
+  s.lights = AllLights(*m.net, Light::kGreenPriority);
   GridRenderer().RenderBev(s, &bev);
   EXPECT_EQ(bev.At(kBevLightGreen, row, col), 255);
   EXPECT_EQ(count(kBevLightRed), 0);
-  s.lights = AllLights(*m.net, 'y');
+  s.lights = AllLights(*m.net, Light::kAmber);
   GridRenderer().RenderBev(s, &bev);
   EXPECT_EQ(bev.At(kBevLightAmber, row, col), 255);
   // only this link amber, the rest red: the bar of this connection is amber
-  s.lights = AllLights(*m.net, 'r');
+  s.lights = AllLights(*m.net, Light::kRed);
   for (auto& l : s.lights) {
-    if (l.id == conn.tl) l.state[conn.link_index] = 'y';
+    if (l.id == conn.tl) l.state[conn.link_index] = Light::kAmber;
   }
   GridRenderer().RenderBev(s, &bev);
   EXPECT_GT(count(kBevLightAmber), 0);
@@ -292,10 +292,10 @@ TEST(Camera, ALitLampIsSeenFromInFrontOfItsHeadAndNotFromTheSide) {
   ASSERT_NE(first, nullptr);
   const map::Lane& lane = net.lanes()[net.connections()[first->connection].from_lane];
   // only the links of the route's approach lit red; every other light off
-  std::vector<LightState> off = AllLights(net, 'O'), red = off;
+  std::vector<LightState> off = AllLights(net, Light::kOff), red = off;
   for (auto& l : red) {
     for (const auto& c : net.connections()) {
-      if (c.tl == l.id && net.lanes()[c.from_lane].edge == lane.edge) l.state[c.link_index] = 'r';
+      if (c.tl == l.id && net.lanes()[c.from_lane].edge == lane.edge) l.state[c.link_index] = Light::kRed;
     }
   }
   // the head over the route's lane, where the scene places it (beyond the junction, facing back)
@@ -350,7 +350,7 @@ TEST(Camera, TheRigRendersEveryCameraAtItsSize) {
 TEST(Render, SameStateSamePixelsAcrossFramesAndRenderers) {
   sim::WorldState s = StateBeforeFirstSignal(GridModel(), 25.0, nullptr);
   s.actors.push_back(Car(1, s.ego.pose, {15.0, 0.0}, 0.0));
-  s.lights = AllLights(*GridModel().net, 'r');
+  s.lights = AllLights(*GridModel().net, Light::kRed);
   Renderer other(GridModel());
   Image a, b, c;
   BevImage ba, bb;
@@ -367,7 +367,7 @@ TEST(Render, SameStateSamePixelsAcrossFramesAndRenderers) {
 TEST(Conditions, EveryRouteConditionRendersAndLooksItsPart) {
   sim::WorldState s = StateBeforeFirstSignal(GridModel(), 40.0, nullptr);
   s.actors.push_back(Car(1, s.ego.pose, {15.0, 0.0}, 0.0));
-  s.lights = AllLights(*GridModel().net, 'r');
+  s.lights = AllLights(*GridModel().net, Light::kRed);
   Renderer renderer(GridModel());
   std::map<std::string, Image> images;
   for (const char* name : sim::kConditions) {
@@ -443,9 +443,9 @@ sim::WorldState GoldenState() {
   ped.length_m = 0.3;
   ped.width_m = 0.5;
   s.actors.push_back(ped);
-  s.lights = AllLights(*GridModel().net, 'r');
+  s.lights = AllLights(*GridModel().net, Light::kRed);
   for (auto& l : s.lights) {
-    for (size_t i = 0; i < l.state.size(); ++i) l.state[i] = i % 3 == 0 ? 'G' : i % 3 == 1 ? 'r' : 'y';
+    for (size_t i = 0; i < l.state.size(); ++i) l.state[i] = i % 3 == 0 ? Light::kGreenPriority : i % 3 == 1 ? Light::kRed : Light::kAmber;
   }
   return s;
 }

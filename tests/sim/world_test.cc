@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "roadschool/agents/builtin.h"
 #include "test_util.h"
 
@@ -43,7 +45,8 @@ TEST(Simulation, SameSeedSameHash) {
 TEST(Simulation, ModelHasRouteLimitsAndDensity) {
   const WorldModel m = BuildWorldModel(Busy(1), Net("grid"));
   EXPECT_GT(m.path.length_m(), 100.0);
-  EXPECT_NEAR(m.time_limit_s, 0.8 * m.path.length_m() + 8.0, 1e-9);  // CARLA's route timeout
+  // the CARLA Leaderboard 1.0's route timeout: int(0.8 s/m x length + 5 s)
+  EXPECT_DOUBLE_EQ(m.time_limit_s, std::floor(0.8 * m.path.length_m() + 5.0));
   EXPECT_EQ(m.traffic.vehicles, static_cast<int>(std::lround(5.0 * Net("grid")->CarLaneLength_m() / 1000)));
   EXPECT_GT(m.traffic.pedestrians, 0);
   EXPECT_EQ(m.route_edges.front(), "A0B0");
@@ -102,6 +105,61 @@ TEST(Simulation, DrivingThroughParkedCarsCountsEachOnce) {
   EXPECT_NE(hit[0], hit[1]);
   EXPECT_EQ(sim.state().collisions, 2);
   EXPECT_GT(sim.state().route_s_m, 110.0);
+}
+
+// scenario_runner's RouteTimeoutBehavior: the limit starts at 300 s and each metre of new
+// progress adds 1 / (10% of the lane's speed limit): 0.72 s a metre on the grid's 13.89 m/s streets
+TEST(Simulation, AGrowingTimeoutAddsTimeForEachMetreOfProgress) {
+  WorldModel model = BuildWorldModel(Route("grid", "A0B0", "B0C0"), Net("grid"));
+  model.time_limit_s = 300.0;
+  model.timeout_speed_fraction = 0.10;
+  for (const map::PathSegment& seg : model.path.segments()) ASSERT_NEAR(model.net->lanes()[seg.lane].speed_mps, 13.89, 1e-9);
+  EXPECT_NEAR(MaxTimeLimit(model), 300.0 + model.path.length_m() / 1.389, 1e-6);
+  Simulation sim(model);
+  auto agent = agents::MakeAgent("scripted:0,0.6,0@6");
+  agents::AgentDriver driver(agent.get(), model);
+  sim.Run(driver, 120);
+  const WorldState& s = sim.state();
+  ASSERT_GT(s.progress_m, 20.0);
+  EXPECT_NEAR(s.time_limit_s, 300.0 + s.progress_m / 1.389, 1e-6);
+  EXPECT_EQ(s.end, EndReason::kRunning);
+}
+
+// InRouteTest's second rule: progress made 15 m or more off the route counts; past 30% of the
+// route's length the route ends as deviated, though the ego never was 30 m off
+TEST(Simulation, ProgressFarOffTheRouteEndsItPast30Percent) {
+  WorldModel model = BuildWorldModel(Route("grid", "A0B0", "B0C0"), Net("grid"));
+  model.far_from_route_m = 0.0;  // every metre counts: the rule alone, without steering 15 m off
+  Simulation sim(model);
+  auto agent = agents::MakeAgent("scripted:0,0.6,0@60");
+  agents::AgentDriver driver(agent.get(), model);
+  sim.Run(driver, 4000);
+  const WorldState& s = sim.state();
+  EXPECT_EQ(s.end, EndReason::kDeviated);
+  EXPECT_GT(s.far_progress_m, 0.30 * model.path.length_m());
+  EXPECT_LT(s.far_progress_m, 0.30 * model.path.length_m() + 1.0);  // it ended at the step that passed 30%
+  EXPECT_NEAR(s.progress_m, s.far_progress_m, 1e-9);
+}
+
+// When SUMO drops the ego the episode ends (before, it went on with traffic blind to the ego).
+// Run in a child process: SUMO 1.15 may keep the removed ego in its remote-control list, which
+// would crash the next simulation of this process.
+TEST(SimulationDeathTest, EndsWhenSumoRemovesTheEgo) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  const auto run = [] {
+    const WorldModel model = BuildWorldModel(Route("grid", "A0B0", "C0D0"), Net("grid"));
+    Simulation sim(model);
+    auto agent = agents::MakeAgent("scripted:0,0.6,0@60");
+    agents::AgentDriver driver(agent.get(), model);
+    sim.Run(driver, 40);
+    if (sim.done() || !sim.traffic().ego_in_sumo()) std::exit(3);  // nothing lost yet
+    sim.traffic().RemoveEgo();
+    sim.Run(driver, 40);
+    const WorldState& s = sim.state();
+    std::fprintf(stderr, "end: %s after %lld steps\n", EndReasonName(s.end), static_cast<long long>(s.step));
+    std::exit(s.end == EndReason::kEgoLost && s.step <= 42 && !sim.traffic().ego_in_sumo() ? 0 : 1);
+  };
+  EXPECT_EXIT(run(), ::testing::ExitedWithCode(0), "end: ego lost by SUMO after 4[12] steps");
 }
 
 }  // namespace

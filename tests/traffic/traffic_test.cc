@@ -91,7 +91,43 @@ TEST(TrafficSim, LightsReportStatesAndSwitch) {
   }
   for (size_t k = 0; k < lights.size(); ++k) {
     EXPECT_GE(changes[k], 2) << lights[k].id;
-    for (char c : lights[k].state) EXPECT_NE(std::string("rRyYgGuoOs").find(c), std::string::npos);
+  }
+}
+
+// Every signal letter SUMO 1.15 defines (its LinkState: SUMOXMLDefinitions.h; the docs' "Signal state
+// definitions") decodes to one Light with one meaning; anything else is refused.
+TEST(SignalLetters, EveryLetterSumoDefinesHasOneMeaning) {
+  struct Row {
+    char letter;
+    Light light;
+    bool must_stop, amber, yield;
+    LightColour colour;
+  };
+  const Row rows[] = {
+      {'r', Light::kRed, true, false, false, LightColour::kRed},
+      {'u', Light::kRedAmber, true, false, false, LightColour::kRed},
+      {'y', Light::kAmber, false, true, false, LightColour::kAmber},
+      {'Y', Light::kAmberPriority, false, true, false, LightColour::kAmber},
+      {'g', Light::kGreenMinor, false, false, true, LightColour::kGreen},
+      {'G', Light::kGreenPriority, false, false, false, LightColour::kGreen},
+      {'s', Light::kGreenStop, false, false, true, LightColour::kGreen},
+      {'o', Light::kOffBlinking, false, false, true, LightColour::kAmber},
+      {'O', Light::kOff, false, false, false, LightColour::kDark},
+  };
+  for (const Row& r : rows) {
+    Light l = Light::kOff;
+    ASSERT_TRUE(DecodeSignalLetter(r.letter, &l)) << r.letter;
+    EXPECT_EQ(l, r.light) << r.letter;
+    EXPECT_EQ(SignalLetter(l), r.letter);
+    EXPECT_EQ(MustStop(l), r.must_stop) << r.letter;
+    EXPECT_EQ(IsAmber(l), r.amber) << r.letter;
+    EXPECT_EQ(MustYield(l), r.yield) << r.letter;
+    EXPECT_EQ(ShowsColour(l), r.colour) << r.letter;
+  }
+  // not signal letters: junction link states (M m = w Z -), lower/upper case mix-ups, others
+  for (char c : std::string("RMm=wZ-xS ")) {
+    Light l = Light::kOff;
+    EXPECT_FALSE(DecodeSignalLetter(c, &l)) << c;
   }
 }
 

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "roadschool/core/types.h"
 
@@ -36,10 +37,53 @@ struct Actor {
 /// Things farther apart in height than this do not meet (a bridge and the road under it). [m]
 inline constexpr double kLevelSeparation_m = 3.0;
 
+/// What a traffic light shows one link (a lane's movement through the junction). Decoded once,
+/// at the traffic border, from SUMO's signal letters (traffic::DecodeSignalLetter); every
+/// module past traffic/ reads this. Meanings: SUMO's "Signal state definitions" (docs/sumo.md).
+enum class Light : uint8_t {
+  kRed,            // 'r' red: stop
+  kRedAmber,       // 'u' red+amber: green comes next, but stop (vehicles may not drive yet)
+  kAmber,          // 'y' amber: stop unless too close to stop ("has to brake anyway")
+  kAmberPriority,  // 'Y' amber of a priority stream: as kAmber for roadschool
+  kGreenMinor,     // 'g' green without priority: go, yielding to priority foes
+  kGreenPriority,  // 'G' green with priority: go
+  kGreenStop,      // 's' green right-turn arrow: stop at the line, then go yielding
+  kOffBlinking,    // 'o' off, amber blinking: go, yielding (as a yield sign)
+  kOff,            // 'O' off, no signal: go with right of way; also a link with no light
+};
+
+/// The lamp a signal head lights for a link.
+enum class LightColour : uint8_t { kDark, kRed, kAmber, kGreen };
+
+/// Red, red+amber: the stop line may not be passed (a red-light infraction).
+inline bool MustStop(Light l) { return l == Light::kRed || l == Light::kRedAmber; }
+/// Amber of either stream: stop when it can be done comfortably.
+inline bool IsAmber(Light l) { return l == Light::kAmber || l == Light::kAmberPriority; }
+/// Go, but give way to priority foes (green minor, the right-turn arrow after its stop, blinking).
+inline bool MustYield(Light l) {
+  return l == Light::kGreenMinor || l == Light::kGreenStop || l == Light::kOffBlinking;
+}
+/// The colour the head shows: red+amber as red (it means stop), the right-turn arrow as green,
+/// blinking amber as amber, off as dark.
+inline LightColour ShowsColour(Light l) {
+  switch (l) {
+    case Light::kRed:
+    case Light::kRedAmber: return LightColour::kRed;
+    case Light::kAmber:
+    case Light::kAmberPriority:
+    case Light::kOffBlinking: return LightColour::kAmber;
+    case Light::kGreenMinor:
+    case Light::kGreenPriority:
+    case Light::kGreenStop: return LightColour::kGreen;
+    case Light::kOff: return LightColour::kDark;
+  }
+  return LightColour::kDark;
+}
+
 /// One traffic light (a SUMO traffic-light logic) at one step.
 struct LightState {
   std::string id;
-  std::string state;           // one of rRyYgGuoOs per link index, as SUMO
+  std::vector<Light> state;    // per link index
   double next_switch_s = 0.0;  // [s] simulation time of its next phase change
 };
 

@@ -1,7 +1,8 @@
 #pragma once
 // Detection apart from scoring: criteria watch each step and emit typed
-// events (time, place, actor); one table (penalties.cc) turns events into the
-// infraction penalty, as the CARLA Leaderboard's statistics manager does.
+// events (time, place, actor); one table per rule set (criteria.cc: kRuleSets)
+// turns events into the infraction penalty, as the CARLA Leaderboard's
+// statistics manager does.
 
 #include <array>
 #include <string>
@@ -30,7 +31,8 @@ enum class EventType {
 enum class PenaltyKind {
   kFactor,            // the penalty is multiplied by `factor` per event
   kPercentIncreases,  // multiplied by 1 - (1 - factor) * value / 100 (value: % of the route)
-  kUnused,            // recorded, not scored (the Leaderboard's current rule for min speed)
+  kPercentDecreases,  // multiplied by 1 - (1 - factor) * (1 - value / 100) (value: %, ideally 100)
+  kUnused,            // recorded (or not measured), not scored
   kFailure,           // no penalty: the route fails with `failure` as its status
 };
 
@@ -42,11 +44,39 @@ struct PenaltyRule {
   const char* failure;  // for kFailure: the status suffix, e.g. "Agent got blocked"
 };
 
-/// The penalty table. Source: CARLA Leaderboard 2.0,
-/// leaderboard/utils/statistics_manager.py (PENALTY_VALUE_DICT, PENALTY_PERC_DICT,
-/// PENALTY_NAME_DICT); route_timeout as its timeout node.
+using PenaltyTableT = std::array<PenaltyRule, static_cast<size_t>(EventType::kCount)>;
+
+/// A scoring rule set, named after its source: the penalties, the minimum-speed criterion, the
+/// route timeout and the blocked limit. The constants of every set are in one table,
+/// criteria.cc's kRuleSets, each with its source (repository, branch, file); docs/results.md
+/// lists them.
+struct RuleSet {
+  const char* name;              // "leaderboard-1.0" | "leaderboard-2.0" | "bench2drive"
+  const char* source;            // where the constants come from
+  PenaltyTableT penalties;       // per event type
+  bool min_speed_measured;       // false: no minimum-speed criterion (Leaderboard 1.0)
+  int min_speed_checkpoints;     // MinimumSpeedRouteTest's checkpoints: the route in this many parts
+  bool min_speed_every_checkpoint;  // an event at every checkpoint (Bench2Drive), or only below 100%
+  double timeout_s_per_m;        // [s/m] route timeout int(s_per_m x route length + initial_s) ...
+  double timeout_initial_s;      // [s] ... or, with timeout_speed_fraction > 0, its start value
+  double timeout_speed_fraction; // > 0: + d / (fraction x speed limit) per metre d advanced (RouteTimeoutBehavior)
+  double blocked_s;              // [s] below 0.1 m/s this long fails the route
+};
+
+/// The rule set of this name; throws InputError naming the known ones.
+const RuleSet& Rules(const std::string& name);
+/// The default, "leaderboard-1.0" (docs/results.md says why).
+const RuleSet& DefaultRules();
+/// The names of every rule set, in the table's order.
+std::vector<std::string> RuleSetNames();
+/// Puts the rule set's route timeout and blocked limit into `model`. A suite's own time limit
+/// (policy fixed, or its own seconds_per_m / initial_s) is kept.
+void ApplyRules(const RuleSet& rules, sim::WorldModel* model);
+
+/// The default rule set's table row of an event type (names and failures are the same in
+/// every set).
 const PenaltyRule& Rule(EventType type);
-const std::array<PenaltyRule, static_cast<size_t>(EventType::kCount)>& PenaltyTable();
+const PenaltyTableT& PenaltyTable();
 
 struct Event {
   EventType type = EventType::kCollisionVehicle;
@@ -63,8 +93,9 @@ struct Scores {
   double composed = 0.0;  // driving score = route x penalty
 };
 
-/// Scores of a route from its events and completion (percent).
-Scores ScoreRoute(const std::vector<Event>& events, double route_completion);
+/// Scores of a route from its events and completion (percent), under a rule set.
+Scores ScoreRoute(const std::vector<Event>& events, double route_completion,
+                  const RuleSet& rules = DefaultRules());
 
 /// Comfort, in the spirit of Bench2Drive's smoothness: 1 s windows of the
 /// smoothed signals, a window is comfortable when all stay within bounds
@@ -82,15 +113,21 @@ struct Comfort {
 struct CriteriaConfig {
   double stop_zone_m = 4.0;            // [m] before a stop line where the ego must stop
   double stop_speed_mps = 0.1;         // [m/s] what counts as stopped
-  int min_speed_checkpoints = 10;      // route split into this many parts for min speed
-  double min_speed_radius_m = 50.0;    // [m] traffic this close counts for min speed
   double ttc_range_m = 60.0;           // [m] actors this far ahead count for time to collision
+};
+
+/// One step of the ego's motion as the criteria saw it (for Bench2Drive's metric_info.json).
+struct MotionSample {
+  int64_t step = 0;
+  float x_m = 0, y_m = 0, z_m = 0, yaw_rad = 0;  // footprint centre, map frame (x east, y north)
+  float lon_accel_mps2 = 0, lat_accel_mps2 = 0;  // [m/s^2] along the heading, to the left
+  float yaw_rate_radps = 0;                      // [rad/s] counter-clockwise
 };
 
 /// Watches one episode.
 class Criteria {
  public:
-  explicit Criteria(const sim::WorldModel& model, CriteriaConfig config = {});
+  explicit Criteria(const sim::WorldModel& model, const RuleSet& rules = DefaultRules(), CriteriaConfig config = {});
   /// After each step.
   void Update(const sim::WorldState& state);
   /// After the last step: the end-of-route events (failures, percentages).
@@ -103,13 +140,17 @@ class Criteria {
   Comfort comfort() const;
   double min_ttc_s() const { return min_ttc_s_; }  // infinity if never closing
   double outside_m() const { return outside_m_; }
+  /// Every step's motion, in order.
+  const std::vector<MotionSample>& motion() const { return motion_; }
 
  private:
   void Emit(EventType type, const sim::WorldState& s, ActorHandle actor, double value, std::string message);
+  void MinSpeedCheckpoint(const sim::WorldState& s);
   bool OnRouteLanes(Vec2 p) const;
-  char LightAt(const map::JunctionEntry& j, const sim::WorldState& s) const;
+  Light LightAt(const map::JunctionEntry& j, const sim::WorldState& s) const;
 
   const sim::WorldModel& model_;
+  const RuleSet& rules_;
   CriteriaConfig config_;
   std::vector<Event> events_;
   size_t new_begin_ = 0;
@@ -123,12 +164,13 @@ class Criteria {
   double outside_m_ = 0.0, driven_m_ = 0.0;
   bool completed_ = false;
   double progress_m_ = 0.0;
-  // min speed checkpoints
-  int checkpoint_ = 0;
+  // min speed checkpoints (MinimumSpeedRouteTest)
+  double checkpoint_s_ = 0.0;       // [m] route progress at the last checkpoint
   double ego_speed_sum_ = 0.0, traffic_speed_sum_ = 0.0;
-  int ego_samples_ = 0, traffic_samples_ = 0;
+  int speed_samples_ = 0;           // steps with background vehicles
   // comfort signals, per step
   std::vector<float> lon_accel_, lat_accel_, yaw_rate_;
+  std::vector<MotionSample> motion_;
   double min_ttc_s_;
 };
 

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "roadschool/agents/agent.h"
 #include "roadschool/eval/criteria.h"
 
 namespace roadschool::eval {
@@ -34,6 +35,7 @@ struct RouteRecord {
   Comfort comfort;
   double min_ttc_s = -1.0;         // < 0: no closing situation seen
   std::string end_reason;
+  std::string crash_message;       // why a crashed route crashed (the exception's message), or ""
   uint64_t seed = 0;
   std::string run_log;             // path of the route's run log
   std::string video;               // path of its video, if recorded
@@ -53,10 +55,25 @@ struct Results {
   std::string suite_file;
   std::string agent;
   std::string track;        // sensors | privileged
+  std::string rules;        // the rule set's name (eval::Rules)
+  std::vector<std::string> sensors;  // the agent's sensors, as the Leaderboard's icons (SensorIcons)
   int total = 0;            // routes x repetitions in the whole run (all shards)
   std::vector<RouteRecord> records;  // sorted by index
   std::string config_json;  // the resolved run config, as JSON text
 };
+
+/// An agent's sensors as the Leaderboard writes them (leaderboard_evaluator.py's sensors_to_icons):
+/// "carla_camera" per camera, "carla_radar", and "carla_gnss", "carla_imu", "carla_speedometer"
+/// for the measurements every agent gets (route target in its own frame, speed); a privileged
+/// agent's list is ["privileged"] (it reads the world state, which no CARLA sensor gives), and a
+/// bird's-eye view adds "roadschool_bev".
+std::vector<std::string> SensorIcons(const agents::SensorSpec& sensors);
+
+/// Bench2Drive's metric_info.json of a route (tools/efficiency_smoothness_benchmark.py reads it from
+/// METRIC_DIR/<save_name>/metric_info.json): per step, keyed by step, the ego's acceleration,
+/// angular velocity, forward and right vectors, location and rotation as CARLA's actor API gives
+/// them (CARLA's left-handed frame: y = -our y; degrees, deg/s).
+std::string MetricInfoJson(const std::vector<MotionSample>& motion);
 
 /// The Leaderboard's JSON of these results (records sorted, global record computed).
 std::string ToJson(const Results& results);

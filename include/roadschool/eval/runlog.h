@@ -36,7 +36,7 @@ struct RunLogStep {
   vehicle::Controls controls;
   double route_s_m = 0.0, progress_m = 0.0;
   std::vector<Actor> actors;
-  std::vector<std::string> lights;  // states, in header.light_ids order
+  std::vector<std::vector<Light>> lights;  // states, in header.light_ids order
   std::vector<Event> events;        // emitted this step (type, actor, value)
 };
 

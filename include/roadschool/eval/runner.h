@@ -26,6 +26,7 @@ struct RouteRun {
   std::string run_log;      // where to write the run log ("" = none)
   std::string video;        // the route's video, written by the caller's StepHook ("" = none)
   std::string traffic;      // overrides the route's density (empty | regular | dense; "" = the suite's)
+  std::string rules;        // the rule set's name (eval::Rules; "" = the default)
 };
 
 /// Called after every step of RunRoute (for videos and live views).
@@ -52,6 +53,7 @@ struct EvalOptions {
   bool quiet = false;
   std::string videos_dir;          // a video of every route here ("" = none)
   std::string traffic;             // every route at this density ("" = each route's own)
+  std::string rules;               // the scoring rule set ("" = eval::DefaultRules())
 };
 
 /// The routes of a run in this shard: (index, route index, repetition).

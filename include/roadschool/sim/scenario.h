@@ -21,12 +21,12 @@ struct Place {
 
 /// How long a route may take.
 struct TimeLimit {
-  /// "leaderboard": seconds_per_m * length + initial_s, as the CARLA
-  /// Leaderboard's route timeout (SECONDS_GIVEN_PER_METERS = 0.8,
-  /// INITIAL_SECONDS_DELAY = 8.0); "fixed": `fixed_s`.
+  /// "leaderboard": the rule set's route timeout (eval::ApplyRules; without one, or with the
+  /// suite's own numbers, int(seconds_per_m * length + initial_s), the CARLA Leaderboard 1.0's:
+  /// SECONDS_GIVEN_PER_METERS = 0.8, INITIAL_SECONDS_DELAY = 5.0); "fixed": `fixed_s`.
   std::string policy = "leaderboard";
   double seconds_per_m = 0.8;  // [s/m]
-  double initial_s = 8.0;      // [s]
+  double initial_s = 5.0;      // [s]
   double fixed_s = 0.0;        // [s] for policy "fixed"
 };
 

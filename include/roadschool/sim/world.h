@@ -32,14 +32,25 @@ struct WorldModel {
   vehicle::VehicleParams vehicle;
   traffic::TrafficConfig traffic;
   double dt_s = kDefaultDt_s;          // [s]
-  double time_limit_s = 0.0;           // [s] from the route's time-limit policy
+  double time_limit_s = 0.0;           // [s] the route timeout (with timeout_speed_fraction > 0: its start)
+  /// > 0: the timeout grows as the ego advances, by d / (fraction x the lane's speed limit) for
+  /// each metre d of new progress (scenario_runner's RouteTimeoutBehavior; eval::ApplyRules)
+  double timeout_speed_fraction = 0.0;
+  // route deviation, as scenario_runner's InRouteTest (offroad_max 30 m, offroad_min 15 m,
+  // MAX_ROUTE_PERCENTAGE 30%)
   double deviation_limit_m = 30.0;     // [m] farther off the route ends it
+  double far_from_route_m = 15.0;      // [m] progress made this far off counts ...
+  double far_from_route_fraction = 0.30;  // ... and more than this share of the route ends it
   double blocked_limit_s = 180.0;      // [s] below 0.1 m/s this long ends it
 };
 
-/// The state character of link `link_index` of light `tl` (SUMO's rRyYgGuoOs),
-/// or 'O' (off) when there is no such light or link.
-char LinkState(const std::vector<LightState>& lights, const std::string& tl, int link_index);
+/// [s] the longest the route may take: time_limit_s, or with a growing timeout its value at the
+/// route's end.
+double MaxTimeLimit(const WorldModel& model);
+
+/// What light `tl` shows link `link_index` (decoded by traffic/), or Light::kOff when there is
+/// no such light or link.
+Light LinkState(const std::vector<LightState>& lights, const std::string& tl, int link_index);
 
 /// [m/s] the legal limit of the route's lane at `route_s_m` along it; 0 when
 /// the path is empty or the lane unknown.
@@ -72,6 +83,8 @@ struct WorldState {
   double progress_m = 0.0;              // [m] farthest point reached along the route
   double distance_m = 0.0;              // [m] driven
   double stopped_s = 0.0;               // [s] continuously below 0.1 m/s
+  double time_limit_s = 0.0;            // [s] the route timeout now (it may grow with progress)
+  double far_progress_m = 0.0;          // [m] progress made farther than far_from_route_m off
   int collisions = 0;                   // contact episodes so far
   EndReason end = EndReason::kRunning;
   std::array<double, kPhaseCount> phase_s{};  // [s] wall time spent in each phase, cumulative

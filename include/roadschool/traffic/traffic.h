@@ -47,6 +47,14 @@ struct EgoSpec {
   double width_m = 1.9;            // [m]
 };
 
+/// SUMO's signal letter of one link (SUMO 1.15's LinkState: r u y Y g G s o O) as a Light;
+/// false for any other character. The one decoder of SUMO's letters: TrafficSim::ReadLights
+/// and the run-log reader call it.
+bool DecodeSignalLetter(char letter, Light* out);
+/// The letter SUMO writes for `light` (DecodeSignalLetter's inverse): run logs and the state
+/// hash keep SUMO's letters.
+char SignalLetter(Light light);
+
 class TrafficSim {
  public:
   /// Starts SUMO on the network. Only one TrafficSim may live in a process.
@@ -82,8 +90,12 @@ class TrafficSim {
   /// `edge_hint`: the edge the ego should be on, where the plane is ambiguous (a bridge over
   /// a road: without it SUMO may put the ego on the road under it); "" lets SUMO choose.
   void PushEgo(const Pose2& centre, const std::string& edge_hint = "");
-  /// Whether SUMO still has the ego (it may lose it, e.g. when teleporting).
+  /// Whether SUMO still has the ego: false once it is gone from SUMO's vehicles (arrived,
+  /// removed, never inserted); the simulation then ends the episode (sim::EndReason::kEgoLost).
   bool ego_in_sumo() const { return ego_in_sumo_; }
+  /// Takes the ego out of SUMO, as SUMO itself may (tests of what follows a lost ego). The
+  /// process should end its simulation after this: SUMO 1.15's remote-control list may keep it.
+  void RemoveEgo();
 
   double time_s() const;
   /// Background vehicles in the network now (inserted, not arrived), without the ego.
