@@ -51,7 +51,6 @@ struct TrafficSim::Impl {
 
   // ego
   bool has_ego = false;
-  bool ego_seen = false;  // SUMO has listed the ego among its vehicles
   Pose2 ego_pose;
   double ego_length_m = 4.8;
 
@@ -342,17 +341,9 @@ void TrafficSim::ReadActors(std::vector<Actor>* out) {
     a.z_m = front.z;
     out->push_back(a);
   };
-  bool ego_seen = false;
   for (const std::string& id : libsumo::Vehicle::getIDList()) {
-    if (id != kEgoId) {
-      read(id, false);
-    } else {
-      ego_seen = true;
-    }
+    if (id != kEgoId) read(id, false);
   }
-  // an ego SUMO had and has no more is lost, however it went
-  if (m.ego_seen && !ego_seen) ego_in_sumo_ = false;
-  m.ego_seen |= ego_seen;
   if (m.persons_alive > 0) {
     for (const std::string& id : libsumo::Person::getIDList()) read(id, true);
   }
