@@ -73,7 +73,9 @@ RouteRecord RunRoute(const io::Suite& suite, const RouteRun& run, const agents::
     spec.traffic = run.traffic;
     spec.vehicles = -1;
   }
-  const sim::WorldModel model = sim::BuildWorldModel(spec, suite.NetworkOf(spec0));
+  sim::WorldModel model = sim::BuildWorldModel(spec, suite.NetworkOf(spec0));
+  const RuleSet& rules = run.rules.empty() ? DefaultRules() : Rules(run.rules);
+  ApplyRules(rules, &model);
 
   RouteRecord r;
   r.index = run.index;
@@ -103,7 +105,7 @@ RouteRecord RunRoute(const io::Suite& suite, const RouteRun& run, const agents::
   std::string failure, failure_message;
   sim::Simulation sim(model);
   agents::AgentDriver driver(agent.get(), model);
-  Criteria criteria(model);
+  Criteria criteria(model, rules);
   std::unique_ptr<RunLogRecorder> log;
   agents::Observers recorders;  // the run log first, then the caller's
   if (!run.run_log.empty()) {
@@ -140,9 +142,23 @@ RouteRecord RunRoute(const io::Suite& suite, const RouteRun& run, const agents::
   agent->Destroy();
 
   const sim::WorldState& s = sim.state();
+  if (failure.empty() && s.end == sim::EndReason::kEgoLost) {
+    // SUMO dropped the ego: the rest of the run would have traffic blind to it
+    failure = "Simulation crashed";
+    char msg[160];
+    std::snprintf(msg, sizeof msg, "SUMO removed the ego vehicle at t=%.2f s, (x=%.3f, y=%.3f)", s.time_s,
+                  s.ego.pose.x, s.ego.pose.y);
+    failure_message = msg;
+  }
+  // Bench2Drive's metric_info.json beside the run log: NAME.logs/<save_name>/metric_info.json
+  if (!run.run_log.empty()) {
+    const fs::path dir = fs::path(run.run_log).replace_extension("");
+    WriteFileAtomic((dir / "metric_info.json").string(), MetricInfoJson(criteria.motion()));
+  }
   r.events = criteria.events();
-  r.scores = ScoreRoute(r.events, failure.empty() ? criteria.route_completion()
-                                                  : std::min(99.999, criteria.route_completion()));
+  r.scores = ScoreRoute(r.events,
+                        failure.empty() ? criteria.route_completion() : std::min(99.999, criteria.route_completion()),
+                        rules);
   r.duration_game_s = s.time_s;
   r.duration_system_s = wall.Seconds();
   r.distance_m = s.distance_m;
@@ -214,8 +230,10 @@ struct EvalRun {
   int finished_here = 0;
 };
 
-// step 1: the options, before any work
-void CheckOptions(const EvalOptions& o) {
+const RuleSet& RulesOf(const std::string& name) { return name.empty() ? DefaultRules() : Rules(name); }
+
+// step 1: the options, before any work; the agent's sensors, as the Leaderboard's icons
+std::vector<std::string> CheckOptions(const EvalOptions& o) {
   if (o.jobs < 1 || o.jobs > 256) throw InputError("--jobs must be in [1, 256]");
   if (!o.traffic.empty() && o.traffic != "empty" && o.traffic != "regular" && o.traffic != "dense") {
     throw InputError("--traffic: unknown density '" + o.traffic + "' (empty, regular or dense)");
@@ -226,8 +244,10 @@ void CheckOptions(const EvalOptions& o) {
   }
   if (o.retry_crashed && !o.resume) throw InputError("--retry-crashed goes with --resume");
   // refuse the agent before any work (unknown name, privileged on the sensors track)
+  RulesOf(o.rules);  // an unknown rule set is refused here
   auto agent = agents::MakeAgent(o.agent);
   agents::CheckTrack(*agent, o.track, o.agent);
+  return SensorIcons(agent->sensors());
 }
 
 // the results file's path: a file name in a folder that is (or can be made) a writable folder
@@ -266,12 +286,15 @@ void RemoveStaleTemps(const std::string& out, const std::string& logs_dir) {
 }
 
 // step 2: the run's results, empty
-Results NewResults(const EvalOptions& o, const io::Suite& suite, const std::vector<RouteRun>& plan) {
+Results NewResults(const EvalOptions& o, const io::Suite& suite, const std::vector<RouteRun>& plan,
+                   const std::vector<std::string>& sensors) {
   Results results;
   results.suite = suite.name;
   results.suite_file = suite.file;
   results.agent = o.agent;
   results.track = agents::TrackName(o.track);
+  results.rules = RulesOf(o.rules).name;
+  results.sensors = sensors;
   results.total = static_cast<int>(plan.size());
   results.shard_count = o.shard_count;
   results.shards = {o.shard_index};
@@ -280,6 +303,7 @@ Results NewResults(const EvalOptions& o, const io::Suite& suite, const std::vect
   results.config_json = nlohmann::json{{"suite_file", suite.file},
                                        {"agent", o.agent},
                                        {"track", results.track},
+                                       {"rules", results.rules},
                                        {"repetitions", o.repetitions},
                                        {"shard", std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count)},
                                        {"traffic", o.traffic.empty() ? "per route" : o.traffic},
@@ -337,6 +361,7 @@ std::vector<RouteRun> Todo(const EvalRun& run, const std::vector<RouteRun>& plan
     r.agent = run.o.agent;
     r.track = run.o.track;
     r.traffic = run.o.traffic;
+    r.rules = RulesOf(run.o.rules).name;
     const std::string name = run.suite.routes[r.route_index].id + "_rep" + std::to_string(r.repetition);
     r.run_log = run.logs_dir + "/" + name + ".rslog";
     if (!run.o.videos_dir.empty()) r.video = (fs::path(run.o.videos_dir) / (name + ".mp4")).string();
@@ -355,18 +380,19 @@ Task WorkerTask(const EvalRun& run, int todo_index) {
   const RouteRun& r = run.todo[todo_index];
   const EvalOptions& o = run.o;
   const sim::RouteSpec& spec = run.suite.routes[r.route_index];
-  const sim::WorldModel m = sim::BuildWorldModel(spec, run.suite.NetworkOf(spec));
+  sim::WorldModel m = sim::BuildWorldModel(spec, run.suite.NetworkOf(spec));
+  ApplyRules(RulesOf(r.rules), &m);  // the rule set's timeout may be longer (and grow)
   Task t;
   t.id = todo_index;
   const std::string record = RecordFileOf(run, r);
   t.argv = {o.exe, "eval-worker", "--suite", run.suite.file,
             "--route-index", std::to_string(r.route_index), "--repetition", std::to_string(r.repetition),
             "--index", std::to_string(r.index), "--agent", o.agent, "--track", agents::TrackName(o.track),
-            "--record", record, "--log", r.run_log};
+            "--record", record, "--log", r.run_log, "--rules", r.rules};
   if (!r.traffic.empty()) t.argv.insert(t.argv.end(), {"--traffic", r.traffic});
   if (!r.video.empty()) t.argv.insert(t.argv.end(), {"--video", r.video});
   t.env = {"OPENBLAS_NUM_THREADS=1", "LP_NUM_THREADS=0", "OMP_NUM_THREADS=1"};
-  t.wall_limit_s = RouteWallLimit_s(o.route_wall_limit_s, m.time_limit_s);
+  t.wall_limit_s = RouteWallLimit_s(o.route_wall_limit_s, sim::MaxTimeLimit(m));
   t.outputs = {record, r.run_log};
   if (!r.video.empty()) {
     // the video's temporary, as io names it (src/io/media.h TempPath): FOLDER/.STEM.tmpPID.EXT
@@ -466,7 +492,7 @@ std::string Fingerprint(const EvalOptions& o, const std::string& suite_file) {
                           {"repetitions", o.repetitions},
                           {"shard", std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count)},
                           {"dt_s", sim::kDefaultDt_s},
-                          // the rule set (eval --rules) belongs here too
+                          {"rules", RulesOf(o.rules).name},
                           {"version", ROADSCHOOL_VERSION}};
   Hasher h;
   h.Add(std::string_view(parts.dump()));
@@ -495,7 +521,7 @@ std::string FingerprintDifference(const std::string& before, const std::string& 
 
 int RunEval(const EvalOptions& o, std::ostream& log) {
   EvalRun run{o, io::LoadSuite(o.suite_file), LogsDirOf(o.out), {}, {}, {}, 0};
-  CheckOptions(o);
+  const std::vector<std::string> sensors = CheckOptions(o);
   CheckOut(o.out);
   const FileLock lock(o.out + ".lock");
   if (!lock.held()) {
@@ -505,7 +531,7 @@ int RunEval(const EvalOptions& o, std::ostream& log) {
   RemoveStaleTemps(o.out, run.logs_dir);
   const std::vector<RouteRun> plan = PlanRuns(static_cast<int>(run.suite.routes.size()), o.repetitions,
                                               o.shard_index, o.shard_count);
-  run.results = NewResults(o, run.suite, plan);
+  run.results = NewResults(o, run.suite, plan, sensors);
   Resume(&run, log);
   run.todo = Todo(run, plan);
   WriteResults(o.out, run.results);
@@ -535,6 +561,8 @@ Results MergeResults(const std::vector<std::string>& files) {
       merged.suite_file = r.suite_file;
       merged.agent = r.agent;
       merged.track = r.track;
+      merged.rules = r.rules;
+      merged.sensors = r.sensors;
       merged.shard_count = r.shard_count;
       merged.run_total = r.run_total;
       auto config = nlohmann::json::parse(r.config_json);
@@ -548,7 +576,8 @@ Results MergeResults(const std::vector<std::string>& files) {
         f["hash"] = Hex(h.value());
         merged.fingerprint_json = f.dump();
       }
-    } else if (r.suite != merged.suite || r.agent != merged.agent || r.track != merged.track) {
+    } else if (r.suite != merged.suite || r.agent != merged.agent || r.track != merged.track ||
+               r.rules != merged.rules) {
       throw InputError(files[i] + ": is suite '" + r.suite + "' with agent '" + r.agent + "', not '" +
                        merged.suite + "' with '" + merged.agent + "'");
     } else if (r.shard_count != merged.shard_count || r.run_total != merged.run_total) {

@@ -99,11 +99,12 @@ int8_t LightAhead(const sim::WorldModel& m, const sim::WorldState& s) {
   for (const map::JunctionEntry& j : m.path.junctions()) {
     if (j.control != map::Control::kTrafficLight || j.s_m < front - 0.5) continue;
     if (j.s_m - front > 50.0) return kNoLight;
-    const char c = sim::LinkState(s.lights, j.tl, j.link_index);
-    return c == 'r' || c == 'u'   ? kRedLight
-           : c == 'y' || c == 'Y' ? kAmberLight
-           : c == 'g' || c == 'G' ? kGreenLight
-                                  : kNoLight;
+    switch (ShowsColour(sim::LinkState(s.lights, j.tl, j.link_index))) {
+      case LightColour::kRed: return kRedLight;
+      case LightColour::kAmber: return kAmberLight;
+      case LightColour::kGreen: return kGreenLight;
+      case LightColour::kDark: return kNoLight;
+    }
   }
   return kNoLight;
 }

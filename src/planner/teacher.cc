@@ -337,8 +337,7 @@ void Teacher::MarkKerbWaits(const Frame& f) {
   for (size_t k = 0; k < path.crossings().size(); ++k) {
     const map::CrossingOnPath& c = path.crossings()[k];
     if (c.tl.empty() || c.s_m < ego_s - car.length_m || c.s_m > front_s + config_.kerb_horizon_m) continue;
-    const char walk = sim::LinkState(s.lights, c.tl, c.link_index);
-    if (walk != 'r' && walk != 'u') continue;
+    if (!MustStop(sim::LinkState(s.lights, c.tl, c.link_index))) continue;
     for (const LightState& l : s.lights) {
       if (l.id != c.tl) continue;
       const double over_m =
@@ -445,18 +444,24 @@ void Teacher::ConsiderJunctions(Frame& f) {
     }
     bool must_yield = j.control == Control::kYield;
     if (j.control == Control::kTrafficLight) {
-      const char light = sim::LinkState(s.lights, j.tl, j.link_index);
-      if (light == 'r' || light == 'u') {
+      const Light light = sim::LinkState(s.lights, j.tl, j.link_index);
+      if (MustStop(light)) {
         stop_at(j.s_m, Reason::kRedLight);
         continue;
       }
-      if (light == 'y' || light == 'Y') {
+      if (IsAmber(light)) {
         // amber: stop when it can be done comfortably
         const double amber_decel = config_.decel_comfort_mps2 + config_.amber_extra_decel_mps2;
         if (v * v / (2.0 * amber_decel) < to_line) stop_at(j.s_m, Reason::kRedLight);
         continue;
       }
-      must_yield = light == 'g';  // permissive green: yield to oncoming traffic
+      // the right-turn arrow: a stop, then yield, as at a stop sign
+      if (light == Light::kGreenStop && !stop_done_[i]) {
+        stop_at(j.s_m, Reason::kStopSign);
+        if (to_line < config_.stop_sign_reach_m && v < config_.stopped_mps) stop_done_[i] = 1;
+        continue;
+      }
+      must_yield = MustYield(light);  // permissive green, blinking amber: yield to priority traffic
     }
     if (j.control == Control::kStop || j.control == Control::kAllWayStop) {
       if (!stop_done_[i]) {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "roadschool/agents/agent.h"
 #include "roadschool/eval/criteria.h"
 
 namespace roadschool::eval {
@@ -54,6 +55,8 @@ struct Results {
   std::string suite_file;
   std::string agent;
   std::string track;        // sensors | privileged
+  std::string rules;        // the rule set's name (eval::Rules)
+  std::vector<std::string> sensors;  // the agent's sensors, as the Leaderboard's icons (SensorIcons)
   int total = 0;            // routes x repetitions this file is for (its shard's, or the whole run's once merged)
   std::vector<RouteRecord> records;  // sorted by index
   std::string config_json;  // the resolved run config, as JSON text
@@ -64,6 +67,19 @@ struct Results {
   std::string fingerprint_json;     // what decides a route's outcome: {"hash", "parts"} ("": unknown)
   std::string entry_status; // as read from a file (Finished | Started | Crashed); ToJson derives its own
 };
+
+/// An agent's sensors as the Leaderboard writes them (leaderboard_evaluator.py's sensors_to_icons):
+/// "carla_camera" per camera, "carla_radar", and "carla_gnss", "carla_imu", "carla_speedometer"
+/// for the measurements every agent gets (route target in its own frame, speed); a privileged
+/// agent's list is ["privileged"] (it reads the world state, which no CARLA sensor gives), and a
+/// bird's-eye view adds "roadschool_bev".
+std::vector<std::string> SensorIcons(const agents::SensorSpec& sensors);
+
+/// Bench2Drive's metric_info.json of a route (tools/efficiency_smoothness_benchmark.py reads it from
+/// METRIC_DIR/<save_name>/metric_info.json): per step, keyed by step, the ego's acceleration,
+/// angular velocity, forward and right vectors, location and rotation as CARLA's actor API gives
+/// them (CARLA's left-handed frame: y = -our y; degrees, deg/s).
+std::string MetricInfoJson(const std::vector<MotionSample>& motion);
 
 /// The Leaderboard's JSON of these results (records sorted, global record computed).
 std::string ToJson(const Results& results);
