@@ -34,7 +34,8 @@ roadschool_test(planner_test planner/teacher_test.cc LIBS ${WITH_GL} roadschool_
 roadschool_test(learn_test learn/dataset_test.cc learn/collect_test.cc learn/student_test.cc learn/determinism_test.cc
                 RUNS_CLI LIBS ${WITH_GL} roadschool_learn roadschool_media)
 roadschool_test(eval_test eval/criteria_test.cc eval/runner_test.cc eval/leaderboard_test.cc
-                eval/runlog_test.cc eval/results_test.cc eval/conformance_test.cc RUNS_CLI LIBS ${WITH_GL} roadschool_eval roadschool_media)
+                eval/runlog_test.cc eval/results_test.cc eval/conformance_test.cc RUNS_CLI
+                LIBS ${WITH_GL} roadschool_eval roadschool_learn roadschool_media)
 # the readers of user files, fuzzed (a few seconds here; longer with make fuzz: FUZZ_SECONDS per target)
 roadschool_test(fuzz_test fuzz/fuzz_test.cc RUNS_CLI LIBS ${WITH_GL} roadschool_eval)
 roadschool_test(render_test render/render_test.cc render/geometry_test.cc render/media_test.cc RUNS_CLI
