@@ -122,51 +122,156 @@ double Lane::Project(Vec2 p, double* distance_m) const {
   return best_s;
 }
 
-RoadNetwork RoadNetwork::Load(const std::string& path) {
-  pugi::xml_document doc;
-  const pugi::xml_parse_result parsed = doc.load_file(path.c_str());
+namespace {
+
+// the parsed document's <net> element; throws InputError when the file is unreadable or not a network
+pugi::xml_node OpenNet(pugi::xml_document* doc, const std::string& path) {
+  const pugi::xml_parse_result parsed = doc->load_file(path.c_str());
   if (!parsed) {
     throw InputError(path + ": cannot read the SUMO network (" + parsed.description() +
                      "); build it with netconvert or give the path of a .net.xml");
   }
-  const pugi::xml_node root = doc.child("net");
+  const pugi::xml_node root = doc->child("net");
   if (!root) throw InputError(path + ": not a SUMO network (no <net> element)");
+  return root;
+}
+
+// an <edge>'s own attributes (its lanes are read apart)
+Edge ReadEdge(const pugi::xml_node& e) {
+  Edge edge;
+  edge.id = e.attribute("id").value();
+  edge.function = ParseFunction(e.attribute("function").value());
+  edge.from_junction = e.attribute("from").value();
+  edge.to_junction = e.attribute("to").value();
+  std::istringstream crossed(e.attribute("crossingEdges").value());
+  for (std::string id; crossed >> id;) edge.crossing_edges.push_back(id);
+  return edge;
+}
+
+// a <lane> of edge `edge_idx`, with its shape's arc lengths; throws InputError on a malformed shape
+Lane ReadLane(const pugi::xml_node& l, EdgeFunction function, int edge_idx, const std::string& path) {
+  Lane lane;
+  lane.id = l.attribute("id").value();
+  lane.edge = edge_idx;
+  lane.index = l.attribute("index").as_int();
+  lane.length_m = l.attribute("length").as_double();
+  lane.speed_mps = l.attribute("speed").as_double();
+  lane.width_m = l.attribute("width").as_double(3.2);
+  lane.allows_car = Permits(l, "passenger") && function != EdgeFunction::kCrossing &&
+                    function != EdgeFunction::kWalkingArea;
+  lane.allows_pedestrian = Permits(l, "pedestrian");
+  if (!ParseShape(l.attribute("shape").value(), &lane.shape, &lane.shape_z)) {
+    throw InputError(path + ": lane '" + lane.id + "' has a malformed shape attribute");
+  }
+  lane.shape_s.resize(lane.shape.size());
+  lane.shape_s[0] = 0.0;
+  for (size_t i = 1; i < lane.shape.size(); ++i) {
+    lane.shape_s[i] = lane.shape_s[i - 1] + Norm(lane.shape[i] - lane.shape[i - 1]);
+  }
+  return lane;
+}
+
+// a <junction>: id, type, centre and outline (which may be empty)
+Junction ReadJunction(const pugi::xml_node& j) {
+  Junction junction;
+  junction.id = j.attribute("id").value();
+  junction.type = j.attribute("type").value();
+  junction.position = {j.attribute("x").as_double(), j.attribute("y").as_double()};
+  ParseShape(j.attribute("shape").value(), &junction.shape);  // may be empty
+  return junction;
+}
+
+// a raw lane-to-lane link of a <connection>
+struct Link {
+  int to_lane;
+  int via_lane;
+  std::string tl;
+  int link_index;
+  char dir, state;
+};
+
+// the raw links keyed by from lane (internal links included); connections naming unknown edges or lanes are skipped
+std::vector<std::vector<Link>> ReadLinks(const pugi::xml_node& root, const RoadNetwork& net) {
+  std::vector<std::vector<Link>> links(net.lanes().size());
+  for (pugi::xml_node c : root.children("connection")) {
+    const int from_edge = net.FindEdge(c.attribute("from").value());
+    const int to_edge = net.FindEdge(c.attribute("to").value());
+    if (from_edge < 0 || to_edge < 0) continue;
+    const auto& fl = net.edges()[from_edge].lanes;
+    const auto& tl = net.edges()[to_edge].lanes;
+    const int fi = c.attribute("fromLane").as_int(-1), ti = c.attribute("toLane").as_int(-1);
+    if (fi < 0 || ti < 0 || fi >= static_cast<int>(fl.size()) || ti >= static_cast<int>(tl.size())) {
+      continue;
+    }
+    Link link;
+    link.to_lane = tl[ti];
+    link.via_lane = net.FindLane(c.attribute("via").value());
+    link.tl = c.attribute("tl").value();
+    link.link_index = c.attribute("linkIndex").as_int(-1);
+    link.dir = c.attribute("dir").value()[0] ? c.attribute("dir").value()[0] : 's';
+    link.state = c.attribute("state").value()[0] ? c.attribute("state").value()[0] : 'M';
+    links[fl[fi]].push_back(std::move(link));
+  }
+  return links;
+}
+
+// the connection of a link from non-internal lane `from`, with its chain of internal lanes
+Connection ChainConnection(const std::vector<std::vector<Link>>& links, int from, const Link& link) {
+  Connection conn;
+  conn.from_lane = from;
+  conn.to_lane = link.to_lane;
+  conn.tl = link.tl;
+  conn.link_index = link.link_index;
+  conn.dir = link.dir;
+  conn.state = link.state;
+  int via = link.via_lane;
+  // follow internal lanes (internal junctions split them) up to the target
+  for (int guard = 0; via >= 0 && guard < 16; ++guard) {
+    conn.via.push_back(via);
+    // an internal lane links on to the same target, possibly via another internal lane
+    int next = -1;
+    for (const Link& l2 : links[via]) {
+      if (l2.to_lane == link.to_lane) {
+        next = l2.via_lane;
+        break;
+      }
+    }
+    via = next;
+  }
+  return conn;
+}
+
+// whether a car can take connection c (its lanes and internal lanes all allow cars), and its time through them
+bool CarPassage(const std::vector<Lane>& lanes, const Connection& c, double* via_time_s) {
+  if (!lanes[c.from_lane].allows_car || !lanes[c.to_lane].allows_car) return false;
+  bool via_ok = true;
+  double via_time = 0.0;
+  for (int v : c.via) {
+    via_ok &= lanes[v].allows_car;
+    via_time += lanes[v].length_m / std::max(lanes[v].speed_mps, 0.1);
+  }
+  *via_time_s = via_time;
+  return via_ok;
+}
+
+}  // namespace
+
+RoadNetwork RoadNetwork::Load(const std::string& path) {
+  pugi::xml_document doc;
+  const pugi::xml_node root = OpenNet(&doc, path);
 
   RoadNetwork net;
   net.path_ = path;
   net.min_ = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
   net.max_ = {-net.min_.x, -net.min_.y};
 
-  // edges and their lanes
+  // edges and their lanes, with the network's totals and bounds
   for (pugi::xml_node e : root.children("edge")) {
-    Edge edge;
-    edge.id = e.attribute("id").value();
-    edge.function = ParseFunction(e.attribute("function").value());
-    edge.from_junction = e.attribute("from").value();
-    edge.to_junction = e.attribute("to").value();
-    std::istringstream crossed(e.attribute("crossingEdges").value());
-    for (std::string id; crossed >> id;) edge.crossing_edges.push_back(id);
+    Edge edge = ReadEdge(e);
     const int edge_idx = static_cast<int>(net.edges_.size());
     for (pugi::xml_node l : e.children("lane")) {
-      Lane lane;
-      lane.id = l.attribute("id").value();
-      lane.edge = edge_idx;
-      lane.index = l.attribute("index").as_int();
-      lane.length_m = l.attribute("length").as_double();
-      lane.speed_mps = l.attribute("speed").as_double();
-      lane.width_m = l.attribute("width").as_double(3.2);
-      lane.allows_car = Permits(l, "passenger") && edge.function != EdgeFunction::kCrossing &&
-                        edge.function != EdgeFunction::kWalkingArea;
-      lane.allows_pedestrian = Permits(l, "pedestrian");
-      if (!ParseShape(l.attribute("shape").value(), &lane.shape, &lane.shape_z)) {
-        throw InputError(path + ": lane '" + lane.id + "' has a malformed shape attribute");
-      }
+      Lane lane = ReadLane(l, edge.function, edge_idx, path);
       net.has_elevation_ |= !lane.shape_z.empty();
-      lane.shape_s.resize(lane.shape.size());
-      lane.shape_s[0] = 0.0;
-      for (size_t i = 1; i < lane.shape.size(); ++i) {
-        lane.shape_s[i] = lane.shape_s[i - 1] + Norm(lane.shape[i] - lane.shape[i - 1]);
-      }
       for (Vec2 p : lane.shape) {
         net.min_ = {std::min(net.min_.x, p.x), std::min(net.min_.y, p.y)};
         net.max_ = {std::max(net.max_.x, p.x), std::max(net.max_.y, p.y)};
@@ -190,92 +295,32 @@ RoadNetwork RoadNetwork::Load(const std::string& path) {
   }
 
   for (pugi::xml_node j : root.children("junction")) {
-    Junction junction;
-    junction.id = j.attribute("id").value();
-    junction.type = j.attribute("type").value();
-    junction.position = {j.attribute("x").as_double(), j.attribute("y").as_double()};
-    ParseShape(j.attribute("shape").value(), &junction.shape);  // may be empty
+    Junction junction = ReadJunction(j);
     net.junction_index_[junction.id] = static_cast<int>(net.junctions_.size());
     net.junctions_.push_back(std::move(junction));
   }
 
-  // raw lane-to-lane links, keyed by from lane (internal links included)
-  struct Link {
-    int to_lane;
-    int via_lane;
-    std::string tl;
-    int link_index;
-    char dir, state;
-  };
-  std::vector<std::vector<Link>> links(net.lanes_.size());
-  for (pugi::xml_node c : root.children("connection")) {
-    const int from_edge = net.FindEdge(c.attribute("from").value());
-    const int to_edge = net.FindEdge(c.attribute("to").value());
-    if (from_edge < 0 || to_edge < 0) continue;
-    const auto& fl = net.edges_[from_edge].lanes;
-    const auto& tl = net.edges_[to_edge].lanes;
-    const int fi = c.attribute("fromLane").as_int(-1), ti = c.attribute("toLane").as_int(-1);
-    if (fi < 0 || ti < 0 || fi >= static_cast<int>(fl.size()) || ti >= static_cast<int>(tl.size())) {
-      continue;
-    }
-    Link link;
-    link.to_lane = tl[ti];
-    link.via_lane = net.FindLane(c.attribute("via").value());
-    link.tl = c.attribute("tl").value();
-    link.link_index = c.attribute("linkIndex").as_int(-1);
-    link.dir = c.attribute("dir").value()[0] ? c.attribute("dir").value()[0] : 's';
-    link.state = c.attribute("state").value()[0] ? c.attribute("state").value()[0] : 'M';
-    links[fl[fi]].push_back(std::move(link));
-  }
-
   // connections between non-internal lanes, with their chain of internal lanes
+  const std::vector<std::vector<Link>> links = ReadLinks(root, net);
   for (size_t from = 0; from < net.lanes_.size(); ++from) {
     if (net.edges_[net.lanes_[from].edge].function == EdgeFunction::kInternal) continue;
     for (const Link& link : links[from]) {
-      Connection conn;
-      conn.from_lane = static_cast<int>(from);
-      conn.to_lane = link.to_lane;
-      conn.tl = link.tl;
-      conn.link_index = link.link_index;
-      conn.dir = link.dir;
-      conn.state = link.state;
-      int via = link.via_lane;
-      // follow internal lanes (internal junctions split them) up to the target
-      for (int guard = 0; via >= 0 && guard < 16; ++guard) {
-        conn.via.push_back(via);
-        // an internal lane links on to the same target, possibly via another internal lane
-        int next = -1;
-        for (const Link& l2 : links[via]) {
-          if (l2.to_lane == link.to_lane) {
-            next = l2.via_lane;
-            break;
-          }
-        }
-        via = next;
-      }
       const int idx = static_cast<int>(net.connections_.size());
       net.lanes_[from].outgoing.push_back(idx);
-      net.connections_.push_back(std::move(conn));
+      net.connections_.push_back(ChainConnection(links, static_cast<int>(from), link));
     }
   }
 
   // edge-level successor graph for cars
   net.car_successors_.assign(net.edges_.size(), {});
   for (const Connection& c : net.connections_) {
-    const Lane& a = net.lanes_[c.from_lane];
-    const Lane& b = net.lanes_[c.to_lane];
-    if (!a.allows_car || !b.allows_car) continue;
-    bool via_ok = true;
-    double via_time = 0.0;
-    for (int v : c.via) {
-      via_ok &= net.lanes_[v].allows_car;
-      via_time += net.lanes_[v].length_m / std::max(net.lanes_[v].speed_mps, 0.1);
-    }
-    if (!via_ok) continue;
-    auto& succ = net.car_successors_[a.edge];
-    auto it = std::find_if(succ.begin(), succ.end(), [&](const Successor& s) { return s.edge == b.edge; });
+    double via_time;
+    if (!CarPassage(net.lanes_, c, &via_time)) continue;
+    const int to_edge = net.lanes_[c.to_lane].edge;
+    auto& succ = net.car_successors_[net.lanes_[c.from_lane].edge];
+    auto it = std::find_if(succ.begin(), succ.end(), [&](const Successor& s) { return s.edge == to_edge; });
     if (it == succ.end()) {
-      succ.push_back({b.edge, via_time});
+      succ.push_back({to_edge, via_time});
     } else {
       it->via_time_s = std::min(it->via_time_s, via_time);
     }
