@@ -66,27 +66,41 @@ void LanePath::Append(Vec2 p) {
   points_.push_back(p);
 }
 
-LanePath LanePath::Build(const RoadNetwork& net, const std::vector<int>& edges, double start_s_m,
-                         double end_s_m, int start_lane) {
-  if (edges.empty()) throw InputError("a route needs at least one edge");
-  const auto& lanes = net.lanes();
-  const auto& conns = net.connections();
-  const size_t n = edges.size();
+namespace {
 
-  // car lanes of every edge, rightmost first
-  std::vector<std::vector<int>> car_lanes(n);
-  for (size_t i = 0; i < n; ++i) {
+// the lanes a route can take: each edge's car lanes (rightmost first) and, for entering edge i on
+// its a-th car lane, the fewest lane changes to the end (cost) and the connection that achieves it (choice)
+struct LanePlan {
+  std::vector<std::vector<int>> car_lanes, cost, choice;
+};
+
+// car lanes of every edge, rightmost first; throws InputError for an edge with none
+std::vector<std::vector<int>> CarLanes(const RoadNetwork& net, const std::vector<int>& edges) {
+  std::vector<std::vector<int>> car_lanes(edges.size());
+  for (size_t i = 0; i < edges.size(); ++i) {
     for (int l : net.edges()[edges[i]].lanes) {
-      if (lanes[l].allows_car) car_lanes[i].push_back(l);
+      if (net.lanes()[l].allows_car) car_lanes[i].push_back(l);
     }
     if (car_lanes[i].empty()) {
       throw InputError("edge '" + net.edges()[edges[i]].id + "' has no lane for cars");
     }
   }
+  return car_lanes;
+}
 
-  // backward pass: fewest lane changes from entering edge i on lane l to the end
-  std::vector<std::vector<int>> cost(n);
-  std::vector<std::vector<int>> choice(n);  // best connection from that entry lane
+// the backward pass: fewest lane changes from entering edge i on lane l to the end; throws
+// InputError when two consecutive edges are not connected for cars
+LanePlan PlanLanes(const RoadNetwork& net, const std::vector<int>& edges) {
+  const auto& lanes = net.lanes();
+  const auto& conns = net.connections();
+  const size_t n = edges.size();
+  LanePlan plan;
+  plan.car_lanes = CarLanes(net, edges);
+  const auto& car_lanes = plan.car_lanes;
+  auto& cost = plan.cost;
+  auto& choice = plan.choice;  // best connection from that entry lane
+  cost.resize(n);
+  choice.resize(n);
   cost[n - 1].assign(car_lanes[n - 1].size(), 0);
   choice[n - 1].assign(car_lanes[n - 1].size(), -1);
   for (size_t i = n - 1; i-- > 0;) {
@@ -111,99 +125,45 @@ LanePath LanePath::Build(const RoadNetwork& net, const std::vector<int>& edges, 
       }
     }
   }
+  return plan;
+}
 
-  LanePath path;
-  path.edges_ = edges;
-  size_t entry = std::min_element(cost[0].begin(), cost[0].end()) - cost[0].begin();
-  for (size_t a = 0; a < car_lanes[0].size(); ++a) {
-    if (car_lanes[0][a] == start_lane) entry = a;
+// the first edge's entry: `start_lane` if it is one of its car lanes, else the one with the fewest changes
+size_t EntryOnFirstEdge(const LanePlan& plan, int start_lane) {
+  size_t entry = std::min_element(plan.cost[0].begin(), plan.cost[0].end()) - plan.cost[0].begin();
+  for (size_t a = 0; a < plan.car_lanes[0].size(); ++a) {
+    if (plan.car_lanes[0][a] == start_lane) entry = a;
   }
+  return entry;
+}
 
-  for (size_t i = 0; i < n; ++i) {
-    const int entry_lane = car_lanes[i][entry];
-    const int conn = choice[i][entry];
-    const int exit_lane = conn >= 0 ? conns[conn].from_lane : entry_lane;
-    const Lane& le = lanes[entry_lane];
-    const Lane& lx = lanes[exit_lane];
-    const double s_a = i == 0 ? std::clamp(start_s_m, 0.0, le.shape_s.back()) : 0.0;
-    const double s_b = i + 1 == n ? std::clamp(end_s_m, s_a, lx.shape_s.back()) : lx.shape_s.back();
-    const double path_s = path.points_.empty() ? 0.0 : path.points_s_.back();
-
-    if (entry_lane == exit_lane) {
-      path.segments_.push_back({entry_lane, s_a, s_b, path_s});
-      path.Append(le.PointAt(s_a));
-      for (size_t k = 0; k < le.shape.size(); ++k) {
-        if (le.shape_s[k] > s_a && le.shape_s[k] < s_b) path.Append(le.shape[k]);
-      }
-      path.Append(le.PointAt(s_b));
-    } else {
-      // blend from the entry lane to the exit lane around 40% of the edge
-      const double available = s_b - s_a;
-      const int changes = std::abs(le.index - lx.index);
-      const double window = std::min(changes * kChangeLengthPerLane_m, 0.8 * available);
-      const double mid = s_a + 0.4 * available;
-      const double w0 = mid - 0.5 * window;
-      path.segments_.push_back({entry_lane, s_a, mid, path_s});
-      path.segments_.push_back({exit_lane, mid, s_b, path_s + (mid - s_a)});
-      path.lane_changes_.push_back({path_s + (mid - s_a), entry_lane, exit_lane});
-      const int steps = std::max(2, static_cast<int>(std::ceil(available)));
-      for (int k = 0; k <= steps; ++k) {
-        const double s = s_a + available * k / steps;
-        const double w = window > 0.0 ? Smoothstep((s - w0) / window) : (s >= mid ? 1.0 : 0.0);
-        const Vec2 pe = le.PointAt(s), px = lx.PointAt(s);
-        path.Append(pe + w * (px - pe));
-      }
-    }
-
-    if (conn >= 0) {
-      // the junction: its stop line is the end of the exit lane
-      const Connection& c = conns[conn];
-      JunctionEntry je;
-      je.s_m = path.points_s_.back();
-      je.connection = conn;
-      je.junction = net.edges()[lx.edge].to_junction;
-      je.control = ControlOf(net, c);
-      je.tl = c.tl;
-      je.link_index = c.link_index;
-      for (int v : c.via) {
-        const Lane& lv = lanes[v];
-        path.segments_.push_back({v, 0.0, lv.shape_s.back(), path.points_s_.back()});
-        for (Vec2 p : lv.shape) path.Append(p);
-      }
-      je.exit_s_m = path.points_s_.back();
-      path.junctions_.push_back(std::move(je));
-      // the entry lane on the next edge is the connection's target
-      const auto& next = car_lanes[i + 1];
-      entry = std::find(next.begin(), next.end(), c.to_lane) - next.begin();
-    }
+// whether crossing edge e crosses one of the route's edges
+bool CrossesRoute(const RoadNetwork& net, const Edge& e, const std::vector<int>& edges) {
+  bool relevant = false;
+  for (const std::string& crossed : e.crossing_edges) {
+    const int ce = net.FindEdge(crossed);
+    relevant |= std::find(edges.begin(), edges.end(), ce) != edges.end();
   }
-  if (path.points_.size() < 2) {
-    // a zero-length route still needs a direction: extend 1 m along the lane
-    const Lane& l = lanes[path.segments_.front().lane];
-    double heading;
-    const Vec2 p = l.PointAt(start_s_m, &heading);
-    path.points_ = {p, p + Vec2{std::cos(heading), std::sin(heading)}};
-    path.points_s_ = {0.0, 1.0};
-  }
-  path.length_m_ = path.points_s_.back();
+  return relevant;
+}
 
-  // crossings over the path: crossing lanes that cross one of its edges
+// crossings over the polyline (points, points_s): crossing lanes that cross one of the route's edges,
+// each where its shape first meets the polyline, ordered along it
+std::vector<CrossingOnPath> CrossingsOn(const RoadNetwork& net, const std::vector<int>& edges,
+                                        const std::vector<Vec2>& points, const std::vector<double>& points_s) {
+  const auto& lanes = net.lanes();
+  std::vector<CrossingOnPath> crossings;
   for (size_t l = 0; l < lanes.size(); ++l) {
     const Edge& e = net.edges()[lanes[l].edge];
     if (e.function != EdgeFunction::kCrossing) continue;
-    bool relevant = false;
-    for (const std::string& crossed : e.crossing_edges) {
-      const int ce = net.FindEdge(crossed);
-      relevant |= std::find(edges.begin(), edges.end(), ce) != edges.end();
-    }
-    if (!relevant) continue;
+    if (!CrossesRoute(net, e, edges)) continue;
     const auto& shape = lanes[l].shape;
-    for (size_t k = 1; k < path.points_.size(); ++k) {
+    for (size_t k = 1; k < points.size(); ++k) {
       bool hit = false;
       for (size_t m = 1; m < shape.size() && !hit; ++m) {
         double t;
-        if (SegmentsIntersect(path.points_[k - 1], path.points_[k], shape[m - 1], shape[m], &t)) {
-          const double s = path.points_s_[k - 1] + t * (path.points_s_[k] - path.points_s_[k - 1]);
+        if (SegmentsIntersect(points[k - 1], points[k], shape[m - 1], shape[m], &t)) {
+          const double s = points_s[k - 1] + t * (points_s[k] - points_s[k - 1]);
           CrossingOnPath c;
           c.s_m = s;
           c.crossing_lane = static_cast<int>(l);
@@ -215,15 +175,107 @@ LanePath LanePath::Build(const RoadNetwork& net, const std::vector<int>& edges, 
               break;
             }
           }
-          path.crossings_.push_back(std::move(c));
+          crossings.push_back(std::move(c));
           hit = true;
         }
       }
       if (hit) break;
     }
   }
-  std::sort(path.crossings_.begin(), path.crossings_.end(),
+  std::sort(crossings.begin(), crossings.end(),
             [](const CrossingOnPath& a, const CrossingOnPath& b) { return a.s_m < b.s_m; });
+  return crossings;
+}
+
+}  // namespace
+
+void LanePath::AppendStretch(const RoadNetwork& net, int entry_lane, int exit_lane, double s_a, double s_b) {
+  const Lane& le = net.lanes()[entry_lane];
+  const Lane& lx = net.lanes()[exit_lane];
+  const double path_s = points_.empty() ? 0.0 : points_s_.back();
+  if (entry_lane == exit_lane) {
+    segments_.push_back({entry_lane, s_a, s_b, path_s});
+    Append(le.PointAt(s_a));
+    for (size_t k = 0; k < le.shape.size(); ++k) {
+      if (le.shape_s[k] > s_a && le.shape_s[k] < s_b) Append(le.shape[k]);
+    }
+    Append(le.PointAt(s_b));
+    return;
+  }
+  // blend from the entry lane to the exit lane around 40% of the edge
+  const double available = s_b - s_a;
+  const int changes = std::abs(le.index - lx.index);
+  const double window = std::min(changes * kChangeLengthPerLane_m, 0.8 * available);
+  const double mid = s_a + 0.4 * available;
+  const double w0 = mid - 0.5 * window;
+  segments_.push_back({entry_lane, s_a, mid, path_s});
+  segments_.push_back({exit_lane, mid, s_b, path_s + (mid - s_a)});
+  lane_changes_.push_back({path_s + (mid - s_a), entry_lane, exit_lane});
+  const int steps = std::max(2, static_cast<int>(std::ceil(available)));
+  for (int k = 0; k <= steps; ++k) {
+    const double s = s_a + available * k / steps;
+    const double w = window > 0.0 ? Smoothstep((s - w0) / window) : (s >= mid ? 1.0 : 0.0);
+    const Vec2 pe = le.PointAt(s), px = lx.PointAt(s);
+    Append(pe + w * (px - pe));
+  }
+}
+
+void LanePath::AppendJunction(const RoadNetwork& net, int conn) {
+  // the junction: its stop line is the end of the exit lane (the connection's from lane)
+  const Connection& c = net.connections()[conn];
+  JunctionEntry je;
+  je.s_m = points_s_.back();
+  je.connection = conn;
+  je.junction = net.edges()[net.lanes()[c.from_lane].edge].to_junction;
+  je.control = ControlOf(net, c);
+  je.tl = c.tl;
+  je.link_index = c.link_index;
+  for (int v : c.via) {
+    const Lane& lv = net.lanes()[v];
+    segments_.push_back({v, 0.0, lv.shape_s.back(), points_s_.back()});
+    for (Vec2 p : lv.shape) Append(p);
+  }
+  je.exit_s_m = points_s_.back();
+  junctions_.push_back(std::move(je));
+}
+
+LanePath LanePath::Build(const RoadNetwork& net, const std::vector<int>& edges, double start_s_m,
+                         double end_s_m, int start_lane) {
+  if (edges.empty()) throw InputError("a route needs at least one edge");
+  const LanePlan plan = PlanLanes(net, edges);
+  const auto& lanes = net.lanes();
+  const auto& conns = net.connections();
+  const size_t n = edges.size();
+
+  LanePath path;
+  path.edges_ = edges;
+  size_t entry = EntryOnFirstEdge(plan, start_lane);
+  // each edge from its entry lane to its exit lane (the chosen connection's), then the junction after it
+  for (size_t i = 0; i < n; ++i) {
+    const int entry_lane = plan.car_lanes[i][entry];
+    const int conn = plan.choice[i][entry];
+    const int exit_lane = conn >= 0 ? conns[conn].from_lane : entry_lane;
+    const Lane& lx = lanes[exit_lane];
+    const double s_a = i == 0 ? std::clamp(start_s_m, 0.0, lanes[entry_lane].shape_s.back()) : 0.0;
+    const double s_b = i + 1 == n ? std::clamp(end_s_m, s_a, lx.shape_s.back()) : lx.shape_s.back();
+    path.AppendStretch(net, entry_lane, exit_lane, s_a, s_b);
+    if (conn >= 0) {
+      path.AppendJunction(net, conn);
+      // the entry lane on the next edge is the connection's target
+      const auto& next = plan.car_lanes[i + 1];
+      entry = std::find(next.begin(), next.end(), conns[conn].to_lane) - next.begin();
+    }
+  }
+  if (path.points_.size() < 2) {
+    // a zero-length route still needs a direction: extend 1 m along the lane
+    const Lane& l = lanes[path.segments_.front().lane];
+    double heading;
+    const Vec2 p = l.PointAt(start_s_m, &heading);
+    path.points_ = {p, p + Vec2{std::cos(heading), std::sin(heading)}};
+    path.points_s_ = {0.0, 1.0};
+  }
+  path.length_m_ = path.points_s_.back();
+  path.crossings_ = CrossingsOn(net, edges, path.points_, path.points_s_);
   return path;
 }
 

@@ -87,6 +87,10 @@ class LanePath {
  private:
   double ProjectRange(Vec2 p, size_t i0, size_t i1, double* distance_m, double* lateral_m) const;
   void Append(Vec2 p);
+  // Build's steps: the stretch of one edge from lane s_a on entry_lane to s_b on exit_lane (a lane
+  // change blended in when they differ), and the junction through connection `conn` after it
+  void AppendStretch(const RoadNetwork& net, int entry_lane, int exit_lane, double s_a, double s_b);
+  void AppendJunction(const RoadNetwork& net, int conn);
 
   std::vector<int> edges_;
   std::vector<PathSegment> segments_;
