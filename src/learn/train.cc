@@ -105,9 +105,8 @@ torch::Tensor Loss(const StudentOutput& y, const Batch& x) {
   return loss;
 }
 
-}  // namespace
-
-TrainResult TorchTrain(const TrainOptions& o, const TrainProgress& progress) {
+// the options' ranges; throws InputError naming the flags and their bounds
+void CheckOptions(const TrainOptions& o) {
   if (o.data.empty()) throw InputError("train: give at least one --data folder");
   if (o.out.empty()) throw InputError("train: --out is required (e.g. models/bc.pt)");
   if (o.epochs < 1 || o.batch < 1 || !(o.lr > 0) || o.frame_stride < 1 || o.student.history < 0 ||
@@ -116,33 +115,25 @@ TrainResult TorchTrain(const TrainOptions& o, const TrainProgress& progress) {
     throw InputError("train: --epochs, --batch, --frame-stride, --history-gap must be >= 1, --lr > 0, "
                      "--history >= 0, --val-fraction in [0, 1), --modes in 1.." + std::to_string(kMaxModes));
   }
-  TorchSetThreads(o.threads);
-  torch::manual_seed(o.seed);
-  TrainResult r;
-  const double t0 = Now();
-  const FrameSet d =
-      LoadFrames(o.data, o.max_frames, o.student.width, o.student.height, o.student.bev_aux, o.student.radar,
-                 o.student.tele);
-  r.load_s = Now() - t0;
-  r.episodes = static_cast<int64_t>(d.episode_files.size());
-  r.dataset_mb =
-      (d.images.size() + d.tele.size() + d.bev.size() + 4.0 * (d.speed.size() * 3 + d.waypoints.size())) / 1e6;
+}
 
-  // every k-th episode is held out (k = 1 / val_fraction; at least one episode of two or more)
+// every frame_stride-th frame of each episode, in train or, for every k-th episode, in val
+// (k = 1 / val_fraction; at least one episode of two or more)
+void SplitFrames(const FrameSet& d, const TrainOptions& o, int64_t episodes, std::vector<int64_t>* train,
+                 std::vector<int64_t>* val) {
   const int k = o.val_fraction > 0 ? std::max(2, std::min(static_cast<int>(std::lround(1.0 / o.val_fraction)),
-                                                          static_cast<int>(r.episodes)))
+                                                          static_cast<int>(episodes)))
                                    : 0;
-  std::vector<int64_t> train, val;
   for (int64_t i = 0; i < d.size(); ++i) {
     if ((i - d.first[i]) % o.frame_stride) continue;
-    const bool held = k > 0 && r.episodes >= k && d.episode[i] % k == k - 1;
-    (held ? val : train).push_back(i);
+    const bool held = k > 0 && episodes >= k && d.episode[i] % k == k - 1;
+    (held ? val : train)->push_back(i);
   }
-  if (train.empty()) throw InputError("train: no training frames in " + o.data.front());
-  r.train_samples = static_cast<int64_t>(train.size());
-  r.val_samples = static_cast<int64_t>(val.size());
+}
 
-  StudentConfig config = o.student;
+// a freshly initialised net of `config`, replaced by the --init checkpoint's when given (which must
+// have the same architecture; else InputError)
+StudentNet MakeNet(const TrainOptions& o, const StudentConfig& config) {
   StudentNet net(config);
   if (!o.init.empty()) {
     StudentConfig init;
@@ -155,88 +146,150 @@ TrainResult TorchTrain(const TrainOptions& o, const TrainProgress& progress) {
                        "decoder/radar/tele/modes) than asked");
     }
   }
+  return net;
+}
+
+// what the epochs of one training run share
+struct Trainer {
+  const TrainOptions* o;
+  const FrameSet* d;
+  const StudentConfig* config;
+  StudentNetImpl* net;  // the net being trained
+  torch::optim::AdamW* opt;
+  std::mt19937_64* rng;  // the shuffles
+  double* batch_s;       // [s] accumulates the time assembling batches
+};
+
+// one optimiser step on batch x, its images photometrically augmented; returns the waypoints' L1 [m]
+double Step(const Trainer& t, const Batch& x) {
+  t.opt->zero_grad();
+  // photometric augmentation, a draw a sample: contrast 0.6-1.4, brightness -0.25..0.15, a colour
+  // cast of +-0.05 a channel (the same for every frame of its history); the geometry stays
+  const int64_t n = x.images.size(0);
+  const torch::Tensor gain = torch::empty({n, 1, 1, 1}).uniform_(0.6, 1.4);
+  const torch::Tensor bias = torch::empty({n, 1, 1, 1}).uniform_(-0.25, 0.15) +
+                             torch::empty({n, 3, 1, 1}).uniform_(-0.05, 0.05).repeat({1, t.config->frames(), 1, 1});
+  const torch::Tensor input = StudentNetImpl::Normalise(x.images).mul(gain).add(bias);
+  // the tele sees the same light and air as the front camera
+  const torch::Tensor tele =
+      t.config->tele ? StudentNetImpl::Normalise(x.tele).mul(gain).add(bias.slice(1, 0, 3)) : torch::Tensor();
+  const StudentOutput y = t.net->FromNormalised(input, x.measurements, tele);
+  const torch::Tensor loss = Loss(y, x);
+  loss.backward();
+  t.opt->step();
+  return torch::l1_loss(y.waypoints, x.waypoints).item<double>();
+}
+
+// epoch e (of o.epochs) over the shuffled training frames at its cosine-scheduled learning rate;
+// its train loss and speed
+EpochLog TrainEpoch(const Trainer& t, int e, std::vector<int64_t>* train, const TrainProgress& progress) {
+  const TrainOptions& o = *t.o;
+  const int64_t steps_per_epoch = (static_cast<int64_t>(train->size()) + o.batch - 1) / o.batch;
+  // cosine schedule over the epochs
+  const double lr = o.lr * 0.5 * (1 + std::cos(kPi * (e - 1) / o.epochs));
+  for (auto& g : t.opt->param_groups()) static_cast<torch::optim::AdamWOptions&>(g.options()).lr(lr);
+  std::shuffle(train->begin(), train->end(), *t.rng);
+  t.net->train();
+  double sum = 0;
+  int64_t seen = 0;
+  const double te = Now();
+  for (int64_t s = 0; s < steps_per_epoch; ++s) {
+    const size_t b = static_cast<size_t>(s * o.batch), end = std::min(train->size(), b + o.batch);
+    if (end - b < 2) break;  // batch norm needs two samples
+    const double tb = Now();
+    const Batch x = MakeBatch(*t.d, *t.config, *train, b, end);
+    *t.batch_s += Now() - tb;
+    sum += Step(t, x) * static_cast<double>(end - b);
+    seen += static_cast<int64_t>(end - b);
+    if (progress) progress(e, s + 1, steps_per_epoch, sum / seen);
+  }
+  EpochLog log;
+  log.epoch = e;
+  log.train_loss = sum / std::max<int64_t>(1, seen);
+  log.images_per_s = seen / std::max(1e-9, Now() - te);
+  return log;
+}
+
+// the validation frames' mean waypoint L1 and stop accuracy into log (NaN without frames or stop head)
+void Validate(const Trainer& t, const std::vector<int64_t>& val, EpochLog* log) {
+  t.net->eval();
+  if (val.empty()) {
+    log->val_loss = std::nan("");
+    return;
+  }
+  torch::NoGradGuard no_grad;
+  double vs = 0, stop_right = 0;
+  for (size_t b = 0; b < val.size(); b += 256) {
+    const size_t end = std::min(val.size(), b + 256);
+    const Batch x = MakeBatch(*t.d, *t.config, val, b, end);
+    const StudentOutput y = t.net->forward(x.images, x.measurements, x.tele);
+    vs += torch::l1_loss(y.waypoints, x.waypoints).item<double>() * static_cast<double>(end - b);
+    if (y.stop.defined()) {
+      stop_right += (y.stop.gt(0) == x.stop.gt(0.5)).sum().item<double>();
+    }
+  }
+  log->val_loss = vs / static_cast<double>(val.size());
+  log->val_stop_accuracy = t.config->aux ? stop_right / static_cast<double>(val.size()) : std::nan("");
+}
+
+// the run's facts the checkpoint keeps in its info: data, sizes, options, final losses, time
+void RecordInfo(const TrainOptions& o, const TrainResult& r, int64_t frames, StudentConfig* config) {
+  std::string data;
+  for (const std::string& f : o.data) data += (data.empty() ? "" : ",") + f;
+  config->info["data"] = data;
+  config->info["episodes"] = std::to_string(r.episodes);
+  config->info["frames"] = std::to_string(frames);
+  config->info["train_samples"] = std::to_string(r.train_samples);
+  config->info["val_samples"] = std::to_string(r.val_samples);
+  config->info["epochs"] = std::to_string(o.epochs);
+  config->info["batch"] = std::to_string(o.batch);
+  config->info["lr"] = std::to_string(o.lr);
+  config->info["seed"] = std::to_string(o.seed);
+  config->info["frame_stride"] = std::to_string(o.frame_stride);
+  config->info["init"] = o.init;
+  config->info["train_loss"] = std::to_string(r.epochs.back().train_loss);
+  config->info["val_loss"] = std::to_string(r.epochs.back().val_loss);
+  config->info["val_stop_accuracy"] = std::to_string(r.epochs.back().val_stop_accuracy);
+  config->info["train_s"] = std::to_string(r.train_s);
+}
+
+}  // namespace
+
+TrainResult TorchTrain(const TrainOptions& o, const TrainProgress& progress) {
+  CheckOptions(o);
+  TorchSetThreads(o.threads);
+  torch::manual_seed(o.seed);
+  TrainResult r;
+  const double t0 = Now();
+  const FrameSet d =
+      LoadFrames(o.data, o.max_frames, o.student.width, o.student.height, o.student.bev_aux, o.student.radar,
+                 o.student.tele);
+  r.load_s = Now() - t0;
+  r.episodes = static_cast<int64_t>(d.episode_files.size());
+  r.dataset_mb =
+      (d.images.size() + d.tele.size() + d.bev.size() + 4.0 * (d.speed.size() * 3 + d.waypoints.size())) / 1e6;
+
+  std::vector<int64_t> train, val;
+  SplitFrames(d, o, r.episodes, &train, &val);
+  if (train.empty()) throw InputError("train: no training frames in " + o.data.front());
+  r.train_samples = static_cast<int64_t>(train.size());
+  r.val_samples = static_cast<int64_t>(val.size());
+
+  StudentConfig config = o.student;
+  StudentNet net = MakeNet(o, config);
   torch::optim::AdamW opt(net->parameters(), torch::optim::AdamWOptions(o.lr).weight_decay(1e-4));
   std::mt19937_64 rng(o.seed);
-  const int64_t steps_per_epoch = (r.train_samples + o.batch - 1) / o.batch;
+  const Trainer t{&o, &d, &config, net.get(), &opt, &rng, &r.batch_s};
   const double t1 = Now();
   for (int e = 1; e <= o.epochs; ++e) {
-    // cosine schedule over the epochs
-    const double lr = o.lr * 0.5 * (1 + std::cos(kPi * (e - 1) / o.epochs));
-    for (auto& g : opt.param_groups()) static_cast<torch::optim::AdamWOptions&>(g.options()).lr(lr);
-    std::shuffle(train.begin(), train.end(), rng);
-    net->train();
-    double sum = 0;
-    int64_t seen = 0;
-    const double te = Now();
-    for (int64_t s = 0; s < steps_per_epoch; ++s) {
-      const size_t b = static_cast<size_t>(s * o.batch), end = std::min(train.size(), b + o.batch);
-      if (end - b < 2) break;  // batch norm needs two samples
-      const double tb = Now();
-      const Batch x = MakeBatch(d, config, train, b, end);
-      r.batch_s += Now() - tb;
-      opt.zero_grad();
-      // photometric augmentation, a draw a sample: contrast 0.6-1.4, brightness -0.25..0.15, a colour
-      // cast of +-0.05 a channel (the same for every frame of its history); the geometry stays
-      const int64_t n = x.images.size(0);
-      const torch::Tensor gain = torch::empty({n, 1, 1, 1}).uniform_(0.6, 1.4);
-      const torch::Tensor bias = torch::empty({n, 1, 1, 1}).uniform_(-0.25, 0.15) +
-                                 torch::empty({n, 3, 1, 1}).uniform_(-0.05, 0.05).repeat({1, config.frames(), 1, 1});
-      const torch::Tensor input = StudentNetImpl::Normalise(x.images).mul(gain).add(bias);
-      // the tele sees the same light and air as the front camera
-      const torch::Tensor tele =
-          config.tele ? StudentNetImpl::Normalise(x.tele).mul(gain).add(bias.slice(1, 0, 3)) : torch::Tensor();
-      const StudentOutput y = net->FromNormalised(input, x.measurements, tele);
-      const torch::Tensor loss = Loss(y, x);
-      loss.backward();
-      opt.step();
-      sum += torch::l1_loss(y.waypoints, x.waypoints).item<double>() * static_cast<double>(end - b);
-      seen += static_cast<int64_t>(end - b);
-      if (progress) progress(e, s + 1, steps_per_epoch, sum / seen);
-    }
-    EpochLog log;
-    log.epoch = e;
-    log.train_loss = sum / std::max<int64_t>(1, seen);
-    log.images_per_s = seen / std::max(1e-9, Now() - te);
-    net->eval();
-    if (!val.empty()) {
-      torch::NoGradGuard no_grad;
-      double vs = 0, stop_right = 0;
-      for (size_t b = 0; b < val.size(); b += 256) {
-        const size_t end = std::min(val.size(), b + 256);
-        const Batch x = MakeBatch(d, config, val, b, end);
-        const StudentOutput y = net->forward(x.images, x.measurements, x.tele);
-        vs += torch::l1_loss(y.waypoints, x.waypoints).item<double>() * static_cast<double>(end - b);
-        if (y.stop.defined()) {
-          stop_right += (y.stop.gt(0) == x.stop.gt(0.5)).sum().item<double>();
-        }
-      }
-      log.val_loss = vs / static_cast<double>(val.size());
-      log.val_stop_accuracy = config.aux ? stop_right / static_cast<double>(val.size()) : std::nan("");
-    } else {
-      log.val_loss = std::nan("");
-    }
+    EpochLog log = TrainEpoch(t, e, &train, progress);
+    Validate(t, val, &log);
     log.elapsed_s = Now() - t1;
     r.epochs.push_back(log);
   }
   r.train_s = Now() - t1;
 
-  std::string data;
-  for (const std::string& f : o.data) data += (data.empty() ? "" : ",") + f;
-  config.info["data"] = data;
-  config.info["episodes"] = std::to_string(r.episodes);
-  config.info["frames"] = std::to_string(d.size());
-  config.info["train_samples"] = std::to_string(r.train_samples);
-  config.info["val_samples"] = std::to_string(r.val_samples);
-  config.info["epochs"] = std::to_string(o.epochs);
-  config.info["batch"] = std::to_string(o.batch);
-  config.info["lr"] = std::to_string(o.lr);
-  config.info["seed"] = std::to_string(o.seed);
-  config.info["frame_stride"] = std::to_string(o.frame_stride);
-  config.info["init"] = o.init;
-  config.info["train_loss"] = std::to_string(r.epochs.back().train_loss);
-  config.info["val_loss"] = std::to_string(r.epochs.back().val_loss);
-  config.info["val_stop_accuracy"] = std::to_string(r.epochs.back().val_stop_accuracy);
-  config.info["train_s"] = std::to_string(r.train_s);
+  RecordInfo(o, r, d.size(), &config);
   SaveStudent(net, config, o.out);
   return r;
 }
