@@ -167,8 +167,9 @@ double Step(const Trainer& t, const Batch& x) {
   // cast of +-0.05 a channel (the same for every frame of its history); the geometry stays
   const int64_t n = x.images.size(0);
   const torch::Tensor gain = torch::empty({n, 1, 1, 1}).uniform_(0.6, 1.4);
+  const int64_t frames = t.config->frames();
   const torch::Tensor bias = torch::empty({n, 1, 1, 1}).uniform_(-0.25, 0.15) +
-                             torch::empty({n, 3, 1, 1}).uniform_(-0.05, 0.05).repeat({1, t.config->frames(), 1, 1});
+                             torch::empty({n, 3, 1, 1}).uniform_(-0.05, 0.05).repeat({1, frames, 1, 1});
   const torch::Tensor input = StudentNetImpl::Normalise(x.images).mul(gain).add(bias);
   // the tele sees the same light and air as the front camera
   const torch::Tensor tele =

@@ -150,7 +150,8 @@ bool CrossesRoute(const RoadNetwork& net, const Edge& e, const std::vector<int>&
 // crossings over the polyline (points, points_s): crossing lanes that cross one of the route's edges,
 // each where its shape first meets the polyline, ordered along it
 std::vector<CrossingOnPath> CrossingsOn(const RoadNetwork& net, const std::vector<int>& edges,
-                                        const std::vector<Vec2>& points, const std::vector<double>& points_s) {
+                                        const std::vector<Vec2>& points,
+                                        const std::vector<double>& points_s) {
   const auto& lanes = net.lanes();
   std::vector<CrossingOnPath> crossings;
   for (size_t l = 0; l < lanes.size(); ++l) {

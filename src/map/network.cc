@@ -190,7 +190,8 @@ struct Link {
   char dir, state;
 };
 
-// the raw links keyed by from lane (internal links included); connections naming unknown edges or lanes are skipped
+// the raw links keyed by from lane (internal links included); a connection naming an unknown edge or
+// lane is skipped
 std::vector<std::vector<Link>> ReadLinks(const pugi::xml_node& root, const RoadNetwork& net) {
   std::vector<std::vector<Link>> links(net.lanes().size());
   for (pugi::xml_node c : root.children("connection")) {
@@ -241,7 +242,8 @@ Connection ChainConnection(const std::vector<std::vector<Link>>& links, int from
   return conn;
 }
 
-// whether a car can take connection c (its lanes and internal lanes all allow cars), and its time through them
+// whether a car can take connection c (its lanes and internal lanes all allow cars), and its time
+// through the internal lanes
 bool CarPassage(const std::vector<Lane>& lanes, const Connection& c, double* via_time_s) {
   if (!lanes[c.from_lane].allows_car || !lanes[c.to_lane].allows_car) return false;
   bool via_ok = true;
