@@ -138,12 +138,12 @@ StudentNet MakeNet(const TrainOptions& o, const StudentConfig& config) {
   if (!o.init.empty()) {
     StudentConfig init;
     net = LoadStudentNet(o.init, &init);
-    if (init.history != config.history || init.history_gap != config.history_gap ||
-        init.channels != config.channels || init.speed_input != config.speed_input ||
-        init.bev_aux != config.bev_aux || init.radar != config.radar || init.tele != config.tele ||
-        init.modes != config.modes) {
-      throw InputError(o.init + ": --init checkpoint has another architecture (history/channels/speed input/BEV "
-                       "decoder/radar/tele/modes) than asked");
+    if (init.width != config.width || init.height != config.height || init.history != config.history ||
+        init.history_gap != config.history_gap || init.channels != config.channels ||
+        init.speed_input != config.speed_input || init.bev_aux != config.bev_aux ||
+        init.radar != config.radar || init.tele != config.tele || init.modes != config.modes) {
+      throw InputError(o.init + ": --init checkpoint has another architecture (resolution/history/channels/"
+                       "speed input/BEV decoder/radar/tele/modes) than asked");
     }
   }
   return net;

@@ -293,6 +293,11 @@ TEST_F(Students, TheResolutionOptionSetsTheInputSize) {
   const auto d = RunCli("drive --suite " + Source("scenarios/smoke.yaml") + " --route grid_left --agent student:" +
                         model + " --max-steps 40");
   EXPECT_EQ(d.code, 0) << d.out;
+  // a full-resolution student cannot start from the half-resolution one (it crashed in torch before)
+  const auto init = RunCli("train --data " + (dir_ / "data").string() + " --out " + (dir_ / "f.pt").string() +
+                           " --epochs 1 --batch 16 --channels 8 --frame-stride 3 --init " + model);
+  EXPECT_EQ(init.code, 2) << init.out;
+  EXPECT_NE(init.out.find("--init checkpoint has another architecture (resolution"), std::string::npos) << init.out;
   const auto bad = RunCli("train --data " + (dir_ / "data").string() + " --out " + (dir_ / "q.pt").string() +
                           " --resolution quarter");
   EXPECT_NE(bad.code, 0);
