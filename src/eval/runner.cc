@@ -213,6 +213,13 @@ std::string Hex(uint64_t v) {
   return buf;
 }
 
+// a fingerprint of `parts`: {"hash", "parts"} as JSON text
+std::string FingerprintOf(const nlohmann::json& parts) {
+  Hasher h;
+  h.Add(std::string_view(parts.dump()));
+  return nlohmann::json{{"hash", Hex(h.value())}, {"parts", parts}}.dump();
+}
+
 std::string HashFile(const std::string& path) {
   Hasher h;
   h.Add(std::string_view(ReadFile(path)));
@@ -494,9 +501,7 @@ std::string Fingerprint(const EvalOptions& o, const std::string& suite_file) {
                           {"dt_s", sim::kDefaultDt_s},
                           {"rules", RulesOf(o.rules).name},
                           {"version", ROADSCHOOL_VERSION}};
-  Hasher h;
-  h.Add(std::string_view(parts.dump()));
-  return nlohmann::json{{"hash", Hex(h.value())}, {"parts", parts}}.dump();
+  return FingerprintOf(parts);
 }
 
 std::string FingerprintDifference(const std::string& before, const std::string& now, const std::string& skip) {
@@ -569,12 +574,9 @@ Results MergeResults(const std::vector<std::string>& files) {
       config.erase("shard");
       merged.config_json = config.dump();
       if (!r.fingerprint_json.empty()) {
-        auto f = nlohmann::json::parse(r.fingerprint_json);
-        f["parts"].erase("shard");
-        Hasher h;
-        h.Add(std::string_view(f["parts"].dump()));
-        f["hash"] = Hex(h.value());
-        merged.fingerprint_json = f.dump();
+        nlohmann::json parts = nlohmann::json::parse(r.fingerprint_json).at("parts");
+        parts.erase("shard");
+        merged.fingerprint_json = FingerprintOf(parts);
       }
     } else if (r.suite != merged.suite || r.agent != merged.agent || r.track != merged.track ||
                r.rules != merged.rules) {
