@@ -50,7 +50,7 @@ roadschool_module(traffic SOURCES src/traffic/traffic.cc
                   DEPS roadschool_map PRIVATE_DEPS SUMO::libsumocpp)
 roadschool_module(vehicle SOURCES src/vehicle/physics.cc
                   DEPS roadschool_core PRIVATE_DEPS box2d::box2d)
-roadschool_module(sim SOURCES src/sim/world.cc
+roadschool_module(sim SOURCES src/sim/world.cc src/sim/events.cc
                   DEPS roadschool_map roadschool_traffic roadschool_vehicle)
 roadschool_module(planner SOURCES src/planner/control.cc src/planner/teacher.cc DEPS roadschool_sim)
 roadschool_module(agents SOURCES src/agents/agent.cc src/agents/builtin.cc src/agents/observer.cc src/agents/radar.cc DEPS roadschool_planner roadschool_render)

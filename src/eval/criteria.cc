@@ -24,6 +24,10 @@ constexpr PenaltyTableT Penalties(PenaltyKind min_speed, double min_speed_factor
       {EventType::kRouteDeviation, "route_dev", PenaltyKind::kFailure, 1.0, "Agent deviated from the route"},
       {EventType::kVehicleBlocked, "vehicle_blocked", PenaltyKind::kFailure, 1.0, "Agent got blocked"},
       {EventType::kRouteTimeout, "route_timeout", PenaltyKind::kFailure, 1.0, "Agent timed out"},
+      // the Leaderboard 2.0's PENALTY_VALUE_DICT (YIELD_TO_EMERGENCY_VEHICLE, SCENARIO_TIMEOUT: 0.7); the
+      // Leaderboard 1.0 had no such scenarios, and scores them the same
+      {EventType::kYieldEmergency, "yield_emergency_vehicle_infractions", PenaltyKind::kFactor, 0.70, ""},
+      {EventType::kScenarioTimeout, "scenario_timeouts", PenaltyKind::kFactor, 0.70, ""},
   }};
 }
 
@@ -61,6 +65,7 @@ std::string PyPercent(double v) {
   return t;
 }
 
+constexpr double kTwoWaysBefore_m = 30.0;  // [m] the oncoming lane may be taken this far before a ...TwoWays obstacle
 constexpr double kComfortWindow_s = 1.0;   // 20 steps, as Bench2Drive's 20-frame segments
 constexpr int kSmoothSteps = 7;            // moving-average width of the comfort signals
 constexpr double kMaxLonAccel = 2.40, kMinLonAccel = -4.05, kMaxLatAccel = 4.89;
@@ -172,7 +177,35 @@ Criteria::Criteria(const sim::WorldModel& model, const RuleSet& rules, CriteriaC
   entered_.assign(n, 0);
 }
 
-bool Criteria::OnRouteLanes(Vec2 p) const {
+void Criteria::ScenarioOutcomes(const sim::WorldState& s) {
+  reported_.resize(s.events.size(), 0);
+  for (size_t i = 0; i < s.events.size(); ++i) {
+    const sim::EventStatus& st = s.events[i];
+    if (reported_[i]) continue;
+    if (st.outcome == "failed to yield") {
+      reported_[i] = 1;
+      Emit(EventType::kYieldEmergency, s, st.actors.empty() ? -1 : st.actors.back(), 0.0,
+           "Agent failed to yield to an emergency vehicle");
+    } else if (st.outcome == "scenario timeout") {
+      reported_[i] = 1;
+      Emit(EventType::kScenarioTimeout, s, -1, 0.0,
+           "Agent timed out a scenario (" + model_.events[i].spec.type + ")");
+    }
+  }
+}
+
+bool Criteria::OnRouteLanes(Vec2 p, double route_s) const {
+  // passing an obstacle by the oncoming lane is allowed, as the Leaderboard 2.0's ...TwoWays
+  // scenarios switch the wrong-direction test off (SwitchWrongDirectionTest(False)) until past it
+  for (const sim::PlannedEvent& e : model_.events) {
+    if (!e.two_ways || route_s < e.at_m - kTwoWaysBefore_m || route_s > e.end_m) continue;
+    for (int l : model_.net->edges()[model_.net->lanes()[e.side_lane].edge].lanes) {
+      double d;
+      const map::Lane& lane = model_.net->lanes()[l];
+      const double ls = lane.Project(p, &d);
+      if (lane.allows_car && d <= 0.5 * lane.width_m + 0.1 && ls > 0.0 && ls < lane.shape_s.back()) return true;
+    }
+  }
   const auto& lanes = model_.net->lanes();
   for (int l : route_lanes_) {
     double d;
@@ -284,10 +317,12 @@ void Criteria::Update(const sim::WorldState& s) {
     }
   }
 
+  ScenarioOutcomes(s);
+
   // distance outside the route's lanes
   const double ds = Norm(pos - prev_pos_);
   driven_m_ += ds;
-  if (ds > 0.0 && !OnRouteLanes(pos)) outside_m_ += ds;
+  if (ds > 0.0 && !OnRouteLanes(pos, s.route_s_m)) outside_m_ += ds;
 
   // minimum speed (MinimumSpeedRouteTest): a checkpoint each 1/N of the route, then the
   // ego's mean speed against the mean speed of every background vehicle, over the steps with any

@@ -52,6 +52,20 @@ bool Penalised(EventType t) {
   return k == PenaltyKind::kFactor;
 }
 
+json ScenariosJson(const RouteRecord& r) {
+  json out = json::array();
+  for (const ScenarioRecord& e : r.scenarios) {
+    out.push_back({{"type", e.type},
+                   {"at_m", Round(e.at_m, kRound)},
+                   {"trigger_m", Round(e.trigger_m, kRound)},
+                   {"triggered", e.triggered},
+                   {"triggered_s", Round(e.triggered_s, kRound)},
+                   {"placed", e.placed},
+                   {"outcome", e.outcome}});
+  }
+  return out;
+}
+
 json RecordJson(const RouteRecord& r) {
   json infractions = json::object();
   for (const auto& k : InfractionKeys()) infractions[k] = json::array();
@@ -67,7 +81,8 @@ json RecordJson(const RouteRecord& r) {
   json j = {
       {"index", r.index},
       {"route_id", r.route_id},
-      {"scenario_name", r.route_name},
+      // CARLA's scenario type for tools that group by it (Bench2Drive's abilities); without events, the route
+      {"scenario_name", r.scenarios.empty() ? r.route_name : r.scenarios.front().type},
       {"weather_id", r.weather},
       {"save_name", r.route_name + "_rep" + std::to_string(r.repetition)},
       {"town_name", r.town},
@@ -101,7 +116,8 @@ json RecordJson(const RouteRecord& r) {
         {"steps", r.steps},
         {"run_log", r.run_log},
         {"video", r.video},
-        {"events", events}}}};
+        {"events", events},
+        {"scenarios", ScenariosJson(r)}}}};
   if (!r.failure_message.empty()) j["roadschool"]["failure_message"] = r.failure_message;
   return j;
 }
@@ -153,6 +169,21 @@ void ReadEvents(const RecordReader& in, const json& events, RouteRecord* r) {
   }
 }
 
+void ReadScenarios(const RecordReader& in, const json& list, RouteRecord* r) {
+  if (!list.is_array()) throw InputError(in.source + ": roadschool.scenarios is not a list");
+  for (const json& e : list) {
+    ScenarioRecord sc;
+    sc.type = e.at("type").get<std::string>();
+    sc.at_m = in.Num(e, "at_m", 0.0, kMaxLength_m, "scenarios[].");
+    sc.trigger_m = in.Num(e, "trigger_m", -kMaxLength_m, kMaxLength_m, "scenarios[].");
+    sc.triggered = e.at("triggered").get<bool>();
+    sc.triggered_s = in.Num(e, "triggered_s", -1.0, kMaxDuration_s, "scenarios[].");
+    sc.placed = e.at("placed").get<bool>();
+    sc.outcome = e.at("outcome").get<std::string>();
+    r->scenarios.push_back(std::move(sc));
+  }
+}
+
 RouteRecord RecordOf(const json& j, const std::string& source) {
   RouteRecord r;
   RecordReader in{source};
@@ -194,6 +225,7 @@ RouteRecord RecordOf(const json& j, const std::string& source) {
     r.video = x.value("video", "");
     r.failure_message = x.value("failure_message", "");
     ReadEvents(in, x.at("events"), &r);
+    if (x.contains("scenarios")) ReadScenarios(in, x.at("scenarios"), &r);
   } catch (const json::exception& e) {
     throw InputError(source + ": not a roadschool route record (" + e.what() + ")");
   }
@@ -255,6 +287,25 @@ std::string MetricInfoJson(const std::vector<MotionSample>& motion) {
     };
   }
   return out.dump();
+}
+
+std::vector<ScenarioRecord> ScenarioRecords(const sim::WorldModel& model, const std::vector<sim::EventStatus>& status) {
+  std::vector<ScenarioRecord> out;
+  for (size_t i = 0; i < model.events.size(); ++i) {
+    const sim::PlannedEvent& e = model.events[i];
+    ScenarioRecord sc;
+    sc.type = e.spec.type;
+    sc.at_m = e.at_m;
+    sc.trigger_m = e.trigger_time_s >= 0.0 ? -1.0 : e.trigger_m;
+    if (i < status.size()) {
+      sc.triggered = status[i].triggered;
+      sc.triggered_s = status[i].triggered_s;
+      sc.placed = status[i].placed;
+      sc.outcome = status[i].outcome;
+    }
+    out.push_back(std::move(sc));
+  }
+  return out;
 }
 
 void Finalize(RouteRecord* r, const std::string& failure_message) {

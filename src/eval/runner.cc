@@ -88,6 +88,7 @@ RouteRecord RunRoute(const io::Suite& suite, const RouteRun& run, const agents::
   r.seed = spec.seed;
   r.run_log = run.run_log;
   r.video = run.video;
+  r.scenarios = ScenarioRecords(model, {});
 
   std::unique_ptr<agents::Agent> agent;
   try {
@@ -98,6 +99,7 @@ RouteRecord RunRoute(const io::Suite& suite, const RouteRun& run, const agents::
     RouteRecord failed = FailedRecord(r.index, r.route_id, r.route_name, r.repetition, r.town, r.weather,
                                       r.route_length_m, "Agent couldn't be set up", wall.Seconds());
     failed.seed = r.seed;
+    failed.scenarios = r.scenarios;
     failed.failure_message = e.what();
     return failed;
   }
@@ -156,6 +158,7 @@ RouteRecord RunRoute(const io::Suite& suite, const RouteRun& run, const agents::
     WriteFileAtomic((dir / "metric_info.json").string(), MetricInfoJson(criteria.motion()));
   }
   r.events = criteria.events();
+  r.scenarios = ScenarioRecords(model, s.events);
   r.scores = ScoreRoute(r.events,
                         failure.empty() ? criteria.route_completion() : std::min(99.999, criteria.route_completion()),
                         rules);
@@ -424,6 +427,7 @@ RouteRecord RecordOfEnd(const EvalRun& run, const RouteRun& r, const TaskEnd& en
   RouteRecord rec = FailedRecord(r.index, RouteId(r.route_index, r.repetition), spec.id, r.repetition, spec.map,
                                  spec.condition, m.path.length_m(), "Simulation crashed", end.wall_s);
   rec.seed = spec.seed + static_cast<uint64_t>(r.repetition);
+  rec.scenarios = ScenarioRecords(m, {});
   rec.failure_message = end.ok() ? "the worker process ended without writing its record"
                                  : "worker process: " + end.Describe();
   return rec;

@@ -223,6 +223,50 @@ void ParseSetting(const Ctx& ctx, const std::string& key, const YAML::Node& v, s
   }
 }
 
+// one scenario event of a route: its type, where, its trigger, and the keys its type takes
+sim::ScenarioEvent ParseEvent(const Ctx& ctx, const YAML::Node& n, const std::string& where) {
+  ctx.CheckKeys(n, where, {"type", "at", "trigger", "side", "speed", "decel", "distance", "gap", "duration"});
+  sim::ScenarioEvent e;
+  e.source = ctx.At(n) + ": " + where;
+  if (!n["type"]) ctx.Fail(n, where + ": missing key 'type' (roadschool suites --events lists the types)");
+  e.type = ctx.Str(n["type"], where + ".type");
+  const sim::ScenarioType* type = sim::FindScenarioType(e.type);
+  if (!type) {
+    std::string list;
+    for (const auto& t : sim::ScenarioTypes()) list += (list.empty() ? "" : ", ") + std::string(t.name);
+    ctx.Fail(n["type"], where + ".type: unknown event type '" + Shown(e.type) + "' (one of: " + list + ")");
+  }
+  if (!n["at"]) ctx.Fail(n, where + ": missing key 'at' (metres along the route where it happens)");
+  e.at_m = ctx.Num(n["at"], where + ".at", 0.0, kMaxCoordinate_m, "metres along the route, >= 0");
+  // the keys beyond type, at and trigger that this type takes
+  const std::string takes = std::string(" ") + type->keys + " ";
+  for (const char* key : {"side", "speed", "decel", "distance", "gap", "duration"}) {
+    if (n[key] && takes.find(std::string(" ") + key + " ") == std::string::npos) {
+      ctx.Fail(n[key], where + "." + key + ": " + e.type + " takes no '" + key + "' (it takes: " +
+                           (std::string(type->keys).empty() ? std::string("type, at, trigger") : "type, at, trigger, " + std::string(type->keys)) + ")");
+    }
+  }
+  if (n["side"]) e.side = ctx.OneOf(n["side"], where + ".side", {"left", "right"});
+  if (n["speed"]) e.speed_mps = ctx.Num(n["speed"], where + ".speed", 0.1, 70.0, "in [0.1, 70] m/s");
+  if (n["decel"]) e.decel_mps2 = ctx.Num(n["decel"], where + ".decel", 0.5, 12.0, "in [0.5, 12] m/s^2");
+  if (n["distance"]) e.distance_m = ctx.Num(n["distance"], where + ".distance", 1.0, 500.0, "in [1, 500] m");
+  if (n["gap"]) e.gap_m = ctx.Num(n["gap"], where + ".gap", 0.5, 100.0, "in [0.5, 100] m");
+  if (n["duration"]) e.duration_s = ctx.Num(n["duration"], where + ".duration", 0.0, 3600.0, "in [0, 3600] s");
+  if (n["trigger"]) {
+    const YAML::Node t = n["trigger"];
+    ctx.CheckKeys(t, where + ".trigger", {"route_m", "time_s"});
+    if (t["route_m"] && t["time_s"]) ctx.Fail(t, where + ".trigger: give route_m or time_s, not both");
+    if (t["route_m"]) {
+      e.trigger_route_m = ctx.Num(t["route_m"], where + ".trigger.route_m", 0.0, kMaxCoordinate_m, "metres along the route, >= 0");
+    } else if (t["time_s"]) {
+      e.trigger_time_s = ctx.Num(t["time_s"], where + ".trigger.time_s", 0.0, sim::kMaxTimeLimit_s, "simulated seconds in [0, 86400]");
+    } else {
+      ctx.Fail(t, where + ".trigger: needs route_m (metres along the route) or time_s (simulated seconds)");
+    }
+  }
+  return e;
+}
+
 // a route id names files (run logs, records, episodes): a plain file name, never a path
 void CheckRouteId(const Ctx& ctx, const YAML::Node& n, const std::string& id) {
   const char* rule = "letters, digits, '_', '-' and '.', not starting with '.', at most 100 characters";
@@ -329,7 +373,7 @@ Suite ParseSuite(const std::string& path) {
   std::set<std::string> ids;
   for (const auto& rn : routes) {
     ctx.CheckKeys(rn, "route", {"id", "map", "start", "end", "waypoints", "traffic", "pedestrians",
-                                "seed", "condition", "time_limit"});
+                                "seed", "condition", "time_limit", "events"});
     sim::RouteSpec r = defaults;
     r.source = ctx.At(rn);
     if (!rn["id"]) ctx.Fail(rn, "route: missing key 'id'");
@@ -344,6 +388,12 @@ Suite ParseSuite(const std::string& path) {
     if (rn["waypoints"]) {
       if (!rn["waypoints"].IsSequence()) ctx.Fail(rn["waypoints"], "waypoints: expected a list");
       for (const auto& w : rn["waypoints"]) r.waypoints.push_back(ParsePlace(ctx, w, "waypoints[]"));
+    }
+    if (rn["events"]) {
+      if (!rn["events"].IsSequence()) ctx.Fail(rn["events"], "events: expected a list of events");
+      for (size_t k = 0; k < rn["events"].size(); ++k) {
+        r.events.push_back(ParseEvent(ctx, rn["events"][k], "events[" + std::to_string(k) + "]"));
+      }
     }
     if (r.map.empty()) ctx.Fail(rn, "route " + r.id + ": missing key 'map' (here or in defaults)");
     const YAML::Node map_node = rn["map"] ? rn["map"] : root["defaults"]["map"];

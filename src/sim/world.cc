@@ -132,6 +132,7 @@ WorldModel BuildWorldModel(const RouteSpec& route, std::shared_ptr<const map::Ro
     throw InputError(route.source + ": " + e.what());
   }
   for (int e : edges) m.route_edges.push_back(net->edges()[e].id);
+  m.events = PlanEvents(route.events, *net, m.path);
 
   double heading;
   const Vec2 start = m.path.PointAt(0.0, &heading);
@@ -181,6 +182,8 @@ Simulation::Simulation(const WorldModel& model) : model_(model) {
   ego.length_m = model.vehicle.length_m;
   ego.width_m = model.vehicle.width_m;
   traffic_->AddEgo(ego);
+  events_ = std::make_unique<EventDirector>(model, *traffic_);
+  state_.events.resize(model.events.size());
   physics_ = std::make_unique<vehicle::PhysicsWorld>(model.vehicle, model.start_pose,
                                                      model.start_speed_mps);
   state_.ego = physics_->ego();
@@ -215,10 +218,13 @@ void Simulation::Step(Driver& driver) {
     timer.Reset();
   };
 
-  // 1. sumo: background traffic, pedestrians and lights advance one dt
+  // 1. sumo: the scenario events command their actors; background traffic, pedestrians and
+  // lights advance one dt
+  events_->Update(s, &s.events);
   traffic_->Step();
   lap(kPhaseSumo);
   traffic_->ReadActors(&s.actors);
+  events_->AddProps(&s.actors);
   traffic_->ReadLights(&s.lights);
   s.time_s = static_cast<double>(s.step + 1) * model_.dt_s;
   lap(kPhaseRead);

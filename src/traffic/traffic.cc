@@ -15,7 +15,8 @@ namespace {
 constexpr const char* kEgoId = "ego";
 constexpr const char* kEgoType = "roadschool_ego";
 constexpr double kEgoMatchRadius_m = 5.0;  // SUMO maps the ego to lanes this close (default 100 m is slow)
-constexpr int kMaxInsertPerStep = 2;  // top-ups per step, so insertion queues stay short
+constexpr int kMaxInsertPerStep = 2;
+constexpr double kMaxEventWait_s = 1e6;  // an event's pedestrian waits until moved  // top-ups per step, so insertion queues stay short
 
 // background vehicle types: footprint and share of the fleet
 struct FleetType {
@@ -25,6 +26,11 @@ struct FleetType {
 constexpr FleetType kFleet[] = {
     {"rs_compact", 4.0, 1.75, 0.30}, {"rs_sedan", 4.7, 1.85, 0.35}, {"rs_suv", 4.9, 2.0, 0.20},
     {"rs_van", 5.5, 2.05, 0.10},     {"rs_truck", 7.5, 2.4, 0.05},
+};
+
+// the vehicles scenario events bring, by EventVehicle::kind
+constexpr FleetType kEventFleet[] = {
+    {"rs_police", 4.9, 2.0, 0.0}, {"rs_ambulance", 6.0, 2.2, 0.0}, {"rs_roadworks", 4.0, 2.2, 0.0},
 };
 
 std::string Num(double v) {
@@ -59,8 +65,24 @@ struct TrafficSim::Impl {
     ActorHandle handle;
     double length_m, width_m;
     int lane = -1;  // last lane SUMO reported
+    ActorRole role = ActorRole::kTraffic;
+    double placed_speed_mps = -1.0;  // >= 0: placed by an event this step, reported at this speed
   };
   std::unordered_map<std::string, Known> known;
+  // event actors: handle -> SUMO id, and whether a person
+  struct EventActor {
+    std::string id;
+    bool person = false;
+    bool gone = false;
+  };
+  std::unordered_map<ActorHandle, EventActor> event_actors;
+  std::unordered_map<std::string, std::string> forced_programs;  // light -> its own program id
+
+  const EventActor& Event(ActorHandle h) const {
+    auto it = event_actors.find(h);
+    if (it == event_actors.end()) throw std::logic_error("no event actor " + std::to_string(h));
+    return it->second;
+  }
   ActorHandle next_handle = 0;
   std::vector<std::string> light_ids;
 
@@ -174,6 +196,12 @@ TrafficSim::TrafficSim(const TrafficConfig& config, const map::RoadNetwork& net)
     libsumo::VehicleType::setLength(t.id, t.length_m);
     libsumo::VehicleType::setWidth(t.id, t.width_m);
   }
+  for (const FleetType& t : kEventFleet) {
+    libsumo::VehicleType::copy("DEFAULT_VEHTYPE", t.id);
+    libsumo::VehicleType::setLength(t.id, t.length_m);
+    libsumo::VehicleType::setWidth(t.id, t.width_m);
+  }
+  libsumo::VehicleType::setVehicleClass("rs_ambulance", "emergency");
 
   // demand edges
   const auto& edges = net.edges();
@@ -261,6 +289,112 @@ void TrafficSim::AddStoppedVehicle(const std::string& edge, int lane_index, doub
   libsumo::Route::add("r" + id, {edge});
   libsumo::Vehicle::add(id, "r" + id, kFleet[1].id, "now", std::to_string(lane_index), Num(front_s_m), "0");
   libsumo::Vehicle::setStop(id, edge, front_s_m, lane_index, duration_s);
+  m.Lookup(id, false).role = ActorRole::kObstacle;
+}
+
+ActorHandle TrafficSim::AddEventVehicle(const EventVehicle& v) {
+  Impl& m = *impl_;
+  const std::string id = "e" + std::to_string(m.next_vehicle++);
+  const char* type = v.kind == "police"      ? "rs_police"
+                     : v.kind == "ambulance" ? "rs_ambulance"
+                     : v.kind == "roadworks" ? "rs_roadworks"
+                                             : kFleet[1].id;
+  libsumo::Route::add("r" + id, v.edges);
+  libsumo::Vehicle::add(id, "r" + id, type, "now", std::to_string(v.lane_index), Num(v.front_s_m),
+                        Num(std::max(0.0, v.speed_mps)));
+  if (v.stand_s >= 0.0) libsumo::Vehicle::setStop(id, v.edges.front(), v.front_s_m, v.lane_index, v.stand_s);
+  // bits 0-2 (safe speed, accel, decel bounds) kept; right of way and red lights ignored
+  if (v.ignore_signals) libsumo::Vehicle::setSpeedMode(id, 7);
+  if (v.speed_factor != 1.0) libsumo::Vehicle::setSpeedFactor(id, v.speed_factor);
+  Impl::Known& k = m.Lookup(id, false);
+  k.role = v.role;
+  m.event_actors[k.handle] = {id, false, false};
+  return k.handle;
+}
+
+ActorHandle TrafficSim::AddEventPedestrian(const std::string& edge, double pos_m) {
+  Impl& m = *impl_;
+  const std::string id = "q" + std::to_string(m.next_person++);
+  libsumo::Person::add(id, edge, pos_m);
+  libsumo::Person::appendWaitingStage(id, kMaxEventWait_s);
+  ++m.persons_alive;
+  Impl::Known& k = m.Lookup(id, true);
+  k.role = ActorRole::kScenario;
+  m.event_actors[k.handle] = {id, true, false};
+  return k.handle;
+}
+
+ActorHandle TrafficSim::ReserveHandle() { return impl_->next_handle++; }
+
+bool TrafficSim::is_present(ActorHandle h) const {
+  const Impl::EventActor& e = impl_->Event(h);
+  if (e.gone) return false;
+  try {
+    return e.person ? !libsumo::Person::getRoadID(e.id).empty() : !libsumo::Vehicle::getRoadID(e.id).empty();
+  } catch (const libsumo::TraCIException&) {
+    return false;
+  }
+}
+
+void TrafficSim::BrakeEventVehicle(ActorHandle h, double decel_mps2) {
+  const std::string& id = impl_->Event(h).id;
+  // the brake is ours, not the car-following model's: its bound is the deceleration asked for
+  libsumo::Vehicle::setDecel(id, decel_mps2);
+  libsumo::Vehicle::setEmergencyDecel(id, std::max(decel_mps2, libsumo::Vehicle::getEmergencyDecel(id)));
+  libsumo::Vehicle::setSpeed(id, 0.0);
+}
+
+void TrafficSim::ReleaseEventVehicle(ActorHandle h) {
+  const std::string& id = impl_->Event(h).id;
+  libsumo::Vehicle::setSpeed(id, -1.0);
+  try {
+    libsumo::Vehicle::resume(id);
+  } catch (const libsumo::TraCIException&) {
+    // not stopped: nothing to resume
+  }
+}
+
+void TrafficSim::PlaceEventActor(ActorHandle h, const Pose2& centre, double speed_mps) {
+  Impl& m = *impl_;
+  const Impl::EventActor& e = m.Event(h);
+  Impl::Known& k = m.known.at(e.id);
+  const Vec2 front = centre.ToWorld({0.5 * k.length_m, 0.0});
+  if (e.person) {
+    libsumo::Person::moveToXY(e.id, "", front.x, front.y, YawToCompassDeg(centre.yaw_rad), 2, kEgoMatchRadius_m);
+  } else {
+    libsumo::Vehicle::moveToXY(e.id, "", -1, front.x, front.y, YawToCompassDeg(centre.yaw_rad), 2,
+                               kEgoMatchRadius_m);
+  }
+  k.placed_speed_mps = speed_mps;
+}
+
+void TrafficSim::RemoveEventActor(ActorHandle h) {
+  Impl& m = *impl_;
+  Impl::EventActor& e = m.event_actors.at(h);
+  if (e.gone) return;
+  try {
+    if (e.person) {
+      libsumo::Person::remove(e.id);
+    } else {
+      libsumo::Vehicle::remove(e.id);
+    }
+  } catch (const libsumo::TraCIException&) {
+  }
+  e.gone = true;
+}
+
+void TrafficSim::ForceSignal(const std::string& tl, const std::string& letters) {
+  Impl& m = *impl_;
+  if (!m.forced_programs.count(tl)) m.forced_programs[tl] = libsumo::TrafficLight::getProgram(tl);
+  libsumo::TrafficLight::setRedYellowGreenState(tl, letters);
+}
+
+void TrafficSim::RestoreSignal(const std::string& tl) {
+  Impl& m = *impl_;
+  auto it = m.forced_programs.find(tl);
+  if (it == m.forced_programs.end()) return;
+  libsumo::TrafficLight::setProgram(tl, it->second);
+  m.forced_programs.erase(it);
 }
 
 void TrafficSim::AddStandingPedestrian(const std::string& edge, double pos_m, double duration_s) {
@@ -339,6 +473,9 @@ void TrafficSim::ReadActors(std::vector<Actor>* out) {
     }
     a.lane = k.lane;
     a.z_m = front.z;
+    a.role = k.role;
+    // placed by an event this step: SUMO's speed of a moved actor is not its own
+    if (k.placed_speed_mps >= 0.0) a.speed_mps = k.placed_speed_mps, k.placed_speed_mps = -1.0;
     out->push_back(a);
   };
   for (const std::string& id : libsumo::Vehicle::getIDList()) {

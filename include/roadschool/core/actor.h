@@ -19,6 +19,22 @@ inline const char* ActorKindName(ActorKind k) {
   }
 }
 
+/// What an actor is there for (privileged knowledge: the teacher reads it, students never do).
+enum class ActorRole : uint8_t {
+  kTraffic = 0,    // background traffic and pedestrians, driven by SUMO
+  kObstacle = 1,   // stands for the whole run: a parked car, an accident, roadworks (may be driven round)
+  kScenario = 2,   // a scenario event's actor that misbehaves (cuts in, brakes hard, runs a red, steps out)
+  kEmergency = 3,  // an emergency vehicle with its siren on: make room for it
+};
+inline const char* ActorRoleName(ActorRole r) {
+  switch (r) {
+    case ActorRole::kObstacle: return "obstacle";
+    case ActorRole::kScenario: return "scenario";
+    case ActorRole::kEmergency: return "emergency";
+    default: return "traffic";
+  }
+}
+
 /// A stable small-integer id for an actor, given in order of first appearance.
 using ActorHandle = int64_t;
 
@@ -32,6 +48,7 @@ struct Actor {
   double width_m = 0.0;     // [m] footprint, across
   int lane = -1;            // index into the map's lanes (as SUMO places it), -1 off any lane
   double z_m = 0.0;         // [m] elevation (on a bridge), as SUMO places it
+  ActorRole role = ActorRole::kTraffic;
 };
 
 /// Things farther apart in height than this do not meet (a bridge and the road under it). [m]

@@ -24,6 +24,8 @@ enum class EventType {
   kRouteDeviation,       // route_dev (fails the route)
   kVehicleBlocked,       // vehicle_blocked (fails the route)
   kRouteTimeout,         // route_timeout (fails the route)
+  kYieldEmergency,       // yield_emergency_vehicle_infractions (YieldToEmergencyVehicle's test)
+  kScenarioTimeout,      // scenario_timeouts (an event the ego did not get past in time)
   kCount
 };
 
@@ -147,13 +149,16 @@ class Criteria {
 
  private:
   void Emit(EventType type, const sim::WorldState& s, ActorHandle actor, double value, std::string message);
+  /// The scenario events' own tests: an emergency vehicle not let by, an event not got past.
+  void ScenarioOutcomes(const sim::WorldState& s);
   void MinSpeedCheckpoint(const sim::WorldState& s);
-  bool OnRouteLanes(Vec2 p) const;
+  bool OnRouteLanes(Vec2 p, double route_s) const;
   Light LightAt(const map::JunctionEntry& j, const sim::WorldState& s) const;
 
   const sim::WorldModel& model_;
   const RuleSet& rules_;
   CriteriaConfig config_;
+  std::vector<char> reported_;  // per scenario event: its outcome is an event already
   std::vector<Event> events_;
   size_t new_begin_ = 0;
   std::vector<int> route_lanes_;    // car lanes of the route's edges and junctions

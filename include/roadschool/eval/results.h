@@ -15,6 +15,21 @@
 
 namespace roadschool::eval {
 
+/// What became of one scenario event of a route (sim::EventStatus, with its place).
+struct ScenarioRecord {
+  std::string type;            // the CARLA Leaderboard 2.0 scenario type
+  double at_m = 0.0;           // [m] along the route
+  double trigger_m = 0.0;      // [m] along the route (or < 0 when triggered on time)
+  bool triggered = false;
+  double triggered_s = -1.0;   // [s] simulated
+  bool placed = false;         // its actors were in the simulation
+  std::string outcome;         // the event's own verdict ("made room", "failed to yield", ...)
+};
+
+/// The records' scenario events from a model and what the run made of them (`status` may be
+/// empty: a route that never ran).
+std::vector<ScenarioRecord> ScenarioRecords(const sim::WorldModel& model, const std::vector<sim::EventStatus>& status);
+
 struct RouteRecord {
   int index = -1;               // position in the run: route index x repetitions + repetition
   std::string route_id;         // CARLA's form: "RouteScenario_<route index>_rep<repetition>"
@@ -40,6 +55,7 @@ struct RouteRecord {
   std::string video;               // path of its video, if recorded
   int64_t steps = 0;
   std::string failure_message;     // why a route crashed or could not start (the exception, the signal), or ""
+  std::vector<ScenarioRecord> scenarios;  // the route's events; scenario_name is the first's type
 };
 
 /// Fills status, success and infractions per km from events and scores.

@@ -44,6 +44,33 @@ double PedestriansPerSidewalkKm(const std::string& density);
 inline constexpr const char* kConditions[] = {"clear_noon", "clear_morning", "cloudy", "sunset",
                                               "wet_sunset", "night", "fog", "rain"};
 
+/// A scenario event a route meets (docs/suites.md lists every type and key). Types are the
+/// CARLA Leaderboard 2.0's scenario types, so that tools grouping by them (Bench2Drive's
+/// abilities) work on our results. Events trigger on the ego's distance along its route or on
+/// simulated time, never on wall-clock time.
+struct ScenarioEvent {
+  std::string type;              // a CARLA Leaderboard 2.0 scenario type (ScenarioTypes())
+  double at_m = -1.0;            // [m] along the route: where it happens (the obstacle, the brake, the junction)
+  double trigger_route_m = -1.0; // [m] along the route: the ego's front passing here starts it (< 0: the type's default)
+  double trigger_time_s = -1.0;  // [s] simulated time that starts it instead (< 0: not by time)
+  std::string side;              // "left" | "right" where the type has a side ("": its default)
+  double speed_mps = -1.0;       // [m/s] the event actor's speed (< 0: the type's default)
+  double decel_mps2 = -1.0;      // [m/s^2] HardBreakRoute's deceleration (< 0: default)
+  double distance_m = -1.0;      // [m] how far from the ego the actor starts (< 0: the type's default)
+  double gap_m = -1.0;           // [m] a cut-in's gap ahead of the ego's front (< 0: default)
+  double duration_s = -1.0;      // [s] how long the actor stands / the brake holds (< 0: default)
+  std::string source;            // "file:line: events[i]" where it is given, for messages
+};
+
+/// What every event type is, in one table (sim/events.cc): its name and the keys it takes.
+struct ScenarioType {
+  const char* name;
+  const char* summary;  // what happens, one line
+  const char* keys;     // the keys it takes besides type, at and trigger, space-separated
+};
+const std::vector<ScenarioType>& ScenarioTypes();
+const ScenarioType* FindScenarioType(const std::string& name);
+
 struct RouteSpec {
   std::string id;
   std::string map;           // map name (maps/) or a path to a .net.xml
@@ -58,6 +85,7 @@ struct RouteSpec {
   uint64_t seed = 1;
   std::string condition = "clear_noon";  // visual condition, for the renderer
   TimeLimit time_limit;
+  std::vector<ScenarioEvent> events;  // scenario events, in the order given
   std::string source;  // "file:line" where the route is defined, for messages
 };
 

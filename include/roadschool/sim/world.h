@@ -13,6 +13,7 @@
 #include "roadschool/core/actor.h"
 #include "roadschool/map/lane_path.h"
 #include "roadschool/map/network.h"
+#include "roadschool/sim/events.h"
 #include "roadschool/sim/scenario.h"
 #include "roadschool/traffic/traffic.h"
 #include "roadschool/vehicle/physics.h"
@@ -42,6 +43,7 @@ struct WorldModel {
   double far_from_route_m = 15.0;      // [m] progress made this far off counts ...
   double far_from_route_fraction = 0.30;  // ... and more than this share of the route ends it
   double blocked_limit_s = 180.0;      // [s] below 0.1 m/s this long ends it
+  std::vector<PlannedEvent> events;    // the route's scenario events, placed on its lanes
 };
 
 /// [s] the longest the route may take: time_limit_s, or with a growing timeout its value at the
@@ -86,6 +88,7 @@ struct WorldState {
   double time_limit_s = 0.0;            // [s] the route timeout now (it may grow with progress)
   double far_progress_m = 0.0;          // [m] progress made farther than far_from_route_m off
   int collisions = 0;                   // contact episodes so far
+  std::vector<EventStatus> events;      // per model event: triggered, placed, outcome
   EndReason end = EndReason::kRunning;
   std::array<double, kPhaseCount> phase_s{};  // [s] wall time spent in each phase, cumulative
 };
@@ -129,6 +132,7 @@ class Simulation {
   WorldState state_;
   std::unique_ptr<traffic::TrafficSim> traffic_;
   std::unique_ptr<vehicle::PhysicsWorld> physics_;
+  std::unique_ptr<EventDirector> events_;
   const std::string* edge_hint_ = nullptr;  // for SUMO's moveToXY: "" on flat networks
 };
 

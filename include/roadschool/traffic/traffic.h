@@ -47,6 +47,19 @@ struct EgoSpec {
   double width_m = 1.9;            // [m]
 };
 
+/// A vehicle a scenario event puts into the traffic (sim/events.cc says where and why).
+struct EventVehicle {
+  std::vector<std::string> edges;  // its route, from the edge it starts on
+  int lane_index = 0;              // lane index on the first edge
+  double front_s_m = 0.0;          // [m] front bumper position on that lane
+  double speed_mps = 0.0;          // [m/s] at insertion
+  std::string kind = "sedan";      // sedan | police | ambulance | roadworks (footprint and type)
+  ActorRole role = ActorRole::kScenario;
+  double stand_s = -1.0;           // >= 0: stands where it is inserted this long (a parked car)
+  bool ignore_signals = false;     // drives through red lights and yield lines (still keeps its gap)
+  double speed_factor = 1.0;       // of the lane's limit
+};
+
 /// SUMO's signal letter of one link (SUMO 1.15's LinkState: r u y Y g G s o O) as a Light;
 /// false for any other character. The one decoder of SUMO's letters: TrafficSim::ReadLights
 /// and the run-log reader call it.
@@ -77,6 +90,31 @@ class TrafficSim {
 
   /// Adds a pedestrian standing on a sidewalk edge at `pos_m` for `duration_s`.
   void AddStandingPedestrian(const std::string& edge, double pos_m, double duration_s);
+
+  // ---- scenario events' actors (sim/events.cc drives them; each call is one libsumo command)
+  /// Adds an event's vehicle; SUMO inserts it at the next step (is_present says when it is in).
+  /// Returns its handle, the one ReadActors will report.
+  ActorHandle AddEventVehicle(const EventVehicle& v);
+  /// Adds an event's pedestrian standing on a sidewalk edge at `pos_m`, until moved.
+  ActorHandle AddEventPedestrian(const std::string& edge, double pos_m);
+  /// A handle for an actor that is not SUMO's (a prop an event draws), unique among SUMO's.
+  ActorHandle ReserveHandle();
+  /// Whether an event actor is in the simulation now (inserted, not yet gone).
+  bool is_present(ActorHandle h) const;
+  /// Brakes an event vehicle to a standstill at `decel_mps2`; it stands until released.
+  void BrakeEventVehicle(ActorHandle h, double decel_mps2);
+  /// A standing event vehicle (stand_s) drives off now.
+  void ReleaseEventVehicle(ActorHandle h);
+  /// Places an event actor at this footprint-centre pose this step (a cut-in's swerve, a
+  /// pedestrian stepping out), reported at `speed_mps` along `yaw`. SUMO drives a vehicle on from
+  /// where it was last placed once this is no longer called.
+  void PlaceEventActor(ActorHandle h, const Pose2& centre, double speed_mps);
+  /// Takes an event actor out of the simulation.
+  void RemoveEventActor(ActorHandle h);
+  /// Shows `letters` (SUMO's, one per link) on a light until RestoreSignal.
+  void ForceSignal(const std::string& tl, const std::string& letters);
+  /// Gives a forced light back to its own program, at the phase it would be in.
+  void RestoreSignal(const std::string& tl);
 
   /// Tops up demand (random trips, flows, pedestrians) and advances SUMO one step.
   void Step();
