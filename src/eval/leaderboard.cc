@@ -1,38 +1,114 @@
 #include "roadschool/eval/leaderboard.h"
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <sstream>
 
-#include "roadschool/eval/results.h"
+#include "roadschool/core/rng.h"
 
 namespace roadschool::eval {
 namespace {
 
 namespace fs = std::filesystem;
+using nlohmann::json;
+
+// Bench2Drive's ability table, as it is: `Ability` in tools/ability_benchmark.py of
+// Thinklab-SJTU/Bench2Drive v0.0.4 (its Traffic_Signs list names some types twice; a type counts once)
+struct AbilityTypes {
+  const char* ability;
+  std::vector<std::string> types;
+};
+const std::vector<AbilityTypes>& AbilityTable() {
+  static const std::vector<AbilityTypes> table = {
+      {"Overtaking",
+       {"Accident", "AccidentTwoWays", "ConstructionObstacle", "ConstructionObstacleTwoWays",
+        "HazardAtSideLaneTwoWays", "HazardAtSideLane", "ParkedObstacleTwoWays", "ParkedObstacle",
+        "VehicleOpensDoorTwoWays"}},
+      {"Merging",
+       {"CrossingBicycleFlow", "EnterActorFlow", "HighwayExit", "InterurbanActorFlow", "HighwayCutIn",
+        "InterurbanAdvancedActorFlow", "MergerIntoSlowTrafficV2", "MergerIntoSlowTraffic",
+        "NonSignalizedJunctionLeftTurn", "NonSignalizedJunctionRightTurn",
+        "NonSignalizedJunctionLeftTurnEnterFlow", "ParkingExit", "SequentialLaneChange",
+        "SignalizedJunctionLeftTurn", "SignalizedJunctionRightTurn", "SignalizedJunctionLeftTurnEnterFlow"}},
+      {"Emergency_Brake",
+       {"BlockedIntersection", "DynamicObjectCrossing", "HardBreakRoute", "OppositeVehicleTakingPriority",
+        "OppositeVehicleRunningRedLight", "ParkingCutIn", "PedestrianCrossing", "ParkingCrossingPedestrian",
+        "StaticCutIn", "VehicleTurningRoute", "VehicleTurningRoutePedestrian", "ControlLoss"}},
+      {"Give_Way", {"InvadingTurn", "YieldToEmergencyVehicle"}},
+      {"Traffic_Signs",
+       {"BlockedIntersection",
+        "OppositeVehicleTakingPriority",
+        "OppositeVehicleRunningRedLight",
+        "PedestrianCrossing",
+        "VehicleTurningRoute",
+        "VehicleTurningRoutePedestrian",
+        "EnterActorFlow",
+        "CrossingBicycleFlow",
+        "NonSignalizedJunctionLeftTurn",
+        "NonSignalizedJunctionRightTurn",
+        "NonSignalizedJunctionLeftTurnEnterFlow",
+        "OppositeVehicleTakingPriority",
+        "OppositeVehicleRunningRedLight",
+        "PedestrianCrossing",
+        "SignalizedJunctionLeftTurn",
+        "SignalizedJunctionRightTurn",
+        "SignalizedJunctionLeftTurnEnterFlow",
+        "T_Junction",
+        "VanillaNonSignalizedTurn",
+        "VanillaSignalizedTurnEncounterGreenLight",
+        "VanillaSignalizedTurnEncounterRedLight",
+        "VanillaNonSignalizedTurnEncounterStopsign",
+        "VehicleTurningRoute",
+        "VehicleTurningRoutePedestrian"}},
+  };
+  return table;
+}
+
+bool Tests(const std::string& scenario_type, const AbilityTypes& a) {
+  return std::find(a.types.begin(), a.types.end(), scenario_type) != a.types.end();
+}
+
+// the 95% interval of an agent's mean driving score: kResamples percentile-bootstrap resamples from
+// one seeded stream, so the page is the same on every run
+constexpr int kResamples = 10000;
+constexpr uint64_t kBootstrapSeed = 23;
+constexpr double kLowerQuantile = 0.025, kUpperQuantile = 0.975;
 
 struct SuiteRun {
   std::string suite, file;
   Results results;
   Summary summary;
   bool complete = true;  // every route of the run has its record (and the file says Finished or Crashed)
+  std::vector<std::vector<std::string>> types;  // per record: its scenario types (ScenarioTypesOf)
+};
+
+struct Tally {
+  int successes = 0, routes = 0;
 };
 
 struct Entry {
   std::string agent;
   std::vector<SuiteRun> runs;
   double ds = 0, rc = 0, ip = 0, success = 0, per_km = 0;
+  double ds_lo = 0, ds_hi = 0;                      // 95% bootstrap interval of ds
   std::map<std::string, double> infraction_counts;  // by type, over all runs
   double km = 0;
   bool complete = true;  // every run complete
+  std::vector<Tally> abilities;          // Bench2Drive successes / routes, per AbilityTable() entry
+  std::map<std::string, Tally> by_type;  // the same per scenario type ("": routes without an event)
 };
 
-// what both pages show: the entries ranked, the suites in the order first met
+// what both pages show: the entries ranked, the suites in the order first met, the scenario types met
 struct Board {
   std::vector<Entry> entries;
   std::vector<std::string> suites;
+  std::vector<std::string> types;  // sorted, "" (no event) last when some route has none
   size_t files = 0;
   bool any_incomplete = false;
 };
@@ -84,6 +160,104 @@ std::string Progress(const SuiteRun& r) {
   return std::to_string(done) + " of " + std::to_string(std::max<size_t>(r.results.total, done)) + " routes";
 }
 
+// each record's scenario types, in the order of results.records: the types of its
+// roadschool.scenarios (one object per event of the route), or, without that array, scenario_name when
+// it is a type of Bench2Drive's table (a route without events has its route id there); duplicates once.
+// ReadResults has read the file; this reads it again for these two keys, which RouteRecord does not keep.
+std::vector<std::vector<std::string>> ScenarioTypesOf(const std::string& path, const Results& results) {
+  std::map<int64_t, std::vector<std::string>> by_index;
+  std::string record = "a record", key;
+  try {
+    std::ifstream in(path);
+    const json file = json::parse(in);
+    for (const json& j : file.at("_checkpoint").at("records")) {
+      record = "record " + std::to_string(j.at("index").get<int64_t>());
+      std::vector<std::string> types;
+      const json* ours = j.contains("roadschool") ? &j.at("roadschool") : nullptr;
+      if (ours && ours->contains("scenarios") && !ours->at("scenarios").is_null()) {
+        key = "roadschool.scenarios";
+        for (const json& ev : ours->at("scenarios").get<std::vector<json>>()) {
+          key = "roadschool.scenarios[].type";
+          const std::string t = ev.at("type").get<std::string>();
+          if (std::find(types.begin(), types.end(), t) == types.end()) types.push_back(t);
+        }
+      }
+      if (types.empty() && j.contains("scenario_name")) {
+        key = "scenario_name";
+        const std::string name = j.at("scenario_name").get<std::string>();
+        if (!AbilitiesOf(name).empty()) types.push_back(name);
+      }
+      key.clear();
+      by_index[j.at("index").get<int64_t>()] = std::move(types);
+    }
+  } catch (const json::exception& e) {
+    const std::string want = key == "roadschool.scenarios"          ? "must be a list of {\"type\": ...}"
+                             : key == "roadschool.scenarios[].type" ? "must be a CARLA scenario type (a string)"
+                             : key == "scenario_name"               ? "must be a string"
+                                                                    : "is not a results record";
+    throw InputError(path + ": " + record + ": " + (key.empty() ? "" : key + " ") + want +
+                     ", as docs/results.md gives it (" + e.what() + ")");
+  }
+  std::vector<std::vector<std::string>> out;
+  for (const RouteRecord& r : results.records) out.push_back(by_index[r.index]);
+  return out;
+}
+
+// numpy's default percentile (linear between the two nearest ranks) of sorted values
+double Percentile(const std::vector<double>& sorted, double q) {
+  const double at = q * static_cast<double>(sorted.size() - 1);
+  const size_t i = static_cast<size_t>(std::floor(at));
+  if (i + 1 >= sorted.size()) return sorted.back();
+  return sorted[i] + (at - static_cast<double>(i)) * (sorted[i + 1] - sorted[i]);
+}
+
+// the percentile bootstrap of e->ds as it is computed: each resample draws every run's records with
+// replacement (as many as it has, divided by the run's total routes, as its DS is) and averages the runs
+void Bootstrap(Entry* e) {
+  e->ds_lo = e->ds_hi = e->ds;
+  size_t records = 0;
+  for (const SuiteRun& r : e->runs) records += r.results.records.size();
+  if (records == 0) return;
+  Rng rng(kBootstrapSeed);
+  std::vector<double> means(kResamples, 0.0);
+  for (double& mean : means) {
+    for (const SuiteRun& r : e->runs) {
+      const std::vector<RouteRecord>& recs = r.results.records;
+      const size_t n = recs.size(), total = std::max<size_t>(r.results.total, n);
+      if (n == 0) continue;
+      double sum = 0;
+      for (size_t i = 0; i < n; ++i) sum += recs[rng.Index(n)].scores.composed;
+      mean += sum / static_cast<double>(total) / static_cast<double>(e->runs.size());
+    }
+  }
+  std::sort(means.begin(), means.end());
+  e->ds_lo = Percentile(means, kLowerQuantile);
+  e->ds_hi = Percentile(means, kUpperQuantile);
+}
+
+// Bench2Drive's per-ability and per-type successes over every record of the agent
+void TallyAbilities(Entry* e) {
+  e->abilities.assign(AbilityTable().size(), Tally{});
+  for (const SuiteRun& r : e->runs) {
+    for (size_t k = 0; k < r.results.records.size(); ++k) {
+      const bool ok = Bench2DriveSuccess(r.results.records[k]);
+      const std::vector<std::string>& types = r.types[k];
+      for (size_t a = 0; a < AbilityTable().size(); ++a) {
+        if (std::none_of(types.begin(), types.end(),
+                         [&](const std::string& t) { return Tests(t, AbilityTable()[a]); })) {
+          continue;
+        }
+        e->abilities[a].successes += ok;
+        ++e->abilities[a].routes;
+      }
+      for (const std::string& t : types.empty() ? std::vector<std::string>{""} : types) {
+        e->by_type[t].successes += ok;
+        ++e->by_type[t].routes;
+      }
+    }
+  }
+}
+
 // an agent's figures over its runs: scores averaged per run, infractions summed
 void Aggregate(Entry* e) {
   int successes = 0, records = 0;
@@ -105,6 +279,8 @@ void Aggregate(Entry* e) {
   for (const auto& [k, v] : e->infraction_counts) total += v;
   e->per_km = total / std::max(e->km, 0.001);
   e->success = records ? static_cast<double>(successes) / records : 0.0;
+  Bootstrap(e);
+  TallyAbilities(e);
 }
 
 // reads every file (each validated by ReadResults), one entry per agent, ranked by driving score
@@ -113,9 +289,10 @@ Board LoadBoard(const std::vector<std::string>& files) {
   b.files = files.size();
   std::map<std::string, Entry> by_agent;
   for (const std::string& f : files) {
-    SuiteRun run{"", f, ReadResults(f), {}};
+    SuiteRun run{"", f, ReadResults(f), {}, true, {}};
     run.suite = run.results.suite;
     run.summary = Summarize(run.results);
+    run.types = ScenarioTypesOf(f, run.results);
     // a partial file (a run still going, killed, or one shard of several) is marked, not ranked as if whole
     run.complete = static_cast<int>(run.results.records.size()) >= run.results.total &&
                    run.results.entry_status != "Started";
@@ -125,10 +302,20 @@ Board LoadBoard(const std::vector<std::string>& files) {
     e.agent = run.results.agent;
     e.runs.push_back(std::move(run));
   }
+  bool untyped = false;
   for (auto& [agent, e] : by_agent) {
     Aggregate(&e);
+    for (const auto& [type, tally] : e.by_type) {
+      if (type.empty()) {
+        untyped = true;
+      } else if (std::find(b.types.begin(), b.types.end(), type) == b.types.end()) {
+        b.types.push_back(type);
+      }
+    }
     b.entries.push_back(std::move(e));
   }
+  std::sort(b.types.begin(), b.types.end());
+  if (untyped && !b.types.empty()) b.types.push_back("");
   std::sort(b.entries.begin(), b.entries.end(), [](const Entry& x, const Entry& y) {
     return x.ds != y.ds ? x.ds > y.ds : x.agent < y.agent;
   });
@@ -151,18 +338,137 @@ std::vector<std::string> IncompleteNotes(const Board& b) {
   return notes;
 }
 
+// the mean DS with its 95% interval: "75.90 [68.10, 83.00]"
+std::string DsCell(const Entry& e) {
+  return F("%.2f", e.ds) + " [" + F("%.2f", e.ds_lo) + ", " + F("%.2f", e.ds_hi) + "]";
+}
+
+// a success rate with its counts, "66.67% (2/3)", or "-" without routes
+std::string RateCell(const Tally& t) {
+  if (t.routes == 0) return "-";
+  return F("%.2f%%", 100.0 * t.successes / t.routes) + " (" + std::to_string(t.successes) + "/" +
+         std::to_string(t.routes) + ")";
+}
+
+// a table of plain text cells (escaped when written), for the ability and scenario-type tables
+struct Grid {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  size_t text_columns = 1;  // the first columns hold names (left-aligned in HTML), the rest figures
+};
+
+// per agent, ranked: its success rate per ability and their mean over the abilities it has routes of
+Grid AbilityGrid(const Board& b) {
+  Grid g;
+  g.header.push_back("agent");
+  for (const AbilityTypes& a : AbilityTable()) g.header.push_back(a.ability);
+  g.header.push_back("mean");
+  for (const Entry& e : b.entries) {
+    std::vector<std::string> row = {e.agent + (e.complete ? "" : " (incomplete)")};
+    double sum = 0;
+    int with_routes = 0;
+    for (const Tally& t : e.abilities) {
+      row.push_back(RateCell(t));
+      if (t.routes == 0) continue;
+      sum += 100.0 * t.successes / t.routes;
+      ++with_routes;
+    }
+    row.push_back(with_routes ? F("%.2f%%", sum / with_routes) : "-");
+    g.rows.push_back(std::move(row));
+  }
+  return g;
+}
+
+// per scenario type met (rows), per agent (columns): successes / routes
+Grid TypeGrid(const Board& b) {
+  Grid g;
+  g.header = {"scenario type", "abilities"};
+  g.text_columns = 2;
+  for (const Entry& e : b.entries) g.header.push_back(e.agent);
+  for (const std::string& type : b.types) {
+    std::string abilities;
+    for (const std::string& a : AbilitiesOf(type)) abilities += (abilities.empty() ? "" : ", ") + a;
+    std::vector<std::string> row = {type.empty() ? "(no event)" : type, abilities.empty() ? "-" : abilities};
+    for (const Entry& e : b.entries) {
+      auto it = e.by_type.find(type);
+      row.push_back(it == e.by_type.end()
+                        ? "-"
+                        : std::to_string(it->second.successes) + "/" + std::to_string(it->second.routes));
+    }
+    g.rows.push_back(std::move(row));
+  }
+  return g;
+}
+
+void MarkdownGrid(const Grid& g, std::ostream& md) {
+  md << "|";
+  for (const std::string& h : g.header) md << " " << Md(h) << " |";
+  md << "\n|";
+  for (size_t i = 0; i < g.header.size(); ++i) md << "---|";
+  md << "\n";
+  for (const auto& row : g.rows) {
+    md << "|";
+    for (const std::string& c : row) md << " " << Md(c) << " |";
+    md << "\n";
+  }
+}
+
+void HtmlGrid(const Grid& g, const std::string& id, std::ostream& h) {
+  h << "<table id=\"" << id << "\"><tr>";
+  for (size_t i = 0; i < g.header.size(); ++i) {
+    h << (i < g.text_columns ? "<th class=\"l\">" : "<th>") << Html(g.header[i]) << "</th>";
+  }
+  h << "</tr>\n";
+  for (const auto& row : g.rows) {
+    h << "<tr>";
+    for (size_t i = 0; i < row.size(); ++i) {
+      h << (i < g.text_columns ? "<td class=\"l\">" : "<td>") << Html(row[i]) << "</td>";
+    }
+    h << "</tr>\n";
+  }
+  h << "</table>\n";
+}
+
+constexpr const char* kAbilityNote =
+    "Bench2Drive's success (tools/ability_benchmark.py): status Completed or Perfect and no infraction "
+    "but minimum speed. A route counts for an ability when one of its events' scenario types is in "
+    "Bench2Drive's list for it; mean: over the abilities with routes.";
+
+void MarkdownAbilities(const Board& b, std::ostream& md) {
+  md << "\n### Success per ability (Bench2Drive)\n\n";
+  MarkdownGrid(AbilityGrid(b), md);
+  md << "\n" << kAbilityNote << "\n";
+  if (b.types.empty()) return;
+  md << "\n### Success per scenario type (successes/routes)\n\n";
+  MarkdownGrid(TypeGrid(b), md);
+}
+
+void HtmlAbilities(const Board& b, std::ostream& h) {
+  h << "<h2>Success per ability (Bench2Drive)</h2>\n";
+  HtmlGrid(AbilityGrid(b), "abilities", h);
+  h << "<p class=\"muted\">" << Html(kAbilityNote) << "</p>\n";
+  if (b.types.empty()) return;
+  h << "<h2>Success per scenario type (successes/routes)</h2>\n";
+  HtmlGrid(TypeGrid(b), "scenario-types", h);
+}
+
+std::string IntervalNote() {
+  return "DS [95% CI]: the mean driving score and its 95% percentile-bootstrap interval over routes (" +
+         std::to_string(kResamples) + " resamples, seed " + std::to_string(kBootstrapSeed) + ").";
+}
+
 std::string MarkdownTable(const Board& b) {
   std::ostringstream md;
-  md << "| rank | agent | DS | RC | IP | success | infractions/km |";
+  md << "| rank | agent | DS [95% CI] | RC | IP | success | infractions/km |";
   for (const auto& s : b.suites) md << " DS " << Md(s) << " |";
   md << "\n|---|---|---|---|---|---|---|";
   for (size_t i = 0; i < b.suites.size(); ++i) md << "---|";
   md << "\n";
   for (size_t i = 0; i < b.entries.size(); ++i) {
     const Entry& e = b.entries[i];
-    md << "| " << i + 1 << " | " << Md(e.agent) << (e.complete ? "" : " (incomplete)") << " | " << F("%.2f", e.ds)
-       << " | " << F("%.2f", e.rc) << " | " << F("%.3f", e.ip) << " | " << F("%.0f%%", 100 * e.success) << " | "
-       << F("%.2f", e.per_km) << " |";
+    md << "| " << i + 1 << " | " << Md(e.agent) << (e.complete ? "" : " (incomplete)") << " | " << DsCell(e)
+       << " | " << F("%.2f", e.rc) << " | " << F("%.3f", e.ip) << " | " << F("%.0f%%", 100 * e.success)
+       << " | " << F("%.2f", e.per_km) << " |";
     for (const auto& s : b.suites) {
       const SuiteRun* r = RunOn(e, s);
       md << " " << (r ? F("%.2f", r->summary.driving_score) + (r->complete ? "" : "\\*") : std::string("-")) << " |";
@@ -174,11 +480,14 @@ std::string MarkdownTable(const Board& b) {
     md << "\n\\* incomplete: missing routes count 0, so the figure is not final:\n";
     for (const std::string& n : notes) md << "- " << Md(n) << "\n";
   }
+  md << "\n" << IntervalNote() << "\n";
+  MarkdownAbilities(b, md);
   return md.str();
 }
 
 void HtmlRanking(const Board& b, std::ostream& h) {
-  h << "<table id=\"ranking\"><tr><th>rank</th><th class=\"l\">agent</th><th>DS</th><th>RC</th><th>IP</th>"
+  h << "<table id=\"ranking\"><tr><th>rank</th><th class=\"l\">agent</th><th>DS [95% "
+       "CI]</th><th>RC</th><th>IP</th>"
        "<th>success</th><th>infractions/km</th>";
   for (const auto& s : b.suites) h << "<th>DS " << Html(s) << "</th>";
   h << "</tr>\n";
@@ -186,7 +495,7 @@ void HtmlRanking(const Board& b, std::ostream& h) {
     const Entry& e = b.entries[i];
     h << "<tr" << (e.complete ? "" : " class=\"incomplete\"") << "><td>" << i + 1 << "</td><td class=\"l\">"
       << Html(e.agent) << (e.complete ? "" : " <span class=\"muted\">(incomplete)</span>") << "</td><td>"
-      << F("%.2f", e.ds) << "</td><td>" << F("%.2f", e.rc) << "</td><td>" << F("%.3f", e.ip) << "</td><td>"
+      << DsCell(e) << "</td><td>" << F("%.2f", e.rc) << "</td><td>" << F("%.3f", e.ip) << "</td><td>"
       << F("%.0f%%", 100 * e.success) << "</td><td>" << F("%.2f", e.per_km) << "</td>";
     for (const auto& s : b.suites) {
       const SuiteRun* r = RunOn(e, s);
@@ -195,7 +504,7 @@ void HtmlRanking(const Board& b, std::ostream& h) {
     }
     h << "</tr>\n";
   }
-  h << "</table>\n";
+  h << "</table>\n<p class=\"muted\">" << IntervalNote() << "</p>\n";
   const std::vector<std::string> notes = IncompleteNotes(b);
   if (!notes.empty()) {
     h << "<p id=\"incomplete\" class=\"muted\">* incomplete: missing routes count 0, so the figure is not final:";
@@ -214,9 +523,17 @@ void HtmlScoreChart(const Board& b, std::ostream& h) {
     const double w = kChartW * b.entries[i].ds / 100.0;
     const int y = static_cast<int>(i) * kBarH + 5;
     h << "<text x=\"" << kLabelW - 6 << "\" y=\"" << y + 16 << "\" text-anchor=\"end\" font-size=\"13\">"
-      << Html(b.entries[i].agent.substr(0, 36)) << "</text><rect class=\"bar\" x=\"" << kLabelW << "\" y=\"" << y
-      << "\" width=\"" << F("%.1f", std::max(w, 1.0)) << "\" height=\"" << kBarH - 6
-      << "\" fill=\"#1f77b4\"/><text x=\"" << F("%.1f", kLabelW + w + 4) << "\" y=\"" << y + 16
+      << Html(b.entries[i].agent.substr(0, 36)) << "</text><rect class=\"bar\" x=\"" << kLabelW << "\" y=\""
+      << y << "\" width=\"" << F("%.1f", std::max(w, 1.0)) << "\" height=\"" << kBarH - 6
+      << "\" fill=\"#1f77b4\"/>";
+    // the 95% interval as a whisker across the bar's end
+    const double lo = kLabelW + kChartW * b.entries[i].ds_lo / 100.0,
+                 hi = kLabelW + kChartW * b.entries[i].ds_hi / 100.0;
+    const int mid = y + (kBarH - 6) / 2;
+    h << "<path class=\"ci\" d=\"M" << F("%.1f", lo) << " " << mid << "H" << F("%.1f", hi) << "M"
+      << F("%.1f", lo) << " " << mid - 5 << "v10M" << F("%.1f", hi) << " " << mid - 5
+      << "v10\" stroke=\"#222\" fill=\"none\"/>"
+      << "<text x=\"" << F("%.1f", std::max(kLabelW + w, hi) + 4) << "\" y=\"" << y + 16
       << "\" font-size=\"12\">" << F("%.1f", b.entries[i].ds) << "</text>\n";
   }
   h << "</svg>\n";
@@ -298,6 +615,7 @@ std::string HtmlPage(const Board& b, const fs::path& out) {
        "infraction penalty, with the CARLA Leaderboard's penalties. "
     << b.files << " results file(s).</p>\n";
   HtmlRanking(b, h);
+  HtmlAbilities(b, h);
   HtmlScoreChart(b, h);
   HtmlInfractionChart(b, h);
   HtmlRouteDetails(b, out, h);
@@ -306,6 +624,29 @@ std::string HtmlPage(const Board& b, const fs::path& out) {
 }
 
 }  // namespace
+
+const std::vector<std::string>& Abilities() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const AbilityTypes& a : AbilityTable()) n.push_back(a.ability);
+    return n;
+  }();
+  return names;
+}
+
+std::vector<std::string> AbilitiesOf(const std::string& scenario_type) {
+  std::vector<std::string> out;
+  for (const AbilityTypes& a : AbilityTable()) {
+    if (Tests(scenario_type, a)) out.push_back(a.ability);
+  }
+  return out;
+}
+
+bool Bench2DriveSuccess(const RouteRecord& record) {
+  if (record.status != "Completed" && record.status != "Perfect") return false;
+  return std::all_of(record.events.begin(), record.events.end(),
+                     [](const Event& e) { return e.type == EventType::kMinSpeed; });
+}
 
 LeaderboardFiles WriteLeaderboard(const std::vector<std::string>& files, const std::string& out_dir,
                                   std::string* table) {

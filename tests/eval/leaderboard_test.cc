@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -62,6 +65,58 @@ size_t Count(const std::string& text, const std::string& what) {
   return n;
 }
 
+// headless Chromium's flags, with a profile of the test's own
+std::string ChromiumFlags(const fs::path& dir) {
+  return " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
+         "--disable-background-networking"
+         " --disable-component-update --disable-sync --user-data-dir=" +
+         (dir / "chromium-profile").string();
+}
+
+// the DOM headless Chromium builds from a page ("" if it failed)
+std::string DumpDom(const fs::path& dir, const std::string& html) {
+  const std::string dom_file = (dir / "dom.html").string();
+  const std::string cmd =
+      "chromium" + ChromiumFlags(dir) + " --dump-dom file://" + html + " > " + dom_file + " 2>/dev/null";
+  if (std::system(cmd.c_str()) != 0) return "";
+  return Slurp(dom_file);
+}
+
+// writes a results file whose records carry the scenario keys of events (docs/results.md): per record,
+// its events' types into roadschool.scenarios and the first into scenario_name; a record without types
+// gets neither key, as a file written before events had
+std::string WriteWithScenarios(const fs::path& dir, const std::string& agent,
+                               std::vector<RouteRecord> records,
+                               const std::vector<std::vector<std::string>>& types) {
+  const std::string path = Write(dir, agent, std::move(records));
+  nlohmann::json j = nlohmann::json::parse(Slurp(path));
+  nlohmann::json& recs = j["_checkpoint"]["records"];
+  EXPECT_EQ(recs.size(), types.size());
+  for (size_t i = 0; i < recs.size() && i < types.size(); ++i) {
+    recs[i]["roadschool"].erase("scenarios");
+    recs[i]["scenario_name"] = recs[i]["roadschool"]["route"];
+    if (types[i].empty()) continue;
+    recs[i]["scenario_name"] = types[i][0];
+    for (const std::string& t : types[i])
+      recs[i]["roadschool"]["scenarios"].push_back({{"type", t}, {"at_m", 50.0}});
+  }
+  std::ofstream(path) << j.dump(2);
+  return path;
+}
+
+// the "DS [lo, hi]" of an agent's row in the markdown ranking
+struct DsInterval {
+  double ds = -1, lo = -1, hi = -1;
+};
+DsInterval IntervalOf(const std::string& md, const std::string& agent) {
+  DsInterval d;
+  const std::string key = " | " + agent + " | ";
+  const size_t at = md.find(key);
+  if (at == std::string::npos) return d;
+  if (std::sscanf(md.c_str() + at + key.size(), "%lf [%lf, %lf]", &d.ds, &d.lo, &d.hi) != 3) d = {};
+  return d;
+}
+
 TEST(Leaderboard, RanksByDrivingScoreAndRendersInChromium) {
   const roadschool::testing::ScratchDir dir("lb");
   const std::string careful =
@@ -72,33 +127,187 @@ TEST(Leaderboard, RanksByDrivingScoreAndRendersInChromium) {
                                                Record(1, "b", 0, {EventType::kVehicleBlocked})});
   std::string table;
   const LeaderboardFiles f = WriteLeaderboard({idle, reckless, careful}, (dir / "board").string(), &table);
-  // careful: (100 + 80) / 2 = 90; reckless: (60 + 42) / 2 = 51; idle: 0
-  const size_t c = table.find("| 1 | careful | 90.00"), r = table.find("| 2 | reckless | 51.00"),
-               i = table.find("| 3 | idle | 0.00");
+  // careful: (100 + 80) / 2 = 90; reckless: (60 + 42) / 2 = 51; idle: 0. The 95% bootstrap interval
+  // of two routes' mean: resamples give the lower score, the mean or the higher one with chances 1/4,
+  // 1/2, 1/4, so its 2.5 and 97.5 percentiles are the two scores.
+  const size_t c = table.find("| 1 | careful | 90.00 [80.00, 100.00] |"),
+               r = table.find("| 2 | reckless | 51.00 [42.00, 60.00] |"),
+               i = table.find("| 3 | idle | 0.00 [0.00, 0.00] |");
   EXPECT_NE(c, std::string::npos) << table;
   EXPECT_NE(r, std::string::npos) << table;
   EXPECT_NE(i, std::string::npos) << table;
   EXPECT_EQ(Slurp(f.markdown), table);
 
   // headless Chromium: the DOM it builds has the table and both charts; a screenshot is taken
-  const fs::path profile = dir / "chromium-profile";
-  const std::string flags =
-      " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking"
-      " --disable-component-update --disable-sync --user-data-dir=" + profile.string();
-  const std::string dom_file = (dir / "dom.html").string();
+  const std::string flags = ChromiumFlags(dir);
   const std::string shot = (dir / "shot.png").string();
-  ASSERT_EQ(std::system(("chromium" + flags + " --dump-dom file://" + f.html + " > " + dom_file + " 2>/dev/null").c_str()), 0)
-      << "headless chromium failed (scripts/install-deps installs it)";
-  const std::string dom = Slurp(dom_file);
-  EXPECT_EQ(Count(dom, "<tr>"), 4u + 3u * 3u);  // ranking header + 3 entries; per entry a header + 2 routes
+  const std::string dom = DumpDom(dir, f.html);
+  ASSERT_FALSE(dom.empty()) << "headless chromium failed (scripts/install-deps installs it)";
+  // ranking and abilities: a header + 3 entries each; per entry a header + 2 routes; results without
+  // scenario types have no per-type table
+  EXPECT_EQ(Count(dom, "<tr>"), 4u + 4u + 3u * 3u);
+  EXPECT_EQ(dom.find("id=\"scenario-types\""), std::string::npos);
   EXPECT_NE(dom.find("id=\"chart-ds\""), std::string::npos);
   EXPECT_NE(dom.find("id=\"chart-infractions\""), std::string::npos);
   EXPECT_EQ(Count(dom, "class=\"bar\""), 3u + 3u);  // 3 score bars; careful 1, reckless 2 infraction segments
+  EXPECT_EQ(Count(dom, "class=\"ci\""), 3u);        // an interval whisker per score bar
   ASSERT_EQ(std::system(("chromium" + flags + " --window-size=1200,900 --screenshot=" + shot + " file://" + f.html +
                          " >/dev/null 2>&1").c_str()),
             0);
   ASSERT_TRUE(fs::exists(shot));
   EXPECT_GT(fs::file_size(shot), 10000u);  // a rendered page, not a blank one
+}
+
+// issue 22: Bench2Drive's success rate per ability (tools/ability_benchmark.py), from the records'
+// scenario types, beside a file without them
+TEST(Leaderboard, SuccessPerAbilityAsBench2DriveInMarkdownAndChromium) {
+  const ScratchDir dir("lb_abilities");
+  using T = EventType;
+  const std::string alpha = WriteWithScenarios(
+      dir, "alpha",
+      {Record(0, "r0", 100, {}),                     // Overtaking: success
+       Record(1, "r1", 100, {T::kCollisionStatic}),  // Overtaking: Completed with a collision, no success
+       Record(2, "r2", 100, {T::kMinSpeed}),         // Emergency_Brake: only minimum speed, a success
+       Record(3, "r3", 60, {T::kRedLight}),          // Emergency_Brake and Traffic_Signs: Failed
+       Record(4, "r4", 100, {}),                     // Emergency_Brake and Give_Way: success
+       Record(5, "r5", 100, {}),                     // no event: no ability
+       Record(6, "r6", 100, {}),                     // scenario_name alone (below): Emergency_Brake, success
+       Record(7, "r7", 100, {}),                     // an empty scenarios array: no ability
+       Record(8, "r8", 50, {T::kVehicleBlocked})},   // two Overtaking events count once: no success
+      {{"ParkedObstacle"},
+       {"ParkedObstacle"},
+       {"HardBreakRoute"},
+       {"OppositeVehicleRunningRedLight"},
+       {"StaticCutIn", "YieldToEmergencyVehicle"},
+       {},
+       {},
+       {},
+       {"ParkedObstacle", "Accident"}});
+  {  // r6: a CARLA type in scenario_name without a scenarios array; r7: an empty array
+    nlohmann::json j = nlohmann::json::parse(Slurp(alpha));
+    j["_checkpoint"]["records"][6]["scenario_name"] = "DynamicObjectCrossing";
+    j["_checkpoint"]["records"][7]["roadschool"]["scenarios"] = nlohmann::json::array();
+    std::ofstream(alpha) << j.dump(2);
+  }
+  // a file as written before events: scenario_name is the route's id, no scenarios array
+  const std::string old =
+      WriteWithScenarios(dir, "old_one", {Record(0, "a", 100, {}), Record(1, "b", 100, {})}, {{}, {}});
+  ASSERT_EQ(Slurp(old).find("\"scenarios\""), std::string::npos);
+
+  const LeaderboardFiles f = WriteLeaderboard({alpha, old}, (dir / "board").string(), nullptr);
+  const std::string md = Slurp(f.markdown);
+  // Overtaking r0 r1 r8: 1/3; Merging none; Emergency_Brake r2 r3 r4 r6: 3/4; Give_Way r4: 1/1;
+  // Traffic_Signs r3: 0/1; mean over the four with routes: (33.33 + 75 + 100 + 0) / 4 = 52.08
+  EXPECT_NE(
+      md.find("| agent | Overtaking | Merging | Emergency\\_Brake | Give\\_Way | Traffic\\_Signs | mean |"),
+      std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| alpha | 33.33% (1/3) | - | 75.00% (3/4) | 100.00% (1/1) | 0.00% (0/1) | 52.08% |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| old\\_one | - | - | - | - | - | - |"), std::string::npos) << md;
+  // per scenario type: old_one (DS 100) ranks first, so its column comes first
+  EXPECT_NE(md.find("| scenario type | abilities | old\\_one | alpha |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| Accident | Overtaking | - | 0/1 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| ParkedObstacle | Overtaking | - | 1/3 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| OppositeVehicleRunningRedLight | Emergency\\_Brake, Traffic\\_Signs | - | 0/1 |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| DynamicObjectCrossing | Emergency\\_Brake | - | 1/1 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| (no event) | - | 2/2 | 2/2 |"), std::string::npos) << md;  // r5, r7; a and b
+  EXPECT_EQ(Count(md, "/1 |") + Count(md, "/3 |") + Count(md, "/2 |"), 7u + 2u)
+      << md;  // alpha: 7 typed rows; both: (no event)
+
+  // the page as headless Chromium builds it
+  const std::string dom = DumpDom(dir, f.html);
+  ASSERT_FALSE(dom.empty()) << "headless chromium failed (scripts/install-deps installs it)";
+  EXPECT_NE(dom.find("<table id=\"abilities\">"), std::string::npos) << dom;
+  EXPECT_NE(dom.find("<tr><td class=\"l\">alpha</td><td>33.33% (1/3)</td><td>-</td><td>75.00% (3/4)</td>"
+                     "<td>100.00% (1/1)</td><td>0.00% (0/1)</td><td>52.08%</td></tr>"),
+            std::string::npos)
+      << dom;
+  EXPECT_NE(
+      dom.find("<tr><td "
+               "class=\"l\">old_one</td><td>-</td><td>-</td><td>-</td><td>-</td><td>-</td><td>-</td></tr>"),
+      std::string::npos)
+      << dom;
+  EXPECT_NE(dom.find("<table id=\"scenario-types\">"), std::string::npos) << dom;
+  EXPECT_NE(dom.find("<tr><td class=\"l\">ParkedObstacle</td><td "
+                     "class=\"l\">Overtaking</td><td>-</td><td>1/3</td></tr>"),
+            std::string::npos)
+      << dom;
+}
+
+// the table behind it is Bench2Drive's
+TEST(Leaderboard, AbilitiesAreBench2DrivesTable) {
+  EXPECT_EQ(Abilities(), (std::vector<std::string>{"Overtaking", "Merging", "Emergency_Brake", "Give_Way",
+                                                   "Traffic_Signs"}));
+  EXPECT_EQ(AbilitiesOf("ParkedObstacle"), std::vector<std::string>{"Overtaking"});
+  EXPECT_EQ(AbilitiesOf("HighwayCutIn"), std::vector<std::string>{"Merging"});
+  EXPECT_EQ(AbilitiesOf("YieldToEmergencyVehicle"), std::vector<std::string>{"Give_Way"});
+  EXPECT_EQ(AbilitiesOf("T_Junction"), std::vector<std::string>{"Traffic_Signs"});
+  // listed twice in Bench2Drive's Traffic_Signs: still one ability each
+  EXPECT_EQ(AbilitiesOf("OppositeVehicleRunningRedLight"),
+            (std::vector<std::string>{"Emergency_Brake", "Traffic_Signs"}));
+  EXPECT_EQ(AbilitiesOf("NonSignalizedJunctionLeftTurn"),
+            (std::vector<std::string>{"Merging", "Traffic_Signs"}));
+  EXPECT_TRUE(AbilitiesOf("grid_left").empty());
+  EXPECT_TRUE(AbilitiesOf("parkedobstacle").empty());  // CARLA's names, case and all
+  RouteRecord r = Record(0, "a", 100, {EventType::kMinSpeed});
+  EXPECT_EQ(r.status, "Completed");
+  EXPECT_TRUE(Bench2DriveSuccess(r));
+  r.status = "Failed - Agent timed out";
+  EXPECT_FALSE(Bench2DriveSuccess(r));
+  EXPECT_FALSE(Bench2DriveSuccess(Record(0, "a", 100, {EventType::kOutsideRouteLanes})));
+  EXPECT_TRUE(Bench2DriveSuccess(Record(0, "a", 100, {})));
+}
+
+// issue 23: each agent's mean DS with its 95% percentile-bootstrap interval over routes
+TEST(Leaderboard, BootstrapIntervalOfTheMeanDrivingScore) {
+  const ScratchDir dir("lb_bootstrap");
+  auto records = [](std::vector<double> routes) {
+    std::vector<RouteRecord> out;
+    for (size_t i = 0; i < routes.size(); ++i)
+      out.push_back(Record(static_cast<int>(i), "r" + std::to_string(i), routes[i], {}));
+    return out;
+  };
+  std::vector<double> wild8, wild32, steady8;
+  for (int i = 0; i < 8; ++i) wild8.push_back(i % 2 ? 100 : 60);    // mean 80, sd 20
+  for (int i = 0; i < 32; ++i) wild32.push_back(i % 2 ? 100 : 60);  // the same, 4 times as many
+  for (int i = 0; i < 8; ++i) steady8.push_back(80 + (i % 4 == 1) * 5 - (i % 4 == 3) * 5);  // mean 80, sd 3.5
+  const std::vector<std::string> files = {
+      Write(dir, "wild8", records(wild8)), Write(dir, "wild32", records(wild32)),
+      Write(dir, "steady8", records(steady8)), Write(dir, "solo", records({42}))};
+  std::string md;
+  WriteLeaderboard(files, (dir / "a").string(), &md);
+  const DsInterval w8 = IntervalOf(md, "wild8"), w32 = IntervalOf(md, "wild32"),
+                   s8 = IntervalOf(md, "steady8"), solo = IntervalOf(md, "solo");
+  for (const DsInterval& d : {w8, w32, s8, solo}) {
+    EXPECT_LE(d.lo, d.ds) << md;
+    EXPECT_GE(d.hi, d.ds) << md;
+  }
+  // wild8's resample mean is 60 + 40 K / 8, K ~ Binomial(8, 1/2): P(K <= 0) = 1/256, P(K <= 1) = 9/256, so
+  // the 2.5% point is K = 1 (65) and, symmetrically, the 97.5% point K = 7 (95)
+  EXPECT_EQ(w8.ds, 80.0);
+  EXPECT_EQ(w8.lo, 65.0) << md;
+  EXPECT_EQ(w8.hi, 95.0) << md;
+  EXPECT_LT(w32.hi - w32.lo, 0.7 * (w8.hi - w8.lo)) << md;  // 4x the routes: about half as wide
+  EXPECT_LT(s8.hi - s8.lo, 0.3 * (w8.hi - w8.lo)) << md;    // sd 3.5 against 20
+  EXPECT_GT(s8.hi - s8.lo, 0.0) << md;
+  EXPECT_EQ(solo.ds, 42.0);  // one route: the interval is the point
+  EXPECT_EQ(solo.lo, 42.0);
+  EXPECT_EQ(solo.hi, 42.0);
+  // deterministic: the same page again, whatever the order of the files; an agent's interval does not
+  // depend on the others on the page
+  std::string again, alone;
+  WriteLeaderboard({files[3], files[2], files[1], files[0]}, (dir / "b").string(), &again);
+  EXPECT_EQ(again, md);
+  WriteLeaderboard({files[0]}, (dir / "c").string(), &alone);
+  const DsInterval w8_alone = IntervalOf(alone, "wild8");
+  EXPECT_EQ(w8_alone.lo, w8.lo);
+  EXPECT_EQ(w8_alone.hi, w8.hi);
+  const std::string html = Slurp((dir / "a" / "index.html").string());
+  EXPECT_NE(html.find("<td>80.00 [65.00, 95.00]</td>"), std::string::npos);
 }
 
 TEST(Leaderboard, RefusesNoFilesAndBadFiles) {
@@ -126,11 +335,14 @@ TEST(Leaderboard, MarksPartialResultsAndEscapesNames) {
   const LeaderboardFiles f = WriteLeaderboard({partial_file, whole}, (dir / "board").string(), &table);
   const std::string md = Slurp(f.markdown), html = Slurp(f.html);
   // marked in both pages, with a note naming the file and its progress
-  EXPECT_NE(md.find("| 1 | whole\\|\\*\\_x\\_\\* | 83.33 |"), std::string::npos) << md;
-  EXPECT_NE(md.find("half&lt;b&gt;done&lt;/b&gt; (incomplete) | 33.33 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 1 | whole\\|\\*\\_x\\_\\* | 83.33 ["), std::string::npos) << md;
+  // its one record's 100 over 3 routes, whichever the resample
+  EXPECT_NE(md.find("half&lt;b&gt;done&lt;/b&gt; (incomplete) | 33.33 [33.33, 33.33] |"), std::string::npos)
+      << md;
   EXPECT_NE(md.find("33.33\\* |"), std::string::npos) << md;
   EXPECT_NE(md.find("partial.json): 1 of 3 routes"), std::string::npos) << md;
-  EXPECT_EQ(Count(md, "incomplete"), 2u) << md;  // the entry and the note; the whole run is not marked
+  EXPECT_EQ(Count(md, "incomplete"), 3u)
+      << md;  // the entry, the note, the ability row; the whole run is not marked
   EXPECT_EQ(md.find("<b>"), std::string::npos) << md;
   EXPECT_EQ(md.find("|*_x_*"), std::string::npos) << md;
   EXPECT_NE(html.find("<tr class=\"incomplete\">"), std::string::npos);
@@ -139,6 +351,31 @@ TEST(Leaderboard, MarksPartialResultsAndEscapesNames) {
   EXPECT_NE(html.find("id=\"incomplete\""), std::string::npos);
   EXPECT_EQ(html.find("<script>"), std::string::npos);
   EXPECT_EQ(html.find("<b>done"), std::string::npos);
+}
+
+// a scenarios key that is not a list of {"type": ...} is one line naming the file, the record and the key
+TEST(Leaderboard, RefusesMalformedScenariosNamingFileRecordAndKey) {
+  const ScratchDir dir("lb_bad_scenarios");
+  const std::string file = Write(dir, "x", {Record(0, "a", 100, {}), Record(1, "b", 100, {})});
+  const nlohmann::json good = nlohmann::json::parse(Slurp(file));
+  const std::vector<std::pair<nlohmann::json, std::string>> cases = {
+      {"ParkedObstacle", "roadschool.scenarios "},
+      {nlohmann::json::array({{{"at_m", 3.0}}}), "roadschool.scenarios[].type "},
+      {nlohmann::json::array({{{"type", 7}}}), "roadschool.scenarios[].type "}};
+  for (const auto& [scenarios, key] : cases) {
+    nlohmann::json j = good;
+    j["_checkpoint"]["records"][1]["roadschool"]["scenarios"] = scenarios;
+    std::ofstream(file) << j.dump(2);
+    try {
+      WriteLeaderboard({file}, (dir / "board").string(), nullptr);
+      ADD_FAILURE() << scenarios.dump() << " was accepted";
+    } catch (const InputError& e) {
+      const std::string err = e.what();
+      EXPECT_NE(err.find(file + ": record 1: " + key), std::string::npos) << err;
+      EXPECT_EQ(err.find('\n'), std::string::npos) << err;
+    }
+  }
+  EXPECT_FALSE(fs::exists(dir / "board" / "index.html"));
 }
 
 // issue 27: a score of 1e308 gave width="inf" in the SVG; now the file is refused when it loads
