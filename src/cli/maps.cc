@@ -50,8 +50,16 @@ Verb AddSuites(CLI::App& app) {
   Verb v;
   v.command = app.add_subcommand("suites", "list and validate suites (default: scenarios/*.yaml)");
   auto files = std::make_shared<std::vector<std::string>>();
+  auto events = std::make_shared<bool>(false);
   v.command->add_option("files", *files, "suite files");
-  v.run = [files] {
+  v.command->add_flag("--events", *events, "list the scenario event types a suite may give (docs/suites.md)");
+  v.run = [files, events] {
+    if (*events) {
+      for (const sim::ScenarioType& t : sim::ScenarioTypes()) {
+        std::printf("%-31s %s%s%s\n", t.name, t.summary, *t.keys ? "; keys: " : "", t.keys);
+      }
+      return 0;
+    }
     if (files->empty()) {
       std::error_code ec;
       for (const auto& entry : fs::directory_iterator(DataFile("scenarios"), ec)) {
@@ -70,6 +78,11 @@ Verb AddSuites(CLI::App& app) {
             r.id.c_str(), r.map.c_str(), m.path.length_m(), m.path.junctions().size(), r.traffic.c_str(),
             m.traffic.vehicles, r.pedestrians.c_str(), m.traffic.pedestrians, r.condition.c_str(),
             static_cast<unsigned long long>(r.seed));
+        for (const sim::PlannedEvent& e : m.events) {
+          std::printf("    event %-31s at %6.1f m, %s\n", e.spec.type.c_str(), e.at_m,
+                      e.trigger_time_s >= 0 ? ("at t = " + std::to_string(e.trigger_time_s) + " s").c_str()
+                                            : ("triggered at " + std::to_string(static_cast<int>(e.trigger_m)) + " m").c_str());
+        }
       }
     }
     return 0;

@@ -160,46 +160,19 @@ std::string Progress(const SuiteRun& r) {
   return std::to_string(done) + " of " + std::to_string(std::max<size_t>(r.results.total, done)) + " routes";
 }
 
-// each record's scenario types, in the order of results.records: the types of its
-// roadschool.scenarios (one object per event of the route), or, without that array, scenario_name when
-// it is a type of Bench2Drive's table (a route without events has its route id there); duplicates once.
-// ReadResults has read the file; this reads it again for these two keys, which RouteRecord does not keep.
-std::vector<std::vector<std::string>> ScenarioTypesOf(const std::string& path, const Results& results) {
-  std::map<int64_t, std::vector<std::string>> by_index;
-  std::string record = "a record", key;
-  try {
-    std::ifstream in(path);
-    const json file = json::parse(in);
-    for (const json& j : file.at("_checkpoint").at("records")) {
-      record = "record " + std::to_string(j.at("index").get<int64_t>());
-      std::vector<std::string> types;
-      const json* ours = j.contains("roadschool") ? &j.at("roadschool") : nullptr;
-      if (ours && ours->contains("scenarios") && !ours->at("scenarios").is_null()) {
-        key = "roadschool.scenarios";
-        for (const json& ev : ours->at("scenarios").get<std::vector<json>>()) {
-          key = "roadschool.scenarios[].type";
-          const std::string t = ev.at("type").get<std::string>();
-          if (std::find(types.begin(), types.end(), t) == types.end()) types.push_back(t);
-        }
-      }
-      if (types.empty() && j.contains("scenario_name")) {
-        key = "scenario_name";
-        const std::string name = j.at("scenario_name").get<std::string>();
-        if (!AbilitiesOf(name).empty()) types.push_back(name);
-      }
-      key.clear();
-      by_index[j.at("index").get<int64_t>()] = std::move(types);
-    }
-  } catch (const json::exception& e) {
-    const std::string want = key == "roadschool.scenarios"          ? "must be a list of {\"type\": ...}"
-                             : key == "roadschool.scenarios[].type" ? "must be a CARLA scenario type (a string)"
-                             : key == "scenario_name"               ? "must be a string"
-                                                                    : "is not a results record";
-    throw InputError(path + ": " + record + ": " + (key.empty() ? "" : key + " ") + want +
-                     ", as docs/results.md gives it (" + e.what() + ")");
-  }
+// each record's scenario types, in the order of results.records: the types of its events
+// (roadschool.scenarios), or, for a file without them, its scenario_name when that is a type of
+// Bench2Drive's table (a route without events has its route id there); duplicates once
+std::vector<std::vector<std::string>> ScenarioTypesOf(const Results& results) {
   std::vector<std::vector<std::string>> out;
-  for (const RouteRecord& r : results.records) out.push_back(by_index[r.index]);
+  for (const RouteRecord& r : results.records) {
+    std::vector<std::string> types;
+    for (const ScenarioRecord& sc : r.scenarios) {
+      if (std::find(types.begin(), types.end(), sc.type) == types.end()) types.push_back(sc.type);
+    }
+    if (types.empty() && !AbilitiesOf(r.scenario_name).empty()) types.push_back(r.scenario_name);
+    out.push_back(std::move(types));
+  }
   return out;
 }
 
@@ -292,7 +265,7 @@ Board LoadBoard(const std::vector<std::string>& files) {
     SuiteRun run{"", f, ReadResults(f), {}, true, {}};
     run.suite = run.results.suite;
     run.summary = Summarize(run.results);
-    run.types = ScenarioTypesOf(f, run.results);
+    run.types = ScenarioTypesOf(run.results);
     // a partial file (a run still going, killed, or one shard of several) is marked, not ranked as if whole
     run.complete = static_cast<int>(run.results.records.size()) >= run.results.total &&
                    run.results.entry_status != "Started";

@@ -82,7 +82,9 @@ json RecordJson(const RouteRecord& r) {
       {"index", r.index},
       {"route_id", r.route_id},
       // CARLA's scenario type for tools that group by it (Bench2Drive's abilities); without events, the route
-      {"scenario_name", r.scenarios.empty() ? r.route_name : r.scenarios.front().type},
+      {"scenario_name", !r.scenarios.empty()       ? r.scenarios.front().type
+                        : !r.scenario_name.empty() ? r.scenario_name
+                                                   : r.route_name},
       {"weather_id", r.weather},
       {"save_name", r.route_name + "_rep" + std::to_string(r.repetition)},
       {"town_name", r.town},
@@ -169,17 +171,22 @@ void ReadEvents(const RecordReader& in, const json& events, RouteRecord* r) {
   }
 }
 
+// the record's scenario events; only the type is required (the rest is what the run made of them)
 void ReadScenarios(const RecordReader& in, const json& list, RouteRecord* r) {
-  if (!list.is_array()) throw InputError(in.source + ": roadschool.scenarios is not a list");
+  if (!list.is_array()) in.Bad("roadschool.scenarios", "must be a list of {\"type\": ...}, as docs/results.md gives it");
   for (const json& e : list) {
+    if (!e.is_object() || !e.contains("type") || !e.at("type").is_string()) {
+      in.Bad("roadschool.scenarios[].type", "must be a CARLA scenario type (a string), as docs/results.md gives it");
+    }
     ScenarioRecord sc;
     sc.type = e.at("type").get<std::string>();
-    sc.at_m = in.Num(e, "at_m", 0.0, kMaxLength_m, "scenarios[].");
-    sc.trigger_m = in.Num(e, "trigger_m", -kMaxLength_m, kMaxLength_m, "scenarios[].");
-    sc.triggered = e.at("triggered").get<bool>();
-    sc.triggered_s = in.Num(e, "triggered_s", -1.0, kMaxDuration_s, "scenarios[].");
-    sc.placed = e.at("placed").get<bool>();
-    sc.outcome = e.at("outcome").get<std::string>();
+    const std::string at = "roadschool.scenarios[].";
+    if (e.contains("at_m")) sc.at_m = in.Num(e, "at_m", 0.0, kMaxLength_m, at);
+    if (e.contains("trigger_m")) sc.trigger_m = in.Num(e, "trigger_m", -kMaxLength_m, kMaxLength_m, at);
+    if (e.contains("triggered_s")) sc.triggered_s = in.Num(e, "triggered_s", -1.0, kMaxDuration_s, at);
+    sc.triggered = e.value("triggered", false);
+    sc.placed = e.value("placed", false);
+    sc.outcome = e.value("outcome", "");
     r->scenarios.push_back(std::move(sc));
   }
 }
@@ -194,6 +201,10 @@ RouteRecord RecordOf(const json& j, const std::string& source) {
     r.weather = j.value("weather_id", "");
     r.town = j.value("town_name", "");
     r.status = j.at("status").get<std::string>();
+    if (j.contains("scenario_name")) {
+      if (!j.at("scenario_name").is_string()) in.Bad("scenario_name", "must be a string");
+      r.scenario_name = j.at("scenario_name").get<std::string>();
+    }
     const json& sc = j.at("scores");
     r.scores.route = in.Num(sc, "score_route", 0.0, 100.0, "scores.");
     r.scores.penalty = in.Num(sc, "score_penalty", 0.0, 1.0, "scores.");
@@ -225,7 +236,7 @@ RouteRecord RecordOf(const json& j, const std::string& source) {
     r.video = x.value("video", "");
     r.failure_message = x.value("failure_message", "");
     ReadEvents(in, x.at("events"), &r);
-    if (x.contains("scenarios")) ReadScenarios(in, x.at("scenarios"), &r);
+    if (x.contains("scenarios") && !x.at("scenarios").is_null()) ReadScenarios(in, x.at("scenarios"), &r);
   } catch (const json::exception& e) {
     throw InputError(source + ": not a roadschool route record (" + e.what() + ")");
   }

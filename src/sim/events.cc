@@ -87,8 +87,9 @@ struct ObstaclePart {
   double length_m, gap_after_m;
 };
 std::vector<ObstaclePart> ObstacleParts(const std::string& type) {
-  if (type.rfind("Accident", 0) == 0) return {{"police", 4.9, 4.0}, {"sedan", 4.7, 1.0}, {"sedan", 4.7, 0.0}};
-  if (type.rfind("Construction", 0) == 0) return {{"roadworks", 4.0, 2.0}, {"roadworks", 4.0, 0.0}};
+  // SUMO inserts a standing car only this far behind another (its minGap, 2.5 m)
+  if (type.rfind("Accident", 0) == 0) return {{"police", 4.9, 4.0}, {"sedan", 4.7, 3.0}, {"sedan", 4.7, 0.0}};
+  if (type.rfind("Construction", 0) == 0) return {{"roadworks", 4.0, 3.0}, {"roadworks", 4.0, 0.0}};
   return {{"sedan", 4.7, 0.0}};
 }
 double ObstacleLength(const std::string& type) {
@@ -359,7 +360,7 @@ std::vector<PlannedEvent> PlanEvents(const std::vector<ScenarioEvent>& events, c
     if (IsObstacle(t)) {
       p.Obstacle(&e);
     } else if (t == "HardBreakRoute") {
-      e.lane = p.RoadLaneAt(e.at_m, "the brake");
+      e.lane = path.SegmentAt(e.at_m).lane;  // the ego may be anywhere when its leader brakes
       e.trigger_m = e.at_m;
       e.end_m = e.at_m + kEndMargin_m;
     } else if (t == "StaticCutIn" || t == "HighwayCutIn") {
@@ -499,6 +500,7 @@ void EventDirector::Update(const WorldState& s, std::vector<EventStatus>* status
     const PlannedEvent& e = model_.events[i];
     Running& r = running_[i];
     EventStatus& st = (*status)[i];
+    st.actors = r.actors;
     // what stands from the start is placed once SUMO has it
     if (!st.placed && !r.actors.empty() && r.phase == Running::Phase::kWaiting &&
         std::all_of(r.actors.begin(), r.actors.end(), [&](ActorHandle h) { return traffic_.is_present(h); })) {

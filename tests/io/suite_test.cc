@@ -167,8 +167,41 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"flow_in_defaults", "suite: t\ndefaults: {traffic: {flows: [{from: A0B0, to: NOPE, per_hour: 60}]}}\n"
                                     "routes:\n  - {id: a, map: grid, start: {edge: A0B0}, end: {edge: B1C1}}\n",
                 "2", "no car route from 'A0B0' to 'NOPE'"},
+        // scenario events (issue 22): a type, keys, a trigger and a place the route has
+        BadCase{"event_unknown_type", R("    events: [{type: Teleport, at: 10}]\n"), "5", "unknown event type 'Teleport'"},
+        BadCase{"event_key_not_taken", R("    events: [{type: ParkedObstacle, at: 30, decel: 3}]\n"), "5", "takes no 'decel'"},
+        BadCase{"event_unknown_key", R("    events: [{type: ParkedObstacle, at: 30, colour: red}]\n"), "5", "unknown key 'colour'"},
+        BadCase{"event_no_type", R("    events: [{at: 30}]\n"), "5", "missing key 'type'"},
+        BadCase{"event_no_at", R("    events: [{type: StaticCutIn}]\n"), "5", "missing key 'at'"},
+        BadCase{"event_two_triggers", R("    events: [{type: StaticCutIn, at: 30, trigger: {route_m: 1, time_s: 2}}]\n"), "5",
+                "not both"},
+        BadCase{"event_trigger_empty", R("    events: [{type: StaticCutIn, at: 30, trigger: {}}]\n"), "5", "route_m"},
+        BadCase{"event_not_list", R("    events: {type: StaticCutIn}\n"), "5", "list of events"},
+        BadCase{"event_off_route", R("    events: [{type: ParkedObstacle, at: 5000}]\n"), "5", "off the route"},
+        BadCase{"event_speed_nan", R("    events: [{type: HighwayCutIn, at: 30, speed: .nan}]\n"), "5", "events[0].speed"},
+        BadCase{"event_second_bad", R("    events:\n      - {type: StaticCutIn, at: 60}\n      - {type: Flood, at: 60}\n"), "7",
+                "events[1].type"},
+        BadCase{"event_cannot_place", R("    events: [{type: YieldToEmergencyVehicle, at: 30, distance: 400}]\n"), "5",
+                "behind the route's start"},
         BadCase{"bad_yaml", "suite: t\nroutes: [\n", "3", "YAML"}),
     [](const auto& info) { return std::string(info.param.name); });
+
+TEST(LoadSuite, ReadsEventsWithTheirKeysAndTriggers) {
+  const Suite s = LoadSuite(Write("events.yaml", R("    events:\n"
+                                                   "      - {type: StaticCutIn, at: 60, side: right, distance: 12}\n"
+                                                   "      - {type: HardBreakRoute, at: 80, decel: 5.5, trigger: {time_s: 9}}\n")));
+  ASSERT_EQ(s.routes[0].events.size(), 2u);
+  const sim::ScenarioEvent& a = s.routes[0].events[0];
+  EXPECT_EQ(a.type, "StaticCutIn");
+  EXPECT_EQ(a.at_m, 60.0);
+  EXPECT_EQ(a.side, "right");
+  EXPECT_EQ(a.distance_m, 12.0);
+  EXPECT_NE(a.source.find("events.yaml:6: events[0]"), std::string::npos) << a.source;
+  const sim::ScenarioEvent& b = s.routes[0].events[1];
+  EXPECT_EQ(b.decel_mps2, 5.5);
+  EXPECT_EQ(b.trigger_time_s, 9.0);
+  EXPECT_LT(b.trigger_route_m, 0.0);
+}
 
 TEST(LoadSuite, MissingFileNamesIt) {
   try {

@@ -55,7 +55,8 @@ struct RouteRecord {
   std::string video;               // path of its video, if recorded
   int64_t steps = 0;
   std::string failure_message;     // why a route crashed or could not start (the exception, the signal), or ""
-  std::vector<ScenarioRecord> scenarios;  // the route's events; scenario_name is the first's type
+  std::vector<ScenarioRecord> scenarios;  // the route's events
+  std::string scenario_name;       // as read from a file; written: the first event's type, else this, else the route id
 };
 
 /// Fills status, success and infractions per km from events and scores.
