@@ -74,7 +74,7 @@ Verb AddSuites(CLI::App& app) {
       for (const auto& r : suite.routes) {
         const sim::WorldModel m = sim::BuildWorldModel(r, suite.NetworkOf(r));
         std::printf(
-            "  %-24s %-11s %7.0f m %4zu junctions  traffic %-7s (%d)  pedestrians %-7s (%d)  %-13s seed %llu\n",
+            "  %-27s %-17s %7.0f m %4zu junctions  traffic %-7s (%d)  pedestrians %-7s (%d)  %-13s seed %llu\n",
             r.id.c_str(), r.map.c_str(), m.path.length_m(), m.path.junctions().size(), r.traffic.c_str(),
             m.traffic.vehicles, r.pedestrians.c_str(), m.traffic.pedestrians, r.condition.c_str(),
             static_cast<unsigned long long>(r.seed));

@@ -53,7 +53,7 @@ bool IsPedestrianCrossing(const std::string& t) {
 bool IsRunner(const std::string& t) { return t.rfind("OppositeVehicle", 0) == 0; }
 
 // defaults, each stated in docs/suites.md
-constexpr double kObstacleLead_m = 0.0;        // obstacles stand from the start (no trigger)
+constexpr double kObstacleLead_m = 40.0;       // obstacles stand from the start; their event starts this far before
 constexpr double kHardBrakeDecel_mps2 = 6.0;   // HardBreakRoute's deceleration
 constexpr double kLeaderAhead_m = 25.0;        // ... its leader's start ahead of the ego's front
 constexpr double kLeaderSpeedFactor = 0.85;    // ... of the limit, so that the ego closes up behind it
@@ -397,6 +397,7 @@ struct EventDirector::Running {
   double actor_speed_mps = 0.0;      // [m/s]
   double end_lat_m = 0.0;            // [m] a crossing's far kerb, left of the route
   std::string tl;                    // a light forced for the event
+  std::string failure;               // why SUMO could not place its actors ("": it could)
 };
 
 namespace {
@@ -419,9 +420,22 @@ bool FindActor(const WorldState& s, ActorHandle h, const Actor** out) {
 
 EventDirector::EventDirector(const WorldModel& model, traffic::TrafficSim& traffic)
     : model_(model), traffic_(traffic), running_(model.events.size()) {
+  for (size_t i = 0; i < model.events.size(); ++i) {
+    try {
+      Place(i);
+    } catch (const std::runtime_error& err) {
+      running_[i].failure = err.what();
+      running_[i].phase = Running::Phase::kDone;
+    }
+  }
+}
+
+void EventDirector::Place(size_t i) {
+  const WorldModel& model = model_;
+  traffic::TrafficSim& traffic = traffic_;
   const map::RoadNetwork& net = *model.net;
   const map::LanePath& path = model.path;
-  for (size_t i = 0; i < model.events.size(); ++i) {
+  {
     const PlannedEvent& e = model.events[i];
     Running& r = running_[i];
     const std::string& t = e.spec.type;
@@ -501,6 +515,7 @@ void EventDirector::Update(const WorldState& s, std::vector<EventStatus>* status
     Running& r = running_[i];
     EventStatus& st = (*status)[i];
     st.actors = r.actors;
+    if (!r.failure.empty() && st.outcome.empty()) st.outcome = "not placed: " + r.failure;
     // what stands from the start is placed once SUMO has it
     if (!st.placed && !r.actors.empty() && r.phase == Running::Phase::kWaiting &&
         std::all_of(r.actors.begin(), r.actors.end(), [&](ActorHandle h) { return traffic_.is_present(h); })) {
@@ -514,9 +529,21 @@ void EventDirector::Update(const WorldState& s, std::vector<EventStatus>* status
       st.triggered_route_m = front_s;
       r.t0_s = now;
       r.phase = Running::Phase::kActing;
-      Start(i, s, &st);
+      try {
+        Start(i, s, &st);
+      } catch (const std::runtime_error& err) {
+        st.outcome = std::string("not placed: ") + err.what();
+        r.phase = Running::Phase::kDone;
+      }
     }
-    if (r.phase != Running::Phase::kDone) Act(i, s, &st);
+    if (r.phase != Running::Phase::kDone) {
+      try {
+        Act(i, s, &st);
+      } catch (const std::runtime_error& err) {
+        st.outcome = std::string("failed: ") + err.what();
+        r.phase = Running::Phase::kDone;
+      }
+    }
     st.actors = r.actors;
     if (st.triggered && !st.done && front_s >= e.end_m) st.done = true;
     // an obstacle the ego has not got past in this long (CARLA's ScenarioTimeoutTest)
@@ -567,6 +594,7 @@ void EventDirector::Start(size_t i, const WorldState& s, EventStatus* st) {
     r.actors.push_back(traffic_.AddEventVehicle(v));
     r.start_lat_m = LateralOf(net, path, e.side_lane, r.actor_s_m);
     r.phase = Running::Phase::kPlacing;
+    st->outcome = "cut in";
   } else if (IsPedestrianCrossing(t)) {
     r.start_lat_m = LateralOf(net, path, e.side_lane, e.at_m);
     // the far kerb: across every car lane of the road, this edge's and the oncoming one's

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -32,6 +33,16 @@ constexpr FleetType kFleet[] = {
 constexpr FleetType kEventFleet[] = {
     {"rs_police", 4.9, 2.0, 0.0}, {"rs_ambulance", 6.0, 2.2, 0.0}, {"rs_roadworks", 4.0, 2.2, 0.0},
 };
+
+// a libsumo command of an event's; SUMO's refusal becomes an error the event records
+template <typename F>
+void EventCommand(const char* what, F&& f) {
+  try {
+    f();
+  } catch (const libsumo::TraCIException& e) {
+    throw std::runtime_error(std::string("SUMO refused to ") + what + ": " + e.what());
+  }
+}
 
 std::string Num(double v) {
   char buf[32];
@@ -74,8 +85,9 @@ struct TrafficSim::Impl {
     std::string id;
     bool person = false;
     bool gone = false;
+    double stand_s = -1.0;  // > 0: to be stopped where SUMO inserts it, this long (held at 0 m/s until then)
   };
-  std::unordered_map<ActorHandle, EventActor> event_actors;
+  std::map<ActorHandle, EventActor> event_actors;  // ordered: commands go to SUMO in one order
   std::unordered_map<std::string, std::string> forced_programs;  // light -> its own program id
 
   const EventActor& Event(ActorHandle h) const {
@@ -299,16 +311,25 @@ ActorHandle TrafficSim::AddEventVehicle(const EventVehicle& v) {
                      : v.kind == "ambulance" ? "rs_ambulance"
                      : v.kind == "roadworks" ? "rs_roadworks"
                                              : kFleet[1].id;
-  libsumo::Route::add("r" + id, v.edges);
-  libsumo::Vehicle::add(id, "r" + id, type, "now", std::to_string(v.lane_index), Num(v.front_s_m),
-                        Num(std::max(0.0, v.speed_mps)));
-  if (v.stand_s >= 0.0) libsumo::Vehicle::setStop(id, v.edges.front(), v.front_s_m, v.lane_index, v.stand_s);
-  // bits 0-2 (safe speed, accel, decel bounds) kept; right of way and red lights ignored
-  if (v.ignore_signals) libsumo::Vehicle::setSpeedMode(id, 7);
-  if (v.speed_factor != 1.0) libsumo::Vehicle::setSpeedFactor(id, v.speed_factor);
+  try {
+    libsumo::Route::add("r" + id, v.edges);
+    libsumo::Vehicle::add(id, "r" + id, type, "now", std::to_string(v.lane_index), Num(v.front_s_m),
+                          Num(std::max(0.0, v.speed_mps)));
+    if (v.stand_s >= 0.0) {
+      // held at 0 m/s until it is in, then stopped where it stands (Step): a stop SUMO makes, unlike a
+      // speed it is told, is never teleported away as a blocked vehicle
+      libsumo::Vehicle::setSpeed(id, 0.0);
+      libsumo::Vehicle::setLaneChangeMode(id, 0);
+    }
+    // bits 0-2 (safe speed, accel, decel bounds) kept; right of way and red lights ignored
+    if (v.ignore_signals) libsumo::Vehicle::setSpeedMode(id, 7);
+    if (v.speed_factor != 1.0) libsumo::Vehicle::setSpeedFactor(id, v.speed_factor);
+  } catch (const libsumo::TraCIException& e) {
+    throw std::runtime_error("SUMO refused an event's vehicle on edge '" + v.edges.front() + "': " + e.what());
+  }
   Impl::Known& k = m.Lookup(id, false);
   k.role = v.role;
-  m.event_actors[k.handle] = {id, false, false};
+  m.event_actors[k.handle] = {id, false, false, v.stand_s};
   return k.handle;
 }
 
@@ -337,35 +358,39 @@ bool TrafficSim::is_present(ActorHandle h) const {
 }
 
 void TrafficSim::BrakeEventVehicle(ActorHandle h, double decel_mps2) {
-  const std::string& id = impl_->Event(h).id;
-  // the brake is ours, not the car-following model's: its bound is the deceleration asked for
-  libsumo::Vehicle::setDecel(id, decel_mps2);
-  libsumo::Vehicle::setEmergencyDecel(id, std::max(decel_mps2, libsumo::Vehicle::getEmergencyDecel(id)));
-  libsumo::Vehicle::setSpeed(id, 0.0);
+  EventCommand("brake an event vehicle", [&] {
+    const std::string& id = impl_->Event(h).id;
+    // the brake is ours, not the car-following model's: its bound is the deceleration asked for
+    libsumo::Vehicle::setDecel(id, decel_mps2);
+    libsumo::Vehicle::setEmergencyDecel(id, std::max(decel_mps2, libsumo::Vehicle::getEmergencyDecel(id)));
+    libsumo::Vehicle::setSpeed(id, 0.0);
+  });
 }
 
 void TrafficSim::ReleaseEventVehicle(ActorHandle h) {
-  const std::string& id = impl_->Event(h).id;
-  libsumo::Vehicle::setSpeed(id, -1.0);
-  try {
-    libsumo::Vehicle::resume(id);
-  } catch (const libsumo::TraCIException&) {
-    // not stopped: nothing to resume
-  }
+  EventCommand("release an event vehicle", [&] {
+    const std::string& id = impl_->Event(h).id;
+    if (libsumo::Vehicle::getStopState(id) & 1) libsumo::Vehicle::resume(id);  // bit 0: stopped
+    impl_->event_actors.at(h).stand_s = -1.0;
+    libsumo::Vehicle::setSpeed(id, -1.0);
+    libsumo::Vehicle::setLaneChangeMode(id, 1621);  // SUMO's default again
+  });
 }
 
 void TrafficSim::PlaceEventActor(ActorHandle h, const Pose2& centre, double speed_mps) {
-  Impl& m = *impl_;
-  const Impl::EventActor& e = m.Event(h);
-  Impl::Known& k = m.known.at(e.id);
-  const Vec2 front = centre.ToWorld({0.5 * k.length_m, 0.0});
-  if (e.person) {
-    libsumo::Person::moveToXY(e.id, "", front.x, front.y, YawToCompassDeg(centre.yaw_rad), 2, kEgoMatchRadius_m);
-  } else {
-    libsumo::Vehicle::moveToXY(e.id, "", -1, front.x, front.y, YawToCompassDeg(centre.yaw_rad), 2,
-                               kEgoMatchRadius_m);
-  }
-  k.placed_speed_mps = speed_mps;
+  EventCommand("move an event actor", [&] {
+    Impl& m = *impl_;
+    const Impl::EventActor& e = m.Event(h);
+    Impl::Known& k = m.known.at(e.id);
+    const Vec2 front = centre.ToWorld({0.5 * k.length_m, 0.0});
+    if (e.person) {
+      libsumo::Person::moveToXY(e.id, "", front.x, front.y, YawToCompassDeg(centre.yaw_rad), 2, kEgoMatchRadius_m);
+    } else {
+      libsumo::Vehicle::moveToXY(e.id, "", -1, front.x, front.y, YawToCompassDeg(centre.yaw_rad), 2,
+                                 kEgoMatchRadius_m);
+    }
+    k.placed_speed_mps = speed_mps;
+  });
 }
 
 void TrafficSim::RemoveEventActor(ActorHandle h) {
@@ -384,17 +409,21 @@ void TrafficSim::RemoveEventActor(ActorHandle h) {
 }
 
 void TrafficSim::ForceSignal(const std::string& tl, const std::string& letters) {
-  Impl& m = *impl_;
-  if (!m.forced_programs.count(tl)) m.forced_programs[tl] = libsumo::TrafficLight::getProgram(tl);
-  libsumo::TrafficLight::setRedYellowGreenState(tl, letters);
+  EventCommand("set a light", [&] {
+    Impl& m = *impl_;
+    if (!m.forced_programs.count(tl)) m.forced_programs[tl] = libsumo::TrafficLight::getProgram(tl);
+    libsumo::TrafficLight::setRedYellowGreenState(tl, letters);
+  });
 }
 
 void TrafficSim::RestoreSignal(const std::string& tl) {
-  Impl& m = *impl_;
-  auto it = m.forced_programs.find(tl);
-  if (it == m.forced_programs.end()) return;
-  libsumo::TrafficLight::setProgram(tl, it->second);
-  m.forced_programs.erase(it);
+  EventCommand("restore a light", [&] {
+    Impl& m = *impl_;
+    auto it = m.forced_programs.find(tl);
+    if (it == m.forced_programs.end()) return;
+    libsumo::TrafficLight::setProgram(tl, it->second);
+    m.forced_programs.erase(it);
+  });
 }
 
 void TrafficSim::AddStandingPedestrian(const std::string& edge, double pos_m, double duration_s) {
@@ -429,6 +458,20 @@ void TrafficSim::Step() {
   }
 
   libsumo::Simulation::step();
+
+  // event vehicles that stand: stopped where SUMO has put them
+  for (auto& [handle, e] : m.event_actors) {
+    if (e.stand_s <= 0.0 || e.gone || e.person) continue;
+    try {
+      const std::string lane = libsumo::Vehicle::getLaneID(e.id);
+      if (lane.empty()) continue;  // not in yet
+      libsumo::Vehicle::setStop(e.id, libsumo::Vehicle::getRoadID(e.id), libsumo::Vehicle::getLanePosition(e.id),
+                                libsumo::Vehicle::getLaneIndex(e.id), e.stand_s);
+      e.stand_s = 0.0;
+    } catch (const libsumo::TraCIException&) {
+      // pending: SUMO has not inserted it yet
+    }
+  }
 
   // bookkeeping of who left
   if (libsumo::Simulation::getArrivedNumber() > 0) {

@@ -72,6 +72,7 @@ class EventDirector {
 
  private:
   struct Running;
+  void Place(size_t i);
   void Start(size_t i, const WorldState& s, EventStatus* st);
   void Act(size_t i, const WorldState& s, EventStatus* st);
   void StartRunner(size_t i, const WorldState& s, EventStatus* st);
