@@ -52,9 +52,9 @@ roadschool_module(vehicle SOURCES src/vehicle/physics.cc
                   DEPS roadschool_core PRIVATE_DEPS box2d::box2d)
 roadschool_module(sim SOURCES src/sim/world.cc src/sim/events.cc
                   DEPS roadschool_map roadschool_traffic roadschool_vehicle)
-roadschool_module(planner SOURCES src/planner/control.cc src/planner/teacher.cc DEPS roadschool_sim)
+roadschool_module(planner SOURCES src/planner/control.cc src/planner/teacher.cc src/planner/style.cc DEPS roadschool_sim)
 roadschool_module(agents SOURCES src/agents/agent.cc src/agents/builtin.cc src/agents/observer.cc src/agents/radar.cc DEPS roadschool_planner roadschool_render)
-roadschool_module(io SOURCES src/io/suite.cc DEPS roadschool_sim PRIVATE_DEPS yaml-cpp)
+roadschool_module(io SOURCES src/io/suite.cc DEPS roadschool_sim PRIVATE_DEPS roadschool_planner yaml-cpp)
 target_compile_definitions(roadschool_io PRIVATE
   ROADSCHOOL_DEFAULT_MAPS_DIR="${ROADSCHOOL_MAPS_DIR}"
   ROADSCHOOL_SUMO_HOME="${ROADSCHOOL_SUMO_HOME}")

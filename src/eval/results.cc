@@ -61,7 +61,9 @@ json ScenariosJson(const RouteRecord& r) {
                    {"triggered", e.triggered},
                    {"triggered_s", Round(e.triggered_s, kRound)},
                    {"placed", e.placed},
-                   {"outcome", e.outcome}});
+                   {"outcome", e.outcome},
+                   {"mode", e.mode},
+                   {"collided", e.collided}});
   }
   return out;
 }
@@ -120,6 +122,7 @@ json RecordJson(const RouteRecord& r) {
         {"video", r.video},
         {"events", events},
         {"scenarios", ScenariosJson(r)}}}};
+  if (!r.teacher_style.empty()) j["roadschool"]["teacher_style"] = r.teacher_style;
   if (!r.failure_message.empty()) j["roadschool"]["failure_message"] = r.failure_message;
   return j;
 }
@@ -187,6 +190,8 @@ void ReadScenarios(const RecordReader& in, const json& list, RouteRecord* r) {
     sc.triggered = e.value("triggered", false);
     sc.placed = e.value("placed", false);
     sc.outcome = e.value("outcome", "");
+    sc.mode = e.value("mode", "");
+    sc.collided = e.value("collided", false);
     r->scenarios.push_back(std::move(sc));
   }
 }
@@ -235,6 +240,7 @@ RouteRecord RecordOf(const json& j, const std::string& source) {
     r.run_log = x.value("run_log", "");
     r.video = x.value("video", "");
     r.failure_message = x.value("failure_message", "");
+    r.teacher_style = x.value("teacher_style", "");
     ReadEvents(in, x.at("events"), &r);
     if (x.contains("scenarios") && !x.at("scenarios").is_null()) ReadScenarios(in, x.at("scenarios"), &r);
   } catch (const json::exception& e) {
@@ -313,6 +319,8 @@ std::vector<ScenarioRecord> ScenarioRecords(const sim::WorldModel& model, const 
       sc.triggered_s = status[i].triggered_s;
       sc.placed = status[i].placed;
       sc.outcome = status[i].outcome;
+      sc.mode = status[i].mode;
+      sc.collided = status[i].collided;
     }
     out.push_back(std::move(sc));
   }

@@ -1,5 +1,7 @@
 #include "roadschool/eval/runner.h"
 
+#include "roadschool/planner/style.h"
+
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
@@ -89,6 +91,10 @@ RouteRecord RunRoute(const io::Suite& suite, const RouteRun& run, const agents::
   r.run_log = run.run_log;
   r.video = run.video;
   r.scenarios = ScenarioRecords(model, {});
+  // the teacher's style this episode (a route's teacher_style), for the modes it drove in
+  if (!spec.teacher_style.empty() && run.agent.rfind("teacher", 0) == 0) {
+    r.teacher_style = planner::StyleName(planner::DrawStyle(spec.teacher_style, model.traffic.seed));
+  }
 
   std::unique_ptr<agents::Agent> agent;
   try {

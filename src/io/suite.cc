@@ -1,5 +1,7 @@
 #include "roadschool/io/suite.h"
 
+#include "roadschool/planner/style.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -220,6 +222,12 @@ void ParseSetting(const Ctx& ctx, const std::string& key, const YAML::Node& v, s
     ParseTimeLimit(ctx, v, &r->time_limit);
   } else if (key == "map") {
     r->map = ctx.Str(v, "map");
+  } else if (key == "teacher_style") {
+    r->teacher_style = ctx.Str(v, "teacher_style");
+    const std::string why = planner::CheckStyleSpec(r->teacher_style);
+    if (!why.empty()) {
+      ctx.Fail(v, "teacher_style: " + why + " (random, or e.g. side=left,gap=0.8,cruise=0.9)");
+    }
   }
 }
 
@@ -246,7 +254,11 @@ sim::ScenarioEvent ParseEvent(const Ctx& ctx, const YAML::Node& n, const std::st
                            (std::string(type->keys).empty() ? std::string("type, at, trigger") : "type, at, trigger, " + std::string(type->keys)) + ")");
     }
   }
-  if (n["side"]) e.side = ctx.OneOf(n["side"], where + ".side", {"left", "right"});
+  if (n["side"]) e.side = ctx.OneOf(n["side"], where + ".side", {"left", "right", "either"});
+  if (e.side == "either" && e.type.rfind("Parked", 0) != 0 && e.type.rfind("Accident", 0) != 0 &&
+      e.type.rfind("Construction", 0) != 0) {
+    ctx.Fail(n["side"], where + ".side: either is for obstacles (a choice point); give left or right");
+  }
   if (n["speed"]) e.speed_mps = ctx.Num(n["speed"], where + ".speed", 0.1, 70.0, "in [0.1, 70] m/s");
   if (n["decel"]) e.decel_mps2 = ctx.Num(n["decel"], where + ".decel", 0.5, 12.0, "in [0.5, 12] m/s^2");
   if (n["distance"]) e.distance_m = ctx.Num(n["distance"], where + ".distance", 1.0, 500.0, "in [1, 500] m");
@@ -360,7 +372,7 @@ Suite ParseSuite(const std::string& path) {
   sim::RouteSpec defaults;
   if (root["defaults"]) {
     ctx.CheckKeys(root["defaults"], "defaults",
-                  {"map", "traffic", "pedestrians", "seed", "condition", "time_limit"});
+                  {"map", "traffic", "pedestrians", "seed", "condition", "time_limit", "teacher_style"});
     for (const auto& kv : root["defaults"]) {
       ParseSetting(ctx, kv.first.as<std::string>(), kv.second, &defaults);
     }
@@ -373,7 +385,7 @@ Suite ParseSuite(const std::string& path) {
   std::set<std::string> ids;
   for (const auto& rn : routes) {
     ctx.CheckKeys(rn, "route", {"id", "map", "start", "end", "waypoints", "traffic", "pedestrians",
-                                "seed", "condition", "time_limit", "events"});
+                                "seed", "condition", "time_limit", "events", "teacher_style"});
     sim::RouteSpec r = defaults;
     r.source = ctx.At(rn);
     if (!rn["id"]) ctx.Fail(rn, "route: missing key 'id'");

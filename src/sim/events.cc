@@ -79,6 +79,7 @@ constexpr double kEmergencyWindow_s = 40.0;    // ... and the ego has this long 
 constexpr double kEmergencyPassed_m = 10.0;    // ... passed: its rear this far ahead of the ego's front
 constexpr double kScenarioTimeout_s = 180.0;   // an event the ego has not got past in this long times out
 constexpr double kEndMargin_m = 10.0;          // the event is over this far past its actors
+constexpr double kPassedBeside_m = 1.5;        // an obstacle passed this far off the route's line: passed beside
 constexpr double kPlaceRetry_s = 3.0;          // an actor SUMO has not inserted by then is not placed
 
 // the obstacle's vehicles, nearest first, with the gaps between them
@@ -176,7 +177,7 @@ struct Planner {
     }
     return seg.lane;
   }
-  bool Left() const { return spec.side != "right"; }
+  bool Left() const { return spec.side != "right"; }  // "" and "either": left first
 
   void Obstacle(PlannedEvent* e) const {
     const double len = ObstacleLength(spec.type);
@@ -195,6 +196,15 @@ struct Planner {
       if (e->side_lane < 0) {
         Fail("no oncoming lane beside the route's lane '" + l.id + "' to go round by; use " +
              spec.type.substr(0, spec.type.size() - 7) + " on a road with a lane beside, or move `at`");
+      }
+    } else if (spec.side == "either") {
+      // a choice point: round by the left or the right, both right
+      e->side_lane = LaneBeside(net, e->lane, true);
+      e->other_side_lane = LaneBeside(net, e->lane, false);
+      e->choice = true;
+      if (e->side_lane < 0 || e->other_side_lane < 0) {
+        Fail("side: either needs a lane on both sides of the route's lane '" + l.id +
+             "' (it is not a middle lane there); move `at` or give left or right");
       }
     } else {
       e->side_lane = LaneBeside(net, e->lane, Left());
@@ -545,12 +555,26 @@ void EventDirector::Update(const WorldState& s, std::vector<EventStatus>* status
       }
     }
     st.actors = r.actors;
+    Observe(e, s, &st);
     if (st.triggered && !st.done && front_s >= e.end_m) st.done = true;
     // an obstacle the ego has not got past in this long (CARLA's ScenarioTimeoutTest)
     if (st.triggered && !st.done && st.outcome.empty() && IsObstacle(e.spec.type) &&
         now - st.triggered_s > kScenarioTimeout_s) {
       st.outcome = "scenario timeout";
     }
+  }
+}
+
+// what the ego did at the event: hit one of its actors; took a way round an obstacle
+void EventDirector::Observe(const PlannedEvent& e, const WorldState& s, EventStatus* st) const {
+  for (const vehicle::Contact& c : s.contacts) {
+    if (std::find(st->actors.begin(), st->actors.end(), c.actor) != st->actors.end()) st->collided = true;
+  }
+  if (!IsObstacle(e.spec.type) || !st->mode.empty()) return;
+  // the way round, as the ego's centre passes the obstacle's middle
+  const double middle = e.at_m + 0.5 * ObstacleLength(e.spec.type);
+  if (s.route_s_m >= middle && s.route_s_m < middle + kEndMargin_m) {
+    st->mode = s.route_lateral_m > kPassedBeside_m ? "left" : s.route_lateral_m < -kPassedBeside_m ? "right" : "through";
   }
 }
 

@@ -24,6 +24,8 @@ struct ScenarioRecord {
   double triggered_s = -1.0;   // [s] simulated
   bool placed = false;         // its actors were in the simulation
   std::string outcome;         // the event's own verdict ("made room", "failed to yield", ...)
+  std::string mode;            // at a choice point, the way the ego took ("left" | "right"), or ""
+  bool collided = false;       // the ego hit one of the event's actors
 };
 
 /// The records' scenario events from a model and what the run made of them (`status` may be
@@ -56,6 +58,7 @@ struct RouteRecord {
   int64_t steps = 0;
   std::string failure_message;     // why a route crashed or could not start (the exception, the signal), or ""
   std::vector<ScenarioRecord> scenarios;  // the route's events
+  std::string teacher_style;       // the teacher's style this episode (planner::StyleName), "" for none
   std::string scenario_name;       // as read from a file; written: the first event's type, else this, else the route id
 };
 

@@ -30,6 +30,8 @@ struct PlannedEvent {
   double lane_s_m = 0.0;         // [m] at_m on that lane
   int side_lane = -1;            // the lane beside it the event uses (a cut-in's start, the way round)
   bool two_ways = false;         // the way round is the oncoming lane (side_lane is on the reverse edge)
+  int other_side_lane = -1;      // side "either": the lane on the right (side_lane is the left one)
+  bool choice = false;           // a choice point: the obstacle may be passed on either side
   int junction = -1;             // index into the path's junctions (the red-light runner's)
   int foe_connection = -1;       // the runner's link across ours
 };
@@ -48,6 +50,10 @@ struct EventStatus {
   bool placed = false;         // its actors are in the simulation
   bool done = false;           // it has played out
   std::string outcome;         // what the event's own test concluded ("" when it has none)
+  /// At a choice point (an obstacle with a way round on either side): the way the ego took,
+  /// "left" | "right", as its centre passed the obstacle's middle; "" until then (or never).
+  std::string mode;
+  bool collided = false;       // the ego hit one of the event's actors
   std::vector<ActorHandle> actors;
 };
 
@@ -73,6 +79,7 @@ class EventDirector {
  private:
   struct Running;
   void Place(size_t i);
+  void Observe(const PlannedEvent& e, const WorldState& s, EventStatus* st) const;
   void Start(size_t i, const WorldState& s, EventStatus* st);
   void Act(size_t i, const WorldState& s, EventStatus* st);
   void StartRunner(size_t i, const WorldState& s, EventStatus* st);

@@ -86,6 +86,8 @@ struct RouteSpec {
   std::string condition = "clear_noon";  // visual condition, for the renderer
   TimeLimit time_limit;
   std::vector<ScenarioEvent> events;  // scenario events, in the order given
+  /// The teacher's per-episode style (planner/style.h): "" none, "random", or "side=left,gap=0.8,...".
+  std::string teacher_style;
   std::string source;  // "file:line" where the route is defined, for messages
 };
 
