@@ -114,7 +114,11 @@ struct Ctx {
 };
 
 sim::Place ParsePlace(const Ctx& ctx, const YAML::Node& n, const std::string& key) {
-  ctx.CheckKeys(n, key, {"edge", "pos", "x", "y"});
+  if (key == "start") {
+    ctx.CheckKeys(n, key, {"edge", "pos", "x", "y", "lane"});
+  } else {
+    ctx.CheckKeys(n, key, {"edge", "pos", "x", "y"});
+  }
   sim::Place p;
   p.source = ctx.At(n) + ": " + key;
   if (n["edge"]) {
@@ -129,8 +133,14 @@ sim::Place ParsePlace(const Ctx& ctx, const YAML::Node& n, const std::string& ke
     p.xy = {ctx.Num(n["x"], key + ".x", -kMaxCoordinate_m, kMaxCoordinate_m, "map metres, |x| <= 1e7"),
             ctx.Num(n["y"], key + ".y", -kMaxCoordinate_m, kMaxCoordinate_m, "map metres, |y| <= 1e7")};
     if (n["pos"]) ctx.Fail(n["pos"], key + ".pos: pos goes with edge, not with x and y");
+    if (n["lane"]) ctx.Fail(n["lane"], key + ".lane: lane goes with edge, not with x and y");
   } else {
     ctx.Fail(n, key + ": needs edge (and optional pos) or both x and y");
+  }
+  if (n["lane"]) {
+    const int64_t lane = ctx.Int(n["lane"], key + ".lane");
+    if (lane < 0 || lane > 16) ctx.Fail(n["lane"], key + ".lane: a lane index of the edge, 0 (rightmost) to 16");
+    p.lane = static_cast<int>(lane);
   }
   return p;
 }

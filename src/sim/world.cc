@@ -127,7 +127,17 @@ WorldModel BuildWorldModel(const RouteSpec& route, std::shared_ptr<const map::Ro
     edges.insert(edges.end(), leg.begin() + 1, leg.end());
   }
   try {
-    m.path = map::LanePath::Build(*net, edges, places.front().s_m, places.back().s_m);
+    int start_lane = -1;  // the suite's start lane, as an index into the network's lanes
+    if (route.start.lane >= 0) {
+      const map::Edge& first = net->edges()[edges.front()];
+      if (route.start.lane >= static_cast<int>(first.lanes.size()) ||
+          !net->lanes()[first.lanes[route.start.lane]].allows_car) {
+        throw InputError(route.start.source + ".lane: edge '" + first.id + "' has no car lane " +
+                         std::to_string(route.start.lane) + " (lane 0 is the rightmost; roadschool maps lists lanes)");
+      }
+      start_lane = first.lanes[route.start.lane];
+    }
+    m.path = map::LanePath::Build(*net, edges, places.front().s_m, places.back().s_m, start_lane);
   } catch (const InputError& e) {
     throw InputError(route.source + ": " + e.what());
   }

@@ -16,6 +16,8 @@ struct Place {
   double pos_m = -1.0;   // [m] along the edge; < 0: the default for its role
   bool has_xy = false;
   Vec2 xy;               // [m] map point, snapped to the nearest car lane
+  int lane = -1;         // the lane index on the edge (0 = rightmost) a route starts on; < 0: the one
+                         // needing the fewest lane changes
   std::string source;    // "file:line: key" where it is given, for messages
 };
 
