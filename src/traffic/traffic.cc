@@ -7,14 +7,21 @@
 #include <map>
 #include <stdexcept>
 #include <unordered_map>
+#include <filesystem>
+#include <fstream>
+
+#include <unistd.h>
 
 #include "roadschool/core/rng.h"
 
 namespace roadschool::traffic {
+namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kEgoId = "ego";
 constexpr const char* kEgoType = "roadschool_ego";
+constexpr const char* kEgoBaseType = "roadschool_ego_base";  // SUMO's defaults, never teleported
+int type_files_ = 0;  // vehicle-type files written by this process
 constexpr double kEgoMatchRadius_m = 5.0;  // SUMO maps the ego to lanes this close (default 100 m is slow)
 constexpr int kMaxInsertPerStep = 2;
 constexpr double kMaxEventWait_s = 1e6;  // an event's pedestrian waits until moved  // top-ups per step, so insertion queues stay short
@@ -192,8 +199,25 @@ TrafficSim::TrafficSim(const TrafficConfig& config, const map::RoadNetwork& net)
   m.config = config;
   m.rng = Rng(config.seed * 0x9E3779B97F4A7C15ULL + 17);
 
+  // the ego's vehicle type, loaded as an additional file: SUMO must never teleport the ego for
+  // standing (time-to-teleport, a jam's remedy, would remove it from behind an obstacle after 120 s;
+  // the evaluator's blocked rule judges a standing ego). libsumo can set no vType's timeToTeleport.
+  const fs::path types = fs::temp_directory_path() /
+                         ("roadschool_types_" + std::to_string(::getpid()) + "_" + std::to_string(++type_files_) + ".add.xml");
+  {
+    std::ofstream out(types);
+    out << "<additional>\n  <vType id=\"" << kEgoBaseType << "\" timeToTeleport=\"-1\"/>\n</additional>\n";
+    if (!out) throw std::runtime_error("cannot write SUMO's vehicle types to " + types.string());
+  }
+  struct Remove {
+    fs::path p;
+    ~Remove() {
+      std::error_code ec;
+      fs::remove(p, ec);
+    }
+  } remove_types{types};
   try {
-    libsumo::Simulation::start({"sumo", "-n", config.net_file, "--step-length", Num(config.dt_s),
+    libsumo::Simulation::start({"sumo", "-n", config.net_file, "-a", types.string(), "--step-length", Num(config.dt_s),
                                 "--seed", std::to_string(config.seed % 2147483647), "--begin", "0",
                                 "--no-step-log", "true", "--no-warnings", "true",
                                 "--collision.action", "warn", "--time-to-teleport",
@@ -275,7 +299,7 @@ std::vector<std::string> TrafficSim::FindRoute(const std::string& from_edge,
 
 void TrafficSim::AddEgo(const EgoSpec& ego) {
   Impl& m = *impl_;
-  libsumo::VehicleType::copy("DEFAULT_VEHTYPE", kEgoType);
+  libsumo::VehicleType::copy(kEgoBaseType, kEgoType);
   libsumo::VehicleType::setLength(kEgoType, ego.length_m);
   libsumo::VehicleType::setWidth(kEgoType, ego.width_m);
   libsumo::Route::add("roadschool_ego_route", ego.edges);
