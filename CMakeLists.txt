@@ -52,7 +52,7 @@ roadschool_module(vehicle SOURCES src/vehicle/physics.cc
                   DEPS roadschool_core PRIVATE_DEPS box2d::box2d)
 roadschool_module(sim SOURCES src/sim/world.cc src/sim/events.cc
                   DEPS roadschool_map roadschool_traffic roadschool_vehicle)
-roadschool_module(planner SOURCES src/planner/control.cc src/planner/teacher.cc DEPS roadschool_sim)
+roadschool_module(planner SOURCES src/planner/control.cc src/planner/teacher.cc src/planner/teacher_detour.cc DEPS roadschool_sim)
 roadschool_module(agents SOURCES src/agents/agent.cc src/agents/builtin.cc src/agents/observer.cc src/agents/radar.cc DEPS roadschool_planner roadschool_render)
 roadschool_module(io SOURCES src/io/suite.cc DEPS roadschool_sim PRIVATE_DEPS yaml-cpp)
 target_compile_definitions(roadschool_io PRIVATE

@@ -4,12 +4,12 @@
 #include <cmath>
 #include <limits>
 
+#include "teacher_frame.h"
+
 namespace roadschool::planner {
 namespace {
 
 using map::Control;
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 bool SegmentsCross(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
   const Vec2 r = b - a, s = d - c;
@@ -43,6 +43,26 @@ const char* ReasonName(Reason r) {
   }
   return "?";
 }
+
+const char* PassSideName(PassSide s) {
+  switch (s) {
+    case PassSide::kLeft: return "left";
+    case PassSide::kRight: return "right";
+    case PassSide::kEither: return "either";
+  }
+  return "?";
+}
+
+bool ParsePassSide(std::string_view name, PassSide* out) {
+  for (PassSide s : {PassSide::kLeft, PassSide::kRight, PassSide::kEither}) {
+    if (name == PassSideName(s)) {
+      *out = s;
+      return true;
+    }
+  }
+  return false;
+}
+
 Teacher::Teacher(const sim::WorldModel& model, TeacherConfig config) : model_(model), config_(config) {
   const map::RoadNetwork& net = *model.net;
   const auto& junctions = model.path.junctions();
@@ -76,6 +96,7 @@ Teacher::Teacher(const sim::WorldModel& model, TeacherConfig config) : model_(mo
     foes.erase(std::unique(foes.begin(), foes.end()), foes.end());
   }
   centreline_.reserve(64);
+  obstacles_.reserve(8);
 }
 
 double Teacher::Idm(double v, double v0, double gap, double lead_speed, double s0) const {
@@ -127,6 +148,10 @@ bool Teacher::GapOnLane(int lane, const sim::WorldState& s) const {
   for (const Actor& a : s.actors) {
     if (a.lane != lane || a.kind != ActorKind::kVehicle) continue;
     const Vec2 b = s.ego.pose.ToBody(a.pose.Position());
+    // an obstacle standing wholly behind us (one just gone round) is no car to cut in front of
+    if (a.role == ActorRole::kObstacle && a.speed_mps < config_.moving_mps && b.x + 0.5 * a.length_m < -0.5 * len) {
+      continue;
+    }
     const double half = 0.5 * (len + a.length_m);
     if (std::abs(b.x) < half + config_.gap_beside_m) return false;  // beside us
     if (b.x < 0.0) {
@@ -171,31 +196,9 @@ bool Teacher::FoesComing(size_t i, const sim::WorldState& s) const {
 
 // ---------------------------------------------------------------- one plan
 
-// what the steps of one Plan call share
-struct Teacher::Frame {
-  explicit Frame(const sim::WorldState& state) : s(state) {}
-  const sim::WorldState& s;
-  double v = 0.0;                            // [m/s] our speed, >= 0
-  double ego_s = 0.0;                        // [m] our centre along the route
-  double front_s = 0.0;                      // [m] our front bumper along the route
-  double v0 = 0.0;                           // [m/s] the desired speed here
-  double horizon = 0.0;                      // [m] what lies ahead and matters
-  bool creeping = false;                     // creeping out of a deadlock
-  Vec2 ego;                                  // [m] our centre, map frame
-  Vec2 end, end_dir;                         // the route's end point and its heading there
-  Constraint best{kInf, Reason::kFreeRoad};  // the most restrictive constraint so far
-  // the lane change under way or next, and whether we keep to our lane for want of a gap
-  const map::LaneChange* change = nullptr;
-  bool hold = false;
-  double from_lane_s = 0.0;  // [m] our position along the lane we change from
-
-  void Consider(double accel, Reason reason) {
-    if (accel < best.accel) best = {accel, reason};
-  }
-};
-
 TeacherOutput Teacher::Plan(const sim::WorldState& s) {
   Frame f = Begin(s);
+  PlanDetour(f);                                        // round obstacles, out of an emergency vehicle's way
   ConsiderLimits(f);                                    // speed limits, curves, the route's end
   MarkKerbWaits(f);                                     // crossings whose pedestrians wait at the kerb
   for (const Actor& a : s.actors) ConsiderActor(f, a);  // in our corridor, or forecast to enter it
@@ -361,6 +364,11 @@ void Teacher::ConsiderActor(Frame& f, const Actor& a) const {
   double lat;
   const double sa = Project(f, a.pose.Position(), &lat);
   if (OtherLevel(a, sa)) return;
+  // obstacle parts PlanDetour waits behind or goes round; the corridor follows a detour's line
+  if (f.obstacles_planned && a.role == ActorRole::kObstacle && sa >= f.obstacles_back_s && sa <= f.obstacles_front_s) {
+    return;
+  }
+  if (detour_.active) lat -= detour_.OffsetAt(sa);
   double path_heading;
   path.PointAt(sa, &path_heading);
   // the actor's footprint across and along the path, as it is turned
@@ -418,6 +426,7 @@ void Teacher::ConsiderActor(Frame& f, const Actor& a) const {
     double lat_t;
     const double st = Project(f, p, &lat_t);
     if (OtherLevel(a, st)) continue;
+    if (detour_.active) lat_t -= detour_.OffsetAt(st);
     if (st > ego_s && std::abs(lat_t) < half) {
       if (StopsAtKerb(a, st)) break;
       // we would meet it if we reach st around then: keep a stop before its path
@@ -568,6 +577,7 @@ void Teacher::HoldLaneChange(Frame& f) {
   const auto& lanes = model_.net->lanes();
   const double v = f.v, ego_s = f.ego_s, front_s = f.front_s, dt = model_.dt_s;
   const Vec2 ego = f.ego;
+  if (detour_.active) return;  // a detour is its own lane change, with its own gap
   for (const map::LaneChange& lc : path.lane_changes()) {
     if (lc.s_m - config_.lane_change_before_m >= front_s + config_.lane_change_lookahead_m) continue;
     // past the manoeuvre's window but still held on the old lane: the change is not over (the
@@ -600,14 +610,14 @@ void Teacher::HoldLaneChange(Frame& f) {
 }
 
 void Teacher::Steer(const Frame& f, TeacherOutput* out) {
-  // pure pursuit on the route ahead (or on the current lane while holding), in the ego frame
+  // pure pursuit on the route ahead (or on the current lane while holding; a detour's offset on
+  // the route), in the ego frame
   const map::LanePath& path = model_.path;
   const vehicle::VehicleParams& car = model_.vehicle;
   const double ego_s = f.ego_s;
   centreline_.clear();
   for (double d = 0.0; d <= config_.pursuit_reach_m; d += config_.pursuit_step_m) {
-    Vec2 p = f.hold ? model_.net->lanes()[f.change->from_lane].PointAt(f.from_lane_s + d)
-                    : path.PointAt(ego_s + d);
+    Vec2 p = f.hold ? model_.net->lanes()[f.change->from_lane].PointAt(f.from_lane_s + d) : DrivenPoint(ego_s + d);
     // past the route's end: straight on along its last heading
     if (!f.hold && ego_s + d > path.length_m()) p = f.end + (ego_s + d - path.length_m()) * f.end_dir;
     centreline_.push_back(f.s.ego.pose.ToBody(p));
@@ -618,7 +628,6 @@ void Teacher::Steer(const Frame& f, TeacherOutput* out) {
 
 void Teacher::PlanTrajectory(const Frame& f, TeacherOutput* out) const {
   // the planned trajectory: the accel held, speed kept in [0, v0]
-  const map::LanePath& path = model_.path;
   double sp = f.ego_s, vp = f.v;
   const int sub = config_.waypoint_substeps;
   for (int k = 1; k <= config_.waypoints; ++k) {
@@ -629,7 +638,7 @@ void Teacher::PlanTrajectory(const Frame& f, TeacherOutput* out) const {
     }
     // where it means to go: on its own lane while a lane change is held (the path is on the next)
     const Vec2 p = f.hold ? model_.net->lanes()[f.change->from_lane].PointAt(f.from_lane_s + (sp - f.ego_s))
-                          : path.PointAt(sp);
+                          : DrivenPoint(sp);
     out->waypoints.push_back(f.s.ego.pose.ToBody(p));
   }
 }

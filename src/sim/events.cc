@@ -79,6 +79,7 @@ constexpr double kEmergencyWindow_s = 40.0;    // ... and the ego has this long 
 constexpr double kEmergencyPassed_m = 10.0;    // ... passed: its rear this far ahead of the ego's front
 constexpr double kScenarioTimeout_s = 180.0;   // an event the ego has not got past in this long times out
 constexpr double kEndMargin_m = 10.0;          // the event is over this far past its actors
+constexpr double kObstacleEnd_m = 50.0;        // ... an obstacle's this far past it (route_obstacles.py _end_distance)
 constexpr double kPlaceRetry_s = 3.0;          // an actor SUMO has not inserted by then is not placed
 
 // the obstacle's vehicles, nearest first, with the gaps between them
@@ -204,7 +205,7 @@ struct Planner {
       }
     }
     e->trigger_m = std::max(0.0, e->at_m - kObstacleLead_m);
-    e->end_m = e->at_m + len + kEndMargin_m;
+    e->end_m = e->at_m + len + kObstacleEnd_m;  // the way round rejoins by here (clamped to the route)
   }
 
   void CutIn(PlannedEvent* e, bool highway) const {

@@ -300,9 +300,12 @@ ActorHandle TrafficSim::AddEventVehicle(const EventVehicle& v) {
                      : v.kind == "roadworks" ? "rs_roadworks"
                                              : kFleet[1].id;
   libsumo::Route::add("r" + id, v.edges);
-  libsumo::Vehicle::add(id, "r" + id, type, "now", std::to_string(v.lane_index), Num(v.front_s_m),
+  // the stop where SUMO departs it: at the position as written (6 digits), not past it, or SUMO
+  // refuses a stop that lies behind its depart position ("not downstream the current route")
+  const std::string depart_pos = Num(v.front_s_m);
+  libsumo::Vehicle::add(id, "r" + id, type, "now", std::to_string(v.lane_index), depart_pos,
                         Num(std::max(0.0, v.speed_mps)));
-  if (v.stand_s >= 0.0) libsumo::Vehicle::setStop(id, v.edges.front(), v.front_s_m, v.lane_index, v.stand_s);
+  if (v.stand_s >= 0.0) libsumo::Vehicle::setStop(id, v.edges.front(), std::stod(depart_pos), v.lane_index, v.stand_s);
   // bits 0-2 (safe speed, accel, decel bounds) kept; right of way and red lights ignored
   if (v.ignore_signals) libsumo::Vehicle::setSpeedMode(id, 7);
   if (v.speed_factor != 1.0) libsumo::Vehicle::setSpeedFactor(id, v.speed_factor);

@@ -6,9 +6,13 @@
 // restrictive of an intelligent-driver-model response to every constraint
 // ahead — speed limits and curves, leaders and actors predicted to enter the
 // ego's corridor, red and amber lights, stop signs, yielding at minor links,
-// pedestrians on crossings, the route's end — with a way out of deadlocks.
+// pedestrians on crossings, the route's end — with a way out of deadlocks. Scenario events'
+// actors are read by their roles: obstacles are gone round (a lateral offset of the driven line,
+// onto a lane beside or, when it is free, the oncoming lane), emergency vehicles are made room for.
 
+#include <limits>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "roadschool/planner/control.h"
@@ -19,6 +23,12 @@ namespace roadschool::planner {
 /// Why the teacher chose its speed (labels for students, overlays, debugging).
 enum class Reason { kFreeRoad, kCurve, kLeader, kRedLight, kStopSign, kYield, kPedestrian, kRouteEnd };
 const char* ReasonName(Reason r);
+
+/// The side an obstacle is passed on where a lane running our way lies beside it on both sides.
+enum class PassSide { kLeft, kRight, kEither };
+const char* PassSideName(PassSide s);
+/// "left" | "right" | "either" (PassSideName's inverse); false for anything else.
+bool ParsePassSide(std::string_view name, PassSide* out);
 
 /// The teacher's tuning: every number its plan uses (docs/teacher.md says why each is what it is).
 struct TeacherConfig {
@@ -118,6 +128,27 @@ struct TeacherConfig {
   double creep_speed_mps = 2.0;           // [m/s] creeping out of a deadlock
   double creep_s = 4.0;                   // [s] for this long
 
+  // going round obstacles (actors of role kObstacle standing in the corridor): a lateral offset of
+  // the driven line, blended in, held while beside them, blended back; onto a lane beside that runs
+  // our way, or, where there is none, the oncoming lane when it is free for long enough
+  PassSide pass_side = PassSide::kLeft;    // with lanes our way on both sides (kEither: the first with a gap, left first)
+  double detour_lat_accel_mps2 = 1.0;      // [m/s^2] a blend is long enough for this lateral acceleration at our speed...
+  double detour_lat_accel_max_mps2 = 2.5;  // [m/s^2] ... and not begun where it would need more (it slows first)
+  double detour_blend_min_m = 10.0;        // [m] ... and never shorter (the car's turning circle)
+  double obstacle_group_m = 10.0;          // [m] obstacle parts this near one another are gone round as one
+  double obstacle_before_m = 1.5;          // [m] out by the whole offset with the bumper this far before them...
+  double obstacle_after_m = 3.0;           // [m] ... until the rear is this far past their front
+  double obstacle_wait_m = 11.0;           // [m] waiting for a way round: the bumper this far behind them
+  double pass_clearance_m = 0.6;           // [m] room beside an obstacle passed by the oncoming lane (> vehicle_margin_m)
+  double oncoming_look_m = 250.0;          // [m] oncoming vehicles this far ahead are timed...
+  double oncoming_margin_s = 3.0;          // [s] ... and must be clear of the detour this long before and after we use it
+
+  // making room for an emergency vehicle (role kEmergency) coming up behind on our lane
+  double emergency_near_m = 80.0;       // [m] this near behind: to the lane on our right, or keep right in ours
+  double emergency_passed_m = 10.0;     // [m] ... until its rear is this far ahead of our front
+  double emergency_keep_right_m = 0.6;  // [m] keeping right: this far right of our lane's centre...
+  double emergency_slow_mps = 4.0;      // [m/s] ... and, with no lane beside for it to pass by, this slow
+
   // steering and the planned trajectory
   double pursuit_reach_m = 30.0;  // [m] the centreline handed to pure pursuit reaches this far...
   double pursuit_step_m = 1.5;    // [m] ... in points this far apart
@@ -146,7 +177,36 @@ class Teacher {
     double accel;
     Reason reason;
   };
-  struct Frame;  // what one Plan call's steps share (teacher.cc)
+  struct Frame;  // what one Plan call's steps share (teacher_frame.h)
+  /// A lateral offset of the driven line over a stretch of the route (teacher_detour.cc): round an
+  /// obstacle, or out of an emergency vehicle's way. Along the route, of our centre: from in_s0 to
+  /// in_s1 the offset blends in; it is held until the return begins at out_s0 and is over at out_s1.
+  struct Detour {
+    bool active = false;
+    bool oncoming = false;   // by the oncoming lane
+    bool emergency = false;  // making room: held until the emergency vehicle has passed
+    bool returning = false;  // the way back has begun (out_s0, out_s1 are set)
+    int lane = -1;           // the lane it goes onto (the route's own when keeping right in it)
+    int back_lane = -1;      // the route's lane it comes back to
+    double offset_m = 0.0;   // [m] left of the route's line, + left
+    double in_s0_m = 0.0, in_s1_m = 0.0;  // [m]
+    double release_s_m = std::numeric_limits<double>::infinity();  // [m] the way back may begin here
+    double out_s0_m = 0.0, out_s1_m = 0.0;                           // [m]
+    double slow_mps = -1.0;  // [m/s] >= 0: a speed to keep to meanwhile
+    ActorHandle actor = -1;  // the emergency vehicle
+    double OffsetAt(double s_m) const;
+  };
+  /// A way round an obstacle: the lane, the offset onto it, whether it is the oncoming one.
+  struct Way {
+    int lane = -1;
+    bool oncoming = false;
+    double offset_m = 0.0;  // [m] + left
+  };
+  /// Obstacle parts ahead in the corridor, gone round as one (teacher_detour.cc).
+  struct ObstacleGroup {
+    double back_s_m = 0.0, front_s_m = 0.0;  // [m] along the route
+    double left_m = 0.0, right_m = 0.0;      // [m] their extent across, left of the route's line (+ left)
+  };
   double Idm(double v, double v0, double gap, double lead_speed, double s0) const;
   double SpeedLimitAhead(double ego_s, double v, Reason* reason) const;
   bool FoesComing(size_t junction, const sim::WorldState& s) const;
@@ -163,6 +223,7 @@ class Teacher {
                           const Actor& a) const;
   void UpdateDeadlock(Frame& f);
   void HoldLaneChange(Frame& f);
+  void PlanDetour(Frame& f);  // round obstacles, out of an emergency vehicle's way (teacher_detour.cc)
   void Steer(const Frame& f, TeacherOutput* out);
   void PlanTrajectory(const Frame& f, TeacherOutput* out) const;
 
@@ -175,6 +236,19 @@ class Teacher {
   bool OtherLevel(const Actor& a, double path_s) const;
   bool Kerbside(const Actor& a) const;
   bool StopsAtKerb(const Actor& a, double path_s) const;
+  Vec2 DrivenPoint(double s_m) const;  // the route's line at s, the detour's offset on it
+
+  // the detour's steps (teacher_detour.cc)
+  void UpdateDetour(Frame& f);
+  bool MakeRoom(Frame& f);
+  void GoRound(Frame& f);
+  bool FindObstacleGroup(const Frame& f, ObstacleGroup* g);
+  int WaysRound(const ObstacleGroup& g, Way ways[2]) const;
+  bool WayFree(const Frame& f, const Way& w, double in_s0, double in_s1, double out_s1) const;
+  bool OncomingFree(const Frame& f, const Way& w, double in_s0, double in_s1, double out_s1) const;
+  double BlendLength(double v, double offset_m, double lat_accel_mps2) const;
+  double LateralOf(int lane, double s_m) const;
+  double JunctionLeft(const Frame& f) const;
 
   const sim::WorldModel& model_;
   TeacherConfig config_;
@@ -188,6 +262,8 @@ class Teacher {
   double creep_s_ = 0.0;                     // > 0: creeping out of a deadlock, seconds left
   std::vector<Vec2> centreline_;             // scratch: path ahead in the ego frame
   std::vector<char> kerb_waits_;             // scratch, per crossing of the path: its pedestrians wait
+  Detour detour_;                            // the offset of the driven line under way, if any
+  std::vector<ObstacleGroup> obstacles_;     // scratch: obstacle parts ahead, by their back
 };
 
 }  // namespace roadschool::planner

@@ -1,0 +1,352 @@
+// The teacher's detours (docs/teacher.md, "Scenario events"): a lateral offset of the driven line
+// over a stretch of the route — blended in, held, blended back — to go round obstacles (actors of
+// role kObstacle standing in its corridor) and to make room for an emergency vehicle (role
+// kEmergency) coming up behind. Pure pursuit, the corridor's checks and the planned waypoints all
+// follow the offset line (DrivenPoint, Detour::OffsetAt), so that students see the swerve.
+
+#include <algorithm>
+#include <cmath>
+
+#include "roadschool/planner/teacher.h"
+#include "teacher_frame.h"
+
+namespace roadschool::planner {
+namespace {
+
+// the cosine blend from 0 to 1 over u in [0, 1]: its curvature peaks at (pi^2 / 2) offset / length^2
+double Blend(double u) { return 0.5 * (1.0 - std::cos(kPi * std::clamp(u, 0.0, 1.0))); }
+
+// [s] to cover d from speed v, accelerating at a up to v_max
+double TimeToCover(double d, double v, double a, double v_max) {
+  d = std::max(d, 0.0);
+  v_max = std::max({v_max, v, 0.1});
+  const double d_accel = (v_max * v_max - v * v) / (2.0 * a);
+  if (d <= d_accel) return (std::sqrt(v * v + 2.0 * a * d) - v) / a;
+  return (v_max - v) / a + (d - d_accel) / v_max;
+}
+
+// the car lane beside `lane` on its edge, to its left or right; -1 if none
+int LaneBeside(const map::RoadNetwork& net, int lane, bool left) {
+  const map::Lane& l = net.lanes()[lane];
+  const auto& lanes = net.edges()[l.edge].lanes;
+  const int k = l.index + (left ? 1 : -1);
+  if (k < 0 || k >= static_cast<int>(lanes.size())) return -1;
+  return net.lanes()[lanes[k]].allows_car ? lanes[k] : -1;
+}
+
+// the oncoming lane beside ours (ours the leftmost car lane of its edge): the leftmost car lane
+// of the edge that runs between the same junctions the other way; -1 if none
+int OncomingLane(const map::RoadNetwork& net, int lane) {
+  if (LaneBeside(net, lane, true) >= 0) return -1;
+  const map::Edge& ours = net.edges()[net.lanes()[lane].edge];
+  for (const map::Edge& e : net.edges()) {
+    if (e.function != map::EdgeFunction::kNormal || e.from_junction != ours.to_junction ||
+        e.to_junction != ours.from_junction) {
+      continue;
+    }
+    for (auto it = e.lanes.rbegin(); it != e.lanes.rend(); ++it) {
+      if (net.lanes()[*it].allows_car) return *it;
+    }
+  }
+  return -1;
+}
+
+const Actor* FindActor(const sim::WorldState& s, ActorHandle h) {
+  for (const Actor& a : s.actors) {
+    if (a.handle == h) return &a;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+double Teacher::Detour::OffsetAt(double s) const {
+  if (!active || s <= in_s0_m) return 0.0;
+  if (returning && s >= out_s0_m) {
+    return s >= out_s1_m ? 0.0 : offset_m * (1.0 - Blend((s - out_s0_m) / (out_s1_m - out_s0_m)));
+  }
+  if (s < in_s1_m) return offset_m * Blend((s - in_s0_m) / (in_s1_m - in_s0_m));
+  return offset_m;
+}
+
+Vec2 Teacher::DrivenPoint(double s) const {
+  if (!detour_.active) return model_.path.PointAt(s);
+  double heading;
+  const Vec2 p = model_.path.PointAt(s, &heading);
+  return p + detour_.OffsetAt(s) * Vec2{-std::sin(heading), std::cos(heading)};
+}
+
+// how far left of the route's line `lane`'s centre runs at route s (signed, left +)
+double Teacher::LateralOf(int lane, double s) const {
+  double heading;
+  const Vec2 p = model_.path.PointAt(s, &heading);
+  const map::Lane& l = model_.net->lanes()[lane];
+  return Cross(Vec2{std::cos(heading), std::sin(heading)}, l.PointAt(l.Project(p)) - p);
+}
+
+// [m] a blend of `offset_m` at speed v within `lat_accel_mps2` (the cosine blend's peak lateral
+// acceleration is (pi^2 / 2) offset v^2 / length^2), and never shorter than the turning circle allows
+double Teacher::BlendLength(double v, double offset_m, double lat_accel_mps2) const {
+  return std::max(config_.detour_blend_min_m, kPi * v * std::sqrt(std::abs(offset_m) / (2.0 * lat_accel_mps2)));
+}
+
+void Teacher::PlanDetour(Frame& f) {
+  if (detour_.active) UpdateDetour(f);
+  if (detour_.active) {
+    if (detour_.slow_mps >= 0.0) f.Consider(longitudinal_.TowardSpeed(detour_.slow_mps, f.v), Reason::kYield);
+    return;
+  }
+  if (MakeRoom(f)) return;
+  GoRound(f);
+}
+
+// a detour under way: over once back, released when past the obstacle or once the emergency
+// vehicle has gone by, and back as soon as the route's lane has a gap
+void Teacher::UpdateDetour(Frame& f) {
+  Detour& d = detour_;
+  const vehicle::VehicleParams& car = model_.vehicle;
+  if (d.returning) {
+    if (f.ego_s >= d.out_s1_m) d = Detour{};
+    return;
+  }
+  if (d.emergency) {
+    const Actor* ev = FindActor(f.s, d.actor);
+    const bool passed =
+        !ev || f.s.ego.pose.ToBody(ev->pose.Position()).x - 0.5 * (ev->length_m + car.length_m) >
+                   config_.emergency_passed_m;
+    if (passed) d.release_s_m = std::min(d.release_s_m, f.ego_s);
+  }
+  if (f.ego_s < d.release_s_m) return;
+  if (d.lane != d.back_lane && !GapOnLane(d.back_lane, f.s)) return;  // held beside until there is room
+  // not back across a junction (one no other traffic enters, where lanes are only added, is
+  // none): on a lane our way, after it; from the oncoming lane, before it, more sharply if need be
+  const double half_len = 0.5 * car.length_m, out_s0 = std::max(f.ego_s, d.in_s1_m);
+  double blend = BlendLength(f.v, d.offset_m, config_.detour_lat_accel_mps2);
+  const auto& junctions = model_.path.junctions();
+  for (size_t i = 0; i < junctions.size(); ++i) {
+    const map::JunctionEntry& j = junctions[i];
+    if (j.exit_s_m + half_len <= out_s0 || j.s_m - half_len >= out_s0 + blend || foe_lanes_[i].empty()) continue;
+    if (!d.oncoming) {
+      d.release_s_m = j.exit_s_m + half_len;
+      return;
+    }
+    blend = std::max(config_.detour_blend_min_m, j.s_m - half_len - out_s0);
+    break;
+  }
+  d.returning = true;
+  d.slow_mps = -1.0;
+  d.out_s0_m = out_s0;
+  d.out_s1_m = out_s0 + blend;
+}
+
+// an emergency vehicle coming up behind on our lane: to the lane on our right if it has a gap
+// (the vehicle goes on in ours); with no lane on our right, keep right in ours (it passes by the
+// lane on our left), and slow down where there is no lane beside at all
+bool Teacher::MakeRoom(Frame& f) {
+  const map::LanePath& path = model_.path;
+  const map::RoadNetwork& net = *model_.net;
+  const vehicle::VehicleParams& car = model_.vehicle;
+  const int lane = path.SegmentAt(f.ego_s).lane;
+  if (net.edges()[net.lanes()[lane].edge].function != map::EdgeFunction::kNormal) return false;
+  const Actor* ev = nullptr;
+  for (const Actor& a : f.s.actors) {
+    if (a.role != ActorRole::kEmergency || a.kind != ActorKind::kVehicle) continue;
+    const double x = f.s.ego.pose.ToBody(a.pose.Position()).x;
+    if (x > 0.0 || x < -config_.emergency_near_m - car.length_m) continue;
+    double lat, dist;
+    path.ProjectWindow(a.pose.Position(), f.ego_s - config_.emergency_near_m - car.length_m, f.ego_s, &lat, &dist);
+    if (std::abs(lat) < 0.5 * net.lanes()[lane].width_m) ev = &a;
+  }
+  if (!ev) return false;
+  const int right = LaneBeside(net, lane, false);
+  Detour d;
+  d.active = d.emergency = true;
+  d.actor = ev->handle;
+  d.back_lane = lane;
+  if (right >= 0) {
+    if (!GapOnLane(right, f.s)) return false;  // not yet: try again next step
+    d.lane = right;
+    d.offset_m = LateralOf(right, f.ego_s);
+  } else {
+    d.lane = lane;
+    d.offset_m = -config_.emergency_keep_right_m;
+    if (LaneBeside(net, lane, true) < 0) d.slow_mps = config_.emergency_slow_mps;
+  }
+  d.in_s0_m = f.ego_s;
+  d.in_s1_m = f.ego_s + BlendLength(f.v, d.offset_m, config_.detour_lat_accel_mps2);
+  detour_ = d;
+  return true;
+}
+
+// obstacle parts ahead in our corridor, the nearest and those that follow it closely
+bool Teacher::FindObstacleGroup(const Frame& f, ObstacleGroup* g) {
+  const map::LanePath& path = model_.path;
+  const vehicle::VehicleParams& car = model_.vehicle;
+  obstacles_.clear();
+  for (const Actor& a : f.s.actors) {
+    if (a.role != ActorRole::kObstacle || a.kind != ActorKind::kVehicle || a.speed_mps >= config_.moving_mps) {
+      continue;
+    }
+    const Vec2 d = a.pose.Position() - f.ego;
+    if (Dot(d, d) > config_.horizon_m * config_.horizon_m) continue;
+    double lat;
+    const double sa = Project(f, a.pose.Position(), &lat);
+    if (sa <= f.ego_s || OtherLevel(a, sa)) continue;
+    double heading;
+    path.PointAt(sa, &heading);
+    const double rel = WrapAngle(a.pose.yaw_rad - heading);
+    const double across = 0.5 * (a.length_m * std::abs(std::sin(rel)) + a.width_m * std::abs(std::cos(rel)));
+    const double lengthwise = 0.5 * (a.length_m * std::abs(std::cos(rel)) + a.width_m * std::abs(std::sin(rel)));
+    if (std::abs(lat) >= 0.5 * car.width_m + across + config_.vehicle_margin_m) continue;  // not in our way
+    obstacles_.push_back({sa - lengthwise, sa + lengthwise, lat + across, lat - across});
+  }
+  if (obstacles_.empty()) return false;
+  std::sort(obstacles_.begin(), obstacles_.end(),
+            [](const ObstacleGroup& a, const ObstacleGroup& b) { return a.back_s_m < b.back_s_m; });
+  *g = obstacles_.front();
+  for (const ObstacleGroup& o : obstacles_) {
+    if (o.back_s_m - g->front_s_m > config_.obstacle_group_m) break;
+    g->front_s_m = std::max(g->front_s_m, o.front_s_m);
+    g->left_m = std::max(g->left_m, o.left_m);
+    g->right_m = std::min(g->right_m, o.right_m);
+  }
+  return true;
+}
+
+// the ways round, in the order they are tried: a lane our way beside (the side the config
+// prefers where there are two; kEither: both), else the oncoming lane; 0 if there is none
+int Teacher::WaysRound(const ObstacleGroup& g, Way ways[2]) const {
+  const map::RoadNetwork& net = *model_.net;
+  const vehicle::VehicleParams& car = model_.vehicle;
+  const int lane = model_.path.SegmentAt(g.back_s_m).lane;
+  if (net.edges()[net.lanes()[lane].edge].function != map::EdgeFunction::kNormal) return 0;
+  const double half_w = 0.5 * car.width_m;
+  int n = 0;
+  // a lane beside, if we pass clear of the obstacle on its centre
+  const auto add_beside = [&](int l) {
+    if (l < 0) return;
+    const double off = LateralOf(l, g.back_s_m);
+    const double clear = off > 0.0 ? off - half_w - g.left_m : g.right_m - (off + half_w);
+    if (clear > config_.vehicle_margin_m) ways[n++] = {l, false, off};
+  };
+  const int left = LaneBeside(net, lane, true), right = LaneBeside(net, lane, false);
+  switch (config_.pass_side) {
+    case PassSide::kLeft: add_beside(left >= 0 ? left : right); break;
+    case PassSide::kRight: add_beside(right >= 0 ? right : left); break;
+    case PassSide::kEither:
+      add_beside(left);
+      add_beside(right);
+      break;
+  }
+  if (n > 0) return n;
+  // the oncoming lane: as far over as clears the obstacle by pass_clearance_m, within that lane
+  const int oncoming = OncomingLane(net, lane);
+  if (oncoming < 0) return 0;
+  const double off =
+      g.left_m + half_w + std::max(config_.pass_clearance_m, config_.vehicle_margin_m + config_.creep_margin_m);
+  const double lane_lat = LateralOf(oncoming, g.back_s_m);
+  if (off > lane_lat + 0.5 * net.lanes()[oncoming].width_m - half_w) return 0;  // it does not fit
+  ways[n++] = {oncoming, true, off};
+  return n;
+}
+
+// whether we may take the way round now: a gap on its lane (as for a lane change) and, on the
+// oncoming lane, no vehicle in the stretch we use while we are in it, with oncoming_margin_s to spare
+bool Teacher::WayFree(const Frame& f, const Way& w, double in_s0, double in_s1, double out_s1) const {
+  if (!GapOnLane(w.lane, f.s)) return false;
+  return !w.oncoming || OncomingFree(f, w, in_s0, in_s1, out_s1);
+}
+
+bool Teacher::OncomingFree(const Frame& f, const Way& w, double in_s0, double in_s1, double out_s1) const {
+  const map::LanePath& path = model_.path;
+  const vehicle::VehicleParams& car = model_.vehicle;
+  const double half_len = 0.5 * car.length_m, margin = config_.oncoming_margin_s;
+  // we are over in the oncoming lane from about the middle of the blend until back at out_s1
+  const double in_mid = 0.5 * (in_s0 + in_s1);
+  const double t_in = TimeToCover(in_mid - f.ego_s, f.v, config_.accel_max_mps2, f.v0);
+  const double t_out = TimeToCover(out_s1 - f.ego_s, f.v, config_.accel_max_mps2, f.v0);
+  const double lane_lat = LateralOf(w.lane, in_s1), lane_w = model_.net->lanes()[w.lane].width_m;
+  for (const Actor& a : f.s.actors) {
+    if (a.kind != ActorKind::kVehicle || a.role == ActorRole::kObstacle) continue;
+    double lat, dist;
+    const double sa = path.ProjectWindow(a.pose.Position(), f.ego_s - config_.emergency_near_m,
+                                         f.ego_s + config_.oncoming_look_m, &lat, &dist);
+    if (std::abs(lat - lane_lat) > 0.5 * (lane_w + a.width_m) || OtherLevel(a, sa)) continue;  // not on it
+    double heading;
+    path.PointAt(sa, &heading);
+    const double along = a.speed_mps * std::cos(WrapAngle(a.pose.yaw_rad - heading));
+    const double near = sa - 0.5 * a.length_m, far = sa + 0.5 * a.length_m;
+    if (along < -config_.moving_mps) {
+      // coming towards us: the time it is in [in_mid, out_s1] must not meet the time we are
+      const double t_reach = (near - (out_s1 + half_len)) / -along;
+      const double t_gone = (far - (in_mid - half_len)) / -along;
+      if (t_reach < t_out + margin && t_gone > t_in - margin) return false;
+    } else if (far < f.ego_s - half_len) {
+      // going our way behind us (overtaking us by the oncoming lane): not if it closes in
+      if (along > f.v && (f.ego_s - half_len - far) / (along - f.v) < t_out + margin) return false;
+    } else if (near < out_s1 + half_len + config_.gap_min_m) {
+      return false;  // standing, or going our way, in the stretch we would use
+    }
+  }
+  return true;
+}
+
+// [m] how far our centre has still to go to leave the junction it is in (one other traffic
+// enters; 0 outside any)
+double Teacher::JunctionLeft(const Frame& f) const {
+  const double half_len = 0.5 * model_.vehicle.length_m;
+  const auto& junctions = model_.path.junctions();
+  for (size_t i = 0; i < junctions.size(); ++i) {
+    const map::JunctionEntry& j = junctions[i];
+    if (!foe_lanes_[i].empty() && f.ego_s > j.s_m - half_len && f.ego_s < j.exit_s_m + half_len) {
+      return j.exit_s_m + half_len - f.ego_s;
+    }
+  }
+  return 0.0;
+}
+
+// an obstacle ahead in our corridor: round it when the way is free, else wait behind it
+void Teacher::GoRound(Frame& f) {
+  const vehicle::VehicleParams& car = model_.vehicle;
+  ObstacleGroup g;
+  if (!FindObstacleGroup(f, &g)) return;
+  Way ways[2];
+  const int n = WaysRound(g, ways);
+  if (n == 0) return;  // no way round: ConsiderActor stops behind it as behind any standing car
+  f.obstacles_planned = true;
+  f.obstacles_back_s = g.back_s_m;
+  f.obstacles_front_s = g.front_s_m;
+  // along the route, of our centre: out by the whole offset with the bumper obstacle_before_m
+  // before the obstacle, held until the rear is obstacle_after_m past it
+  const double hold_s = g.back_s_m - 0.5 * car.length_m - config_.obstacle_before_m;
+  const double release_s = g.front_s_m + 0.5 * car.length_m + config_.obstacle_after_m;
+  const double room = hold_s - f.ego_s;
+  for (int k = 0; k < n; ++k) {
+    const Way& w = ways[k];
+    const double design = BlendLength(f.v, w.offset_m, config_.detour_lat_accel_mps2);
+    const double fit = BlendLength(f.v, w.offset_m, config_.detour_lat_accel_max_mps2);
+    const double in_s0 = std::max(f.ego_s, hold_s - design);
+    const double out_s1 =
+        release_s + BlendLength(std::max(f.v, f.v0), w.offset_m, config_.detour_lat_accel_mps2);
+    if (!WayFree(f, w, in_s0, hold_s, out_s1)) continue;
+    if (room > design) return;  // free so far: on to where the blend begins, without stopping
+    if (room < fit) break;      // too near for this speed: slow down behind it first
+    const double in_junction_m = JunctionLeft(f);
+    if (in_junction_m > 0.0 && room - in_junction_m >= fit) return;  // not inside a junction: once out of it
+    Detour d;
+    d.active = true;
+    d.oncoming = w.oncoming;
+    d.lane = w.lane;
+    d.back_lane = model_.path.SegmentAt(g.back_s_m).lane;
+    d.offset_m = w.offset_m;
+    d.in_s0_m = f.ego_s;
+    d.in_s1_m = hold_s;
+    d.release_s_m = release_s;
+    detour_ = d;
+    return;
+  }
+  // no way round yet: wait with the bumper obstacle_wait_m behind it
+  StopAt(f, g.back_s_m - config_.obstacle_wait_m + config_.stop_gap_m, Reason::kYield);
+}
+
+}  // namespace roadschool::planner
