@@ -74,6 +74,8 @@ std::string StyleName(const TeacherStyle& s) {
 }
 
 TeacherConfig Styled(TeacherConfig c, const TeacherStyle& s) {
+  if (s.side == "left") c.pass_side = PassSide::kLeft;
+  if (s.side == "right") c.pass_side = PassSide::kRight;
   c.speed_fraction = s.cruise;
   c.yield_horizon_s *= s.gap;
   c.yield_clear_margin_s *= s.gap;
