@@ -57,7 +57,7 @@ vehicle::Controls TeacherAgent::RunStep(const Observation& obs, double time_s) {
   if (!obs.model || !obs.world) throw std::runtime_error("the teacher needs the privileged world state");
   if (impl_->model != obs.model) {
     // the route's style for this episode (none: the defaults), drawn from the episode's seed
-    const planner::TeacherStyle style = planner::DrawStyle(obs.model->route.teacher_style, obs.model->traffic.seed);
+    const planner::TeacherStyle style = planner::EpisodeStyle(*obs.model);
     impl_->teacher = std::make_unique<planner::Teacher>(*obs.model, planner::Styled({}, style));
     impl_->model = obs.model;
   }

@@ -93,7 +93,7 @@ RouteRecord RunRoute(const io::Suite& suite, const RouteRun& run, const agents::
   r.scenarios = ScenarioRecords(model, {});
   // the teacher's style this episode (a route's teacher_style), for the modes it drove in
   if (!spec.teacher_style.empty() && run.agent.rfind("teacher", 0) == 0) {
-    r.teacher_style = planner::StyleName(planner::DrawStyle(spec.teacher_style, model.traffic.seed));
+    r.teacher_style = planner::StyleName(planner::EpisodeStyle(model));
   }
 
   std::unique_ptr<agents::Agent> agent;

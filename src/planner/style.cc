@@ -27,17 +27,16 @@ std::string Parse(const std::string& spec, TeacherStyle* out) {
       out->side = value;
       continue;
     }
+    if (key != "gap" && key != "cruise") return "unknown key '" + key + "' (side, gap, cruise)";
     char* end = nullptr;
     const double v = std::strtod(value.c_str(), &end);
     if (value.empty() || *end) return key + " must be a number, not '" + value + "'";
     if (key == "gap") {
       if (!(v >= 0.3 && v <= 3.0)) return "gap must be in [0.3, 3]";
       out->gap = v;
-    } else if (key == "cruise") {
+    } else {
       if (!(v >= 0.3 && v <= 1.0)) return "cruise must be in [0.3, 1] (a share of the speed limit)";
       out->cruise = v;
-    } else {
-      return "unknown key '" + key + "' (side, gap, cruise)";
     }
   }
   return "";
@@ -64,6 +63,13 @@ TeacherStyle DrawStyle(const std::string& spec, uint64_t seed) {
   const std::string why = Parse(spec, &style);
   if (!why.empty()) throw InputError("teacher style '" + spec + "': " + why);
   return style;
+}
+
+TeacherStyle EpisodeStyle(const sim::WorldModel& model) {
+  Hasher h;
+  h.Add(model.route.id);
+  h.Add(static_cast<int64_t>(model.traffic.seed));
+  return DrawStyle(model.route.teacher_style, h.value());
 }
 
 std::string StyleName(const TeacherStyle& s) {

@@ -23,6 +23,9 @@ struct TeacherStyle {
 /// right with equal odds, gap 0.7 (takes marginal gaps) or 1.3 (lets them go) with equal odds, cruise
 /// uniform in [0.80, 0.95]). Throws InputError naming the spec when it is malformed.
 TeacherStyle DrawStyle(const std::string& spec, uint64_t seed);
+/// The style of an episode: the route's spec drawn from the episode's seed and the route's id (routes
+/// whose seeds overlap, 601 + repetition and 602 + repetition, still draw apart).
+TeacherStyle EpisodeStyle(const sim::WorldModel& model);
 /// "side=left,gap=0.70,cruise=0.87": what a dataset and a results record write.
 std::string StyleName(const TeacherStyle& style);
 /// The teacher's tuning with the style applied.
