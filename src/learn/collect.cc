@@ -17,6 +17,7 @@
 #include "roadschool/core/process.h"
 #include "roadschool/core/timer.h"
 #include "roadschool/core/types.h"
+#include "roadschool/planner/style.h"
 #include "roadschool/render/camera.h"
 #include "roadschool/render/conditions.h"
 
@@ -25,9 +26,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// a JSON string: quotes and backslashes escaped, control characters as \u00XX
 std::string Quote(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
+    if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(c));
+      out += buf;
+      continue;
+    }
     if (c == '"' || c == '\\') out += '\\';
     out += c;
   }
@@ -226,7 +234,30 @@ void DatasetRecorder::OnStep(const agents::StepContext&) {
   ++frames_;
 }
 
+std::string EpisodeEventsJson(const sim::WorldModel& model, const sim::WorldState& state) {
+  std::string out = "[";
+  for (size_t i = 0; i < model.events.size(); ++i) {
+    const sim::PlannedEvent& e = model.events[i];
+    const sim::EventStatus none;
+    const sim::EventStatus& st = i < state.events.size() ? state.events[i] : none;
+    char at[32];
+    std::snprintf(at, sizeof at, "%.2f", e.at_m);  // [m], to the centimetre
+    out += std::string(i ? ", " : "") + "{\"type\": " + Quote(e.spec.type) + ", \"at_m\": " + at +
+           ", \"choice\": " + (e.choice ? "true" : "false") + ", \"mode\": " + Quote(st.mode) +
+           ", \"collided\": " + (st.collided ? "true" : "false") + ", \"outcome\": " + Quote(st.outcome) +
+           "}";
+  }
+  return out + "]";
+}
+
+std::string EpisodeTeacherStyle(const sim::WorldModel& model) {
+  if (model.route.teacher_style.empty()) return "";
+  return planner::StyleName(planner::DrawStyle(model.route.teacher_style, model.traffic.seed));
+}
+
 void DatasetRecorder::OnEnd(const agents::EpisodeEnd& end) {
+  // what the episode's end tells of it (its teacher's style, its events' modes), then the file is complete
+  writer_->SetEnd(EpisodeTeacherStyle(end.model), EpisodeEventsJson(end.model, end.state));
   writer_->Finish();
   if (before_publish_ && !before_publish_(*this, end)) return;  // the writer's temporary goes with it
   writer_->Publish();

@@ -4,11 +4,13 @@
 #include <hdf5.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 
 #include <filesystem>
+#include <stdexcept>
 #include <vector>
 
 #include "roadschool/core/types.h"
@@ -173,6 +175,12 @@ void EpisodeWriter::Append(const Sample& s) {
   ++steps_;
 }
 
+void EpisodeWriter::SetEnd(const std::string& teacher_style, const std::string& events_json) {
+  if (impl_->file < 0) throw std::logic_error(path_ + ": SetEnd after the episode file was finished");
+  teacher_style_ = teacher_style;
+  events_json_ = events_json;
+}
+
 void EpisodeWriter::Close() {
   Finish();
   Publish();
@@ -181,6 +189,11 @@ void EpisodeWriter::Close() {
 void EpisodeWriter::Finish() {
   Impl& d = *impl_;
   if (d.file < 0) return;
+  // the attributes known at the episode's end, before the file closes
+  const hid_t root = H5Gopen2(d.file, "/", H5P_DEFAULT);
+  Attr(root, "teacher_style", teacher_style_);
+  Attr(root, "events", events_json_);
+  H5Gclose(root);
   d.CloseColumns();
   const herr_t err = H5Fclose(d.file);
   d.file = -1;
@@ -201,6 +214,114 @@ void EpisodeWriter::Publish() {
     ::unlink(tmp_.c_str());
   }
   published_ = true;
+}
+
+namespace {
+
+// a root attribute as text (fixed-length as ours, or variable-length as h5py writes); "" when absent
+std::string TextAttr(hid_t root, const char* name, const std::string& path) {
+  if (H5Aexists(root, name) <= 0) return "";
+  const hid_t a = H5Aopen(root, name, H5P_DEFAULT);
+  const hid_t type = H5Aget_type(a);
+  std::string out;
+  herr_t err = -1;
+  if (H5Tget_class(type) == H5T_STRING) {
+    const hid_t mem = H5Tcopy(type);
+    if (H5Tis_variable_str(type) > 0) {
+      char* text = nullptr;
+      err = H5Aread(a, mem, &text);
+      if (err >= 0 && text) out = text;
+      if (err >= 0) {
+        const hid_t space = H5Aget_space(a);
+        H5Dvlen_reclaim(mem, space, H5P_DEFAULT, &text);
+        H5Sclose(space);
+      }
+    } else {
+      std::vector<char> buf(H5Tget_size(type) + 1, '\0');
+      err = H5Aread(a, mem, buf.data());
+      out.assign(buf.data());  // up to the first NUL (ours end in one; h5py's may be padded)
+    }
+    H5Tclose(mem);
+  }
+  H5Tclose(type);
+  H5Aclose(a);
+  if (err < 0) throw InputError(path + ": attribute '" + name + "' is not text (see docs/datasets.md)");
+  return out;
+}
+
+// a numeric root attribute as `mem_type` into `out`; false when absent
+bool NumberAttr(hid_t root, const char* name, hid_t mem_type, void* out) {
+  if (H5Aexists(root, name) <= 0) return false;
+  const hid_t a = H5Aopen(root, name, H5P_DEFAULT);
+  const herr_t err = H5Aread(a, mem_type, out);
+  H5Aclose(a);
+  return err >= 0;
+}
+
+// the dimensions of a dataset (empty when absent)
+std::vector<hsize_t> ShapeOf(hid_t file, const char* name) {
+  // each link of the path must exist before the next is asked for
+  const std::string full = name;
+  for (size_t at = full.find('/'); at != std::string::npos; at = full.find('/', at + 1)) {
+    if (H5Lexists(file, full.substr(0, at).c_str(), H5P_DEFAULT) <= 0) return {};
+  }
+  if (H5Lexists(file, name, H5P_DEFAULT) <= 0) return {};
+  const hid_t set = H5Dopen2(file, name, H5P_DEFAULT);
+  if (set < 0) return {};
+  const hid_t space = H5Dget_space(set);
+  std::vector<hsize_t> dims(static_cast<size_t>(std::max(0, H5Sget_simple_extent_ndims(space))));
+  H5Sget_simple_extent_dims(space, dims.data(), nullptr);
+  H5Sclose(space);
+  H5Dclose(set);
+  return dims;
+}
+
+}  // namespace
+
+EpisodeMeta ReadEpisodeMeta(const std::string& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (file < 0) throw InputError(path + ": not an HDF5 episode file (roadschool collect writes them)");
+  EpisodeMeta m;
+  const hid_t root = H5Gopen2(file, "/", H5P_DEFAULT);
+  try {
+    const std::string format = TextAttr(root, "format", path);
+    if (format.rfind("roadschool episode", 0) != 0) {
+      throw InputError(path +
+                       ": no 'format' attribute of a roadschool episode (roadschool collect writes them)");
+    }
+    m.suite = TextAttr(root, "suite", path);
+    m.route = TextAttr(root, "route", path);
+    m.map = TextAttr(root, "map", path);
+    m.condition = TextAttr(root, "condition", path);
+    m.agent = TextAttr(root, "agent", path);
+    m.config_json = TextAttr(root, "config", path);
+    m.teacher_style = TextAttr(root, "teacher_style", path);
+    m.events_json = TextAttr(root, "events", path);
+  } catch (...) {
+    H5Gclose(root);
+    H5Fclose(file);
+    throw;
+  }
+  double seed = 0;
+  int64_t repetition = 0;
+  if (NumberAttr(root, "seed", H5T_NATIVE_DOUBLE, &seed)) m.seed = static_cast<uint64_t>(seed);
+  if (NumberAttr(root, "repetition", H5T_NATIVE_INT64, &repetition)) {
+    m.repetition = static_cast<int>(repetition);
+  }
+  NumberAttr(root, "dt_s", H5T_NATIVE_DOUBLE, &m.dt_s);
+  H5Gclose(root);
+  const std::vector<hsize_t> cam = ShapeOf(file, "camera/front"), tele = ShapeOf(file, "camera/tele"),
+                             bev = ShapeOf(file, "bev"), wp = ShapeOf(file, "teacher/waypoints");
+  if (cam.size() == 4) m.camera_height = static_cast<int>(cam[1]), m.camera_width = static_cast<int>(cam[2]);
+  if (tele.size() == 4) m.tele_height = static_cast<int>(tele[1]), m.tele_width = static_cast<int>(tele[2]);
+  if (bev.size() == 4) {
+    m.bev_channels = static_cast<int>(bev[1]), m.bev_height = static_cast<int>(bev[2]);
+    m.bev_width = static_cast<int>(bev[3]);
+  }
+  if (wp.size() == 3) m.waypoints = static_cast<int>(wp[1]);
+  H5Fclose(file);
+  return m;
 }
 
 }  // namespace roadschool::learn

@@ -1,5 +1,7 @@
 // Datasets as users open them: h5py (Debian's python3-h5py), no roadschool code.
 
+#include "roadschool/learn/dataset.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -7,7 +9,10 @@
 #include <iterator>
 #include <string>
 
-#include "roadschool/learn/dataset.h"
+#include "roadschool/agents/observer.h"
+#include "roadschool/io/suite.h"
+#include "roadschool/learn/collect.h"
+#include "roadschool/planner/style.h"
 #include "test_util.h"
 
 namespace roadschool::learn {
@@ -181,6 +186,117 @@ print('ok')
                                 dir.string());
   EXPECT_TRUE(ok) << out;
   EXPECT_EQ(out, "ok\n");
+}
+
+// what the simulation said of the events at the episode's end, seen by an observer of the episode
+struct EventsAtEnd : agents::StepObserver {
+  std::vector<sim::PlannedEvent> planned;
+  std::vector<sim::EventStatus> status;
+  void OnStep(const agents::StepContext&) override {}
+  void OnEnd(const agents::EpisodeEnd& end) override {
+    planned = end.model.events;
+    status = end.state.events;
+  }
+};
+
+// issue 22: an episode records its teacher's style (drawn from its seed) and, per event, the way the ego
+// took (for analysis, never a student input); the project's reader and h5py read them back
+TEST(Collect, EpisodesRecordTheTeachersStyleAndTheModeAtEachEvent) {
+  const ScratchDir dir("collect_modes");
+  // a choice point (a parked car on the middle of three lanes) on a styled route; a plain route beside it
+  const fs::path suite_file = dir / "modes.yaml";
+  std::ofstream(suite_file) << R"(suite: modes
+routes:
+  - {id: either, map: highway, start: {edge: EB1}, end: {edge: EB3}, traffic: empty, pedestrians: none, seed: 7,
+     teacher_style: random, events: [{type: ParkedObstacle, at: 500, side: either}]}
+  - {id: plain, map: grid, start: {edge: A0B0}, end: {edge: B0C0}, traffic: empty, pedestrians: none, seed: 3}
+)";
+  const io::Suite suite = io::LoadSuite(suite_file.string());
+  CollectConfig config;
+  config.suite_file = suite_file.string();
+  config.max_steps = 600;  // 30 s: past the parked car at 500 m
+  // the teacher stops behind the car; a driver that holds straight on meets it
+  config.driver = "scripted:0,0.7,0@60";
+  config.beta = 0.0;
+  EventsAtEnd either, plain;
+  CollectEpisode(suite, 0, 0, (dir / "either_rep0.h5").string(), config, {&either});
+  config.max_steps = 20;
+  CollectEpisode(suite, 1, 0, (dir / "plain_rep0.h5").string(), config, {&plain});
+
+  ASSERT_EQ(either.planned.size(), 1u);
+  ASSERT_EQ(either.status.size(), 1u);
+  const sim::EventStatus& st = either.status[0];
+  EXPECT_TRUE(either.planned[0].choice);
+  // the drive exercises what is recorded: it passed the car's middle (a mode) and hit it
+  EXPECT_FALSE(st.mode.empty()) << "the scripted drive no longer reaches the parked car: give it another";
+  EXPECT_TRUE(st.collided);
+
+  const EpisodeMeta m = ReadEpisodeMeta((dir / "either_rep0.h5").string());
+  EXPECT_EQ(m.route, "either");
+  EXPECT_EQ(m.seed, 7u);
+  EXPECT_EQ(m.teacher_style, planner::StyleName(planner::DrawStyle("random", 7)));
+  EXPECT_EQ(m.teacher_style.rfind("side=", 0), 0u) << m.teacher_style;
+  EXPECT_EQ(m.events_json,
+            "[{\"type\": \"ParkedObstacle\", \"at_m\": 500.00, \"choice\": true, \"mode\": \"" + st.mode +
+                "\", \"collided\": true, \"outcome\": \"" + st.outcome + "\"}]");
+  EXPECT_EQ(m.camera_width, 256);
+  EXPECT_EQ(m.bev_channels, 13);
+  const EpisodeMeta p = ReadEpisodeMeta((dir / "plain_rep0.h5").string());
+  EXPECT_EQ(p.teacher_style, "");  // a route without a style
+  EXPECT_EQ(p.events_json, "[]");
+
+  // h5py reads them: the style as text, the events as a JSON list of the documented keys
+  const auto [ok, out] = Python(dir, R"(import json, sys, h5py
+d = sys.argv[1]
+f = h5py.File(d + '/either_rep0.h5', 'r')
+style = f.attrs['teacher_style'].decode()
+assert style.startswith('side=') and ',gap=' in style and ',cruise=' in style, style
+events = json.loads(f.attrs['events'].decode())
+assert len(events) == 1, events
+e = events[0]
+assert sorted(e) == ['at_m', 'choice', 'collided', 'mode', 'outcome', 'type'], e
+assert e['type'] == 'ParkedObstacle' and e['at_m'] == 500.0 and e['choice'] is True, e
+assert e['mode'] in ('left', 'right', 'through') and e['collided'] is True and isinstance(e['outcome'], str), e
+g = h5py.File(d + '/plain_rep0.h5', 'r')
+assert g.attrs['teacher_style'].decode() == '' and json.loads(g.attrs['events'].decode()) == []
+print('ok')
+)",
+                                dir.string());
+  EXPECT_TRUE(ok) << out;
+  EXPECT_EQ(out, "ok\n");
+}
+
+// a file written before the attributes (here by h5py, its text attributes variable-length) still reads
+TEST(EpisodeWriter, ReadsMetaOfFilesWithoutTheNewerAttributes) {
+  const ScratchDir dir("episode_old");
+  const auto [ok, out] = Python(dir, R"(import sys, h5py
+f = h5py.File(sys.argv[1] + '/old.h5', 'w')
+f.attrs['format'] = 'roadschool episode 1'
+f.attrs['route'] = 'grid_left'
+f.attrs['seed'] = 5.0
+f.create_dataset('camera/front', (3, 144, 256, 3), dtype='uint8')
+f.close()
+h5py.File(sys.argv[1] + '/other.h5', 'w').close()
+print('ok')
+)",
+                                dir.string());
+  ASSERT_TRUE(ok) << out;
+  const EpisodeMeta m = ReadEpisodeMeta((dir / "old.h5").string());
+  EXPECT_EQ(m.route, "grid_left");
+  EXPECT_EQ(m.seed, 5u);
+  EXPECT_EQ(m.camera_height, 144);
+  EXPECT_EQ(m.tele_width, 0);  // none recorded
+  EXPECT_EQ(m.teacher_style, "");
+  EXPECT_EQ(m.events_json, "");
+  // not an episode: one line naming the file
+  for (const char* name : {"other.h5", "check.py"}) {
+    try {
+      ReadEpisodeMeta((dir / name).string());
+      ADD_FAILURE() << name << " was read as an episode";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find((dir / name).string()), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(EpisodeWriter, LeavesNothingWhenNotClosed) {

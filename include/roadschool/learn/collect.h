@@ -48,6 +48,13 @@ std::string EpisodeName(const std::string& route, int repetition);
 /// The state of the route's next light within 50 m (the datasets' light_ahead).
 int8_t LightAhead(const sim::WorldModel& m, const sim::WorldState& s);
 
+/// An episode's `events` attribute: the model's events and what became of them in `state`, a JSON
+/// list of {"type", "at_m", "choice", "mode", "collided", "outcome"} (docs/datasets.md).
+std::string EpisodeEventsJson(const sim::WorldModel& model, const sim::WorldState& state);
+/// An episode's `teacher_style` attribute: planner::StyleName of the style the route's
+/// teacher_style draws for the episode's seed; "" when the route has none.
+std::string EpisodeTeacherStyle(const sim::WorldModel& model);
+
 /// Noise injection (DART; CARLA's data collection, Codevilla et al. 2018): now
 /// and then, a perturbation of 0.5-1.5 s adds a steer offset (and, in half of
 /// them, a throttle/brake offset) to the controls the car executes, ramped in and

@@ -28,6 +28,13 @@ struct EpisodeMeta {
   int bev_channels = 0, bev_height = 0, bev_width = 0;
   int waypoints = 8;                                  // planned points per step
   std::string config_json;                           // the resolved collect config
+  /// Known at the episode's end, written when the file is finished (EpisodeWriter::SetEnd); for
+  /// analysis only, never a student input. The teacher's style this episode (planner::StyleName,
+  /// "" when the route has none), and the route's events with what became of them: a JSON list of
+  /// {"type", "at_m", "choice", "mode", "collided", "outcome"} (docs/datasets.md). Read back from a
+  /// file written before them: both "".
+  std::string teacher_style;
+  std::string events_json = "[]";
 };
 
 /// One step's sample. Pointers must hold the sizes the meta declares.
@@ -57,6 +64,9 @@ class EpisodeWriter {
   EpisodeWriter(const EpisodeWriter&) = delete;
   EpisodeWriter& operator=(const EpisodeWriter&) = delete;
   void Append(const Sample& sample);
+  /// The meta's end fields (teacher_style, events_json), written by Finish; std::logic_error once
+  /// finished.
+  void SetEnd(const std::string& teacher_style, const std::string& events_json);
   /// Finish() then Publish().
   void Close();
   /// Completes the temporary file (no more Append).
@@ -71,8 +81,15 @@ class EpisodeWriter {
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::string path_, tmp_;
+  std::string teacher_style_, events_json_ = "[]";
   int64_t steps_ = 0;
   bool published_ = false;
 };
+
+/// What an episode file says of itself: its root attributes (format "roadschool episode 1"), and
+/// the sizes of its datasets (camera/front, camera/tele, bev, teacher/waypoints). A file written
+/// before an attribute existed reads it as empty (teacher_style and events_json ""). InputError
+/// naming the file when it is not an HDF5 episode.
+EpisodeMeta ReadEpisodeMeta(const std::string& path);
 
 }  // namespace roadschool::learn
