@@ -149,15 +149,20 @@ Verb AddLeaderboard(CLI::App& app) {
   struct Args {
     std::vector<std::string> files;
     std::string out = "leaderboard";
+    std::string reference;
   };
   auto a = std::make_shared<Args>();
   Verb v;
   v.command = app.add_subcommand("leaderboard", "rank results files: markdown table and an HTML page");
   v.command->add_option("files", a->files, "results files")->required();
   v.command->add_option("--out", a->out, "folder for leaderboard.md and index.html")->capture_default_str();
+  v.command->add_option(
+      "--reference", a->reference,
+      "the results file (one of those given) whose agent's modes at choice points the others' are "
+      "compared with (default: the first teacher's)");
   v.run = [a] {
     std::string table;
-    const eval::LeaderboardFiles f = eval::WriteLeaderboard(a->files, a->out, &table);
+    const eval::LeaderboardFiles f = eval::WriteLeaderboard(a->files, a->out, &table, a->reference);
     std::printf("%s\nleaderboard: %s, %s\n", table.c_str(), f.markdown.c_str(), f.html.c_str());
     return 0;
   };

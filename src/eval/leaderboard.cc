@@ -92,6 +92,19 @@ struct Tally {
   int successes = 0, routes = 0;
 };
 
+// a choice point: a route's event (its index in roadschool.scenarios) with a way round on either side
+struct ChoicePoint {
+  std::string route;
+  int event = 0;
+  std::string type;
+  bool operator<(const ChoicePoint& o) const {
+    return route != o.route ? route < o.route : event != o.event ? event < o.event : type < o.type;
+  }
+  bool operator==(const ChoicePoint& o) const {
+    return route == o.route && event == o.event && type == o.type;
+  }
+};
+
 struct Entry {
   std::string agent;
   std::vector<SuiteRun> runs;
@@ -102,6 +115,7 @@ struct Entry {
   bool complete = true;  // every run complete
   std::vector<Tally> abilities;          // Bench2Drive successes / routes, per AbilityTable() entry
   std::map<std::string, Tally> by_type;  // the same per scenario type ("": routes without an event)
+  std::map<ChoicePoint, ModeCounts> choices;  // the modes taken at each choice point, over every record
 };
 
 // what both pages show: the entries ranked, the suites in the order first met, the scenario types met
@@ -111,6 +125,9 @@ struct Board {
   std::vector<std::string> types;  // sorted, "" (no event) last when some route has none
   size_t files = 0;
   bool any_incomplete = false;
+  std::vector<ChoicePoint> choice_points;  // sorted: every choice point of any entry
+  int reference = -1;                      // the entry the modes are compared with (-1: none)
+  std::string reference_file;              // the file that named it
 };
 
 std::string F(const char* fmt, double v) {
@@ -231,6 +248,24 @@ void TallyAbilities(Entry* e) {
   }
 }
 
+// the modes taken at every choice point, over every record of the agent (repetitions pooled)
+void TallyChoices(Entry* e) {
+  for (const SuiteRun& r : e->runs) {
+    for (const RouteRecord& rec : r.results.records) {
+      for (size_t i = 0; i < rec.scenarios.size(); ++i) {
+        const ScenarioRecord& sc = rec.scenarios[i];
+        if (!sc.choice) continue;
+        ModeCounts& m = e->choices[{rec.route_name, static_cast<int>(i), sc.type}];
+        ++(sc.mode == "left"      ? m.left
+           : sc.mode == "right"   ? m.right
+           : sc.mode == "through" ? m.through
+                                  : m.none);
+        m.collided += sc.collided;
+      }
+    }
+  }
+}
+
 // an agent's figures over its runs: scores averaged per run, infractions summed
 void Aggregate(Entry* e) {
   int successes = 0, records = 0;
@@ -254,13 +289,46 @@ void Aggregate(Entry* e) {
   e->success = records ? static_cast<double>(successes) / records : 0.0;
   Bootstrap(e);
   TallyAbilities(e);
+  TallyChoices(e);
+}
+
+// the file --reference names among `files` (the same file, however written); InputError if none is
+size_t ReferenceIndex(const std::vector<std::string>& files, const std::string& reference) {
+  std::error_code ec;
+  const fs::path want = fs::weakly_canonical(reference, ec);
+  for (size_t i = 0; i < files.size(); ++i) {
+    std::error_code ec2;
+    if (files[i] == reference || (!ec && fs::weakly_canonical(files[i], ec2) == want && !ec2)) return i;
+  }
+  throw InputError("leaderboard: --reference " + reference +
+                   ": not one of the results files given; give it among the files too");
+}
+
+// the entry whose modes the others' are compared with: --reference's agent, else the first file's
+// whose agent is a teacher ("teacher", "teacher-plan", ...), else none
+void ChooseReference(const std::vector<std::string>& files, const std::vector<std::string>& agents,
+                     const std::string& reference, Board* b) {
+  size_t file = files.size();
+  if (!reference.empty()) {
+    file = ReferenceIndex(files, reference);
+  } else {
+    for (size_t i = 0; i < files.size() && file == files.size(); ++i) {
+      if (agents[i].rfind("teacher", 0) == 0) file = i;
+    }
+  }
+  if (file == files.size()) return;
+  b->reference_file = files[file];
+  for (size_t i = 0; i < b->entries.size(); ++i) {
+    if (b->entries[i].agent == agents[file]) b->reference = static_cast<int>(i);
+  }
 }
 
 // reads every file (each validated by ReadResults), one entry per agent, ranked by driving score
-Board LoadBoard(const std::vector<std::string>& files) {
+Board LoadBoard(const std::vector<std::string>& files, const std::string& reference) {
   Board b;
   b.files = files.size();
   std::map<std::string, Entry> by_agent;
+  std::vector<std::string> agents;  // per file
   for (const std::string& f : files) {
     SuiteRun run{"", f, ReadResults(f), {}, true, {}};
     run.suite = run.results.suite;
@@ -273,6 +341,7 @@ Board LoadBoard(const std::vector<std::string>& files) {
     if (std::find(b.suites.begin(), b.suites.end(), run.suite) == b.suites.end()) b.suites.push_back(run.suite);
     Entry& e = by_agent[run.results.agent];
     e.agent = run.results.agent;
+    agents.push_back(e.agent);
     e.runs.push_back(std::move(run));
   }
   bool untyped = false;
@@ -285,13 +354,17 @@ Board LoadBoard(const std::vector<std::string>& files) {
         b.types.push_back(type);
       }
     }
+    for (const auto& [point, counts] : e.choices) b.choice_points.push_back(point);
     b.entries.push_back(std::move(e));
   }
+  std::sort(b.choice_points.begin(), b.choice_points.end());
+  b.choice_points.erase(std::unique(b.choice_points.begin(), b.choice_points.end()), b.choice_points.end());
   std::sort(b.types.begin(), b.types.end());
   if (untyped && !b.types.empty()) b.types.push_back("");
   std::sort(b.entries.begin(), b.entries.end(), [](const Entry& x, const Entry& y) {
     return x.ds != y.ds ? x.ds > y.ds : x.agent < y.agent;
   });
+  ChooseReference(files, agents, reference, &b);
   return b;
 }
 
@@ -373,6 +446,87 @@ Grid TypeGrid(const Board& b) {
   return g;
 }
 
+// the entries in the choice-point table's order: the reference first, then the ranking's
+std::vector<const Entry*> ChoiceColumns(const Board& b) {
+  std::vector<const Entry*> out;
+  if (b.reference >= 0) out.push_back(&b.entries[static_cast<size_t>(b.reference)]);
+  for (size_t i = 0; i < b.entries.size(); ++i) {
+    if (static_cast<int>(i) != b.reference) out.push_back(&b.entries[i]);
+  }
+  return out;
+}
+
+// per choice point (rows), per agent (columns: the modes taken, the collisions, and beside the
+// reference's the distance of the modes to its); the last row, each agent's means over the points
+Grid ChoiceGrid(const Board& b) {
+  Grid g;
+  g.header = {"route", "event", "type"};
+  g.text_columns = 3;
+  const Entry* ref = b.reference >= 0 ? &b.entries[static_cast<size_t>(b.reference)] : nullptr;
+  const std::vector<const Entry*> columns = ChoiceColumns(b);
+  for (const Entry* e : columns) {
+    g.header.push_back(e->agent + " left/right/through/none");
+    g.header.push_back(e->agent + " collided");
+    if (ref && e != ref) g.header.push_back(e->agent + " TV");
+  }
+  struct Mean {
+    double collided = 0, tv = 0;
+    int points = 0, tv_points = 0;
+  };
+  std::vector<Mean> means(columns.size());
+  for (const ChoicePoint& p : b.choice_points) {
+    std::vector<std::string> row = {p.route, std::to_string(p.event), p.type};
+    auto counts_of = [&](const Entry& e) {
+      auto it = e.choices.find(p);
+      return it == e.choices.end() ? ModeCounts{} : it->second;
+    };
+    for (size_t k = 0; k < columns.size(); ++k) {
+      const ModeCounts m = counts_of(*columns[k]);
+      if (m.records() == 0) {
+        row.insert(row.end(), {"-", "-"});
+      } else {
+        row.push_back(std::to_string(m.left) + "/" + std::to_string(m.right) + "/" +
+                      std::to_string(m.through) + "/" + std::to_string(m.none));
+        const double rate = static_cast<double>(m.collided) / m.records();
+        row.push_back(F("%.2f%%", 100.0 * rate) + " (" + std::to_string(m.collided) + "/" +
+                      std::to_string(m.records()) + ")");
+        means[k].collided += rate;
+        ++means[k].points;
+      }
+      if (!ref || columns[k] == ref) continue;
+      const double tv = ModeDistance(m, counts_of(*ref));
+      row.push_back(tv < 0 ? "-" : F("%.2f", tv));
+      if (tv >= 0) means[k].tv += tv, ++means[k].tv_points;
+    }
+    g.rows.push_back(std::move(row));
+  }
+  std::vector<std::string> last = {"mean", "", ""};
+  for (size_t k = 0; k < columns.size(); ++k) {
+    last.push_back("");
+    last.push_back(means[k].points ? F("%.2f%%", 100.0 * means[k].collided / means[k].points) : "-");
+    if (ref && columns[k] != ref) {
+      last.push_back(means[k].tv_points ? F("%.2f", means[k].tv / means[k].tv_points) : "-");
+    }
+  }
+  g.rows.push_back(std::move(last));
+  return g;
+}
+
+std::string ChoiceNote(const Board& b) {
+  std::string note =
+      "A choice point is an obstacle event that may be passed on either side (side: either). Per agent, the "
+      "records at it (repetitions and files pooled) by the way taken: left/right/through/none (none: never "
+      "passed); collided: the records in which the ego hit the event's actors; mean: over the choice points "
+      "the agent has records of. ";
+  if (b.reference < 0) {
+    return note + "No reference agent (no teacher's file; give one with --reference FILE): no mode distance.";
+  }
+  return note +
+         "TV: the total-variation distance of the agent's modes to the reference's, 0.5 * sum over "
+         "{left, right, other} of |p(m) - p_ref(m)| (other: through or none); reference: " +
+         b.entries[static_cast<size_t>(b.reference)].agent + " (" + b.reference_file + ").";
+}
+
 void MarkdownGrid(const Grid& g, std::ostream& md) {
   md << "|";
   for (const std::string& h : g.header) md << " " << Md(h) << " |";
@@ -416,6 +570,20 @@ void MarkdownAbilities(const Board& b, std::ostream& md) {
   MarkdownGrid(TypeGrid(b), md);
 }
 
+void MarkdownChoices(const Board& b, std::ostream& md) {
+  if (b.choice_points.empty()) return;
+  md << "\n### Choice points (multi-modal)\n\n";
+  MarkdownGrid(ChoiceGrid(b), md);
+  md << "\n" << Md(ChoiceNote(b)) << "\n";
+}
+
+void HtmlChoices(const Board& b, std::ostream& h) {
+  if (b.choice_points.empty()) return;
+  h << "<h2>Choice points (multi-modal)</h2>\n";
+  HtmlGrid(ChoiceGrid(b), "choice-points", h);
+  h << "<p class=\"muted\">" << Html(ChoiceNote(b)) << "</p>\n";
+}
+
 void HtmlAbilities(const Board& b, std::ostream& h) {
   h << "<h2>Success per ability (Bench2Drive)</h2>\n";
   HtmlGrid(AbilityGrid(b), "abilities", h);
@@ -455,6 +623,7 @@ std::string MarkdownTable(const Board& b) {
   }
   md << "\n" << IntervalNote() << "\n";
   MarkdownAbilities(b, md);
+  MarkdownChoices(b, md);
   return md.str();
 }
 
@@ -589,6 +758,7 @@ std::string HtmlPage(const Board& b, const fs::path& out) {
     << b.files << " results file(s).</p>\n";
   HtmlRanking(b, h);
   HtmlAbilities(b, h);
+  HtmlChoices(b, h);
   HtmlScoreChart(b, h);
   HtmlInfractionChart(b, h);
   HtmlRouteDetails(b, out, h);
@@ -621,10 +791,18 @@ bool Bench2DriveSuccess(const RouteRecord& record) {
                      [](const Event& e) { return e.type == EventType::kMinSpeed; });
 }
 
+double ModeDistance(const ModeCounts& p, const ModeCounts& q) {
+  if (p.records() == 0 || q.records() == 0) return -1.0;
+  const double n = p.records(), m = q.records();
+  return 0.5 * (std::abs(p.left / n - q.left / m) + std::abs(p.right / n - q.right / m) +
+                std::abs((p.through + p.none) / n - (q.through + q.none) / m));
+}
+
 LeaderboardFiles WriteLeaderboard(const std::vector<std::string>& files, const std::string& out_dir,
-                                  std::string* table) {
+                                  std::string* table, const std::string& reference) {
   if (files.empty()) throw InputError("leaderboard: give one or more results files (roadschool eval --out ...)");
-  const Board board = LoadBoard(files);
+  if (!reference.empty()) ReferenceIndex(files, reference);  // before any file is read
+  const Board board = LoadBoard(files, reference);
   const std::string md = MarkdownTable(board);
   if (table) *table = md;
   const fs::path out(out_dir);

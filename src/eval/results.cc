@@ -63,7 +63,8 @@ json ScenariosJson(const RouteRecord& r) {
                    {"placed", e.placed},
                    {"outcome", e.outcome},
                    {"mode", e.mode},
-                   {"collided", e.collided}});
+                   {"collided", e.collided},
+                   {"choice", e.choice}});
   }
   return out;
 }
@@ -192,6 +193,7 @@ void ReadScenarios(const RecordReader& in, const json& list, RouteRecord* r) {
     sc.outcome = e.value("outcome", "");
     sc.mode = e.value("mode", "");
     sc.collided = e.value("collided", false);
+    sc.choice = e.value("choice", false);
     r->scenarios.push_back(std::move(sc));
   }
 }
@@ -314,6 +316,7 @@ std::vector<ScenarioRecord> ScenarioRecords(const sim::WorldModel& model, const 
     sc.type = e.spec.type;
     sc.at_m = e.at_m;
     sc.trigger_m = e.trigger_time_s >= 0.0 ? -1.0 : e.trigger_m;
+    sc.choice = e.choice;
     if (i < status.size()) {
       sc.triggered = status[i].triggered;
       sc.triggered_s = status[i].triggered_s;

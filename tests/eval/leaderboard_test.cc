@@ -59,6 +59,16 @@ std::string Slurp(const std::string& path) {
   return ss.str();
 }
 
+// markdown's own characters backslashed, as the leaderboard writes names
+std::string Md(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (std::string("\\`*_[]|~#!").find(c) != std::string::npos) out += '\\';
+    out += c;
+  }
+  return out;
+}
+
 size_t Count(const std::string& text, const std::string& what) {
   size_t n = 0;
   for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
@@ -236,6 +246,177 @@ TEST(Leaderboard, SuccessPerAbilityAsBench2DriveInMarkdownAndChromium) {
                      "class=\"l\">Overtaking</td><td>-</td><td>1/3</td></tr>"),
             std::string::npos)
       << dom;
+}
+
+// a record of route `name`, repetition `rep`, with these events (roadschool.scenarios)
+RouteRecord WithEvents(int index, const std::string& name, int rep, std::vector<ScenarioRecord> events) {
+  RouteRecord r = Record(index, name, 100, {});
+  r.repetition = rep;
+  r.route_id = "RouteScenario_" + std::to_string(index) + "_rep" + std::to_string(rep);
+  r.scenarios = std::move(events);
+  return r;
+}
+
+// an event of a record: its type, the way the ego took, whether it hit the event's actors, and
+// whether it is a choice point (an obstacle with side: either)
+ScenarioRecord Event(const std::string& type, const std::string& mode, bool collided = false,
+                     bool choice = true) {
+  ScenarioRecord e;
+  e.type = type;
+  e.at_m = 120;
+  e.triggered = true;
+  e.mode = mode;
+  e.collided = collided;
+  e.choice = choice;
+  return e;
+}
+
+// an agent's four repetitions of the two choice points: fork_a's obstacle (event 0) and fork_b's
+// accident (event 1, after a hard brake, no choice point), with a sided obstacle on side_c beside them
+std::vector<RouteRecord> ChoiceRecords(const std::vector<std::pair<std::string, bool>>& a,
+                                       const std::vector<std::pair<std::string, bool>>& b) {
+  std::vector<RouteRecord> out;
+  for (int rep = 0; rep < 4; ++rep) {
+    out.push_back(WithEvents(0, "fork_a", rep, {Event("ParkedObstacle", a[rep].first, a[rep].second)}));
+  }
+  for (int rep = 0; rep < 4; ++rep) {
+    out.push_back(WithEvents(
+        1, "fork_b", rep,
+        {Event("HardBreakRoute", "", false, false), Event("Accident", b[rep].first, b[rep].second)}));
+  }
+  out.push_back(WithEvents(2, "side_c", 0, {Event("ParkedObstacle", "left", false, false)}));
+  return out;
+}
+
+// issue 22: at each choice point, per agent, the modes taken, the collisions there and the total-variation
+// distance of its modes to the reference agent's (the teacher's), in markdown and in Chromium
+TEST(Leaderboard, ChoicePointModesCollisionsAndDistanceToTheTeacher) {
+  const ScratchDir dir("lb_modes");
+  // teacher: fork_a 3 left / 1 right, fork_b 2 / 2
+  const std::string teacher =
+      Write(dir, "teacher",
+            ChoiceRecords({{"left", false}, {"left", false}, {"right", false}, {"left", false}},
+                          {{"left", false}, {"right", false}, {"left", false}, {"right", false}}));
+  // student (averages the two ways): fork_a straight on into it 4 times, 2 of them hitting it; fork_b 2 right
+  // (one hitting it) and 2 never passed
+  const std::string student =
+      Write(dir, "student",
+            ChoiceRecords({{"through", true}, {"through", false}, {"through", true}, {"through", false}},
+                          {{"right", false}, {"", false}, {"right", true}, {"", false}}));
+  // gmm: fork_a 2 / 2, fork_b 1 left / 3 right
+  const std::string gmm =
+      Write(dir, "gmm",
+            ChoiceRecords({{"left", false}, {"right", false}, {"right", false}, {"left", false}},
+                          {{"right", false}, {"left", false}, {"right", false}, {"right", false}}));
+  // by hand, over {left, right, other}: teacher fork_a (.75, .25, 0), fork_b (.5, .5, 0)
+  //   student fork_a (0, 0, 1): TV = (.75 + .25 + 1) / 2 = 1.00; fork_b (0, .5, .5): (.5 + 0 + .5) / 2 = 0.50
+  //   gmm     fork_a (.5, .5, 0): (.25 + .25) / 2 = 0.25;        fork_b (.25, .75, 0): (.25 + .25) / 2 = 0.25
+  // means: student TV 0.75, collided (50% + 25%) / 2 = 37.5%; gmm 0.25, 0%
+  const LeaderboardFiles f = WriteLeaderboard({student, gmm, teacher}, (dir / "board").string(), nullptr);
+  const std::string md = Slurp(f.markdown);
+  EXPECT_NE(md.find("### Choice points (multi-modal)"), std::string::npos) << md;
+  // the reference's columns first, then the ranking's (all 100: by name)
+  EXPECT_NE(
+      md.find("| route | event | type | teacher left/right/through/none | teacher collided | gmm "
+              "left/right/through/none | gmm collided | gmm TV | student left/right/through/none | student "
+              "collided | student TV |"),
+      std::string::npos)
+      << md;
+  EXPECT_NE(
+      md.find("| fork\\_a | 0 | ParkedObstacle | 3/1/0/0 | 0.00% (0/4) | 2/2/0/0 | 0.00% (0/4) | 0.25 | "
+              "0/0/4/0 | 50.00% (2/4) | 1.00 |"),
+      std::string::npos)
+      << md;
+  EXPECT_NE(
+      md.find("| fork\\_b | 1 | Accident | 2/2/0/0 | 0.00% (0/4) | 1/3/0/0 | 0.00% (0/4) | 0.25 | 0/2/0/2 | "
+              "25.00% (1/4) | 0.50 |"),
+      std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| mean |  |  |  | 0.00% |  | 0.00% | 0.25 |  | 37.50% | 0.75 |"), std::string::npos)
+      << md;
+  const std::string choices = md.substr(md.find("### Choice points"));
+  EXPECT_EQ(choices.find("side\\_c"), std::string::npos) << "a sided obstacle is no choice point\n" << md;
+  EXPECT_EQ(choices.find("HardBreakRoute"), std::string::npos) << md;
+  EXPECT_NE(md.find("reference: teacher (" + Md(teacher)), std::string::npos) << md;
+
+  // the page as headless Chromium builds it
+  const std::string dom = DumpDom(dir, f.html);
+  ASSERT_FALSE(dom.empty()) << "headless chromium failed (scripts/install-deps installs it)";
+  const size_t table = dom.find("<table id=\"choice-points\">");
+  ASSERT_NE(table, std::string::npos) << dom;
+  EXPECT_EQ(Count(dom.substr(table, dom.find("</table>", table) - table), "<tr>"),
+            1u + 2u + 1u);  // header, points, mean
+  EXPECT_NE(
+      dom.find("<tr><td class=\"l\">fork_a</td><td class=\"l\">0</td><td class=\"l\">ParkedObstacle</td>"
+               "<td>3/1/0/0</td><td>0.00% (0/4)</td><td>2/2/0/0</td><td>0.00% (0/4)</td><td>0.25</td>"
+               "<td>0/0/4/0</td><td>50.00% (2/4)</td><td>1.00</td></tr>"),
+      std::string::npos)
+      << dom;
+  EXPECT_NE(
+      dom.find(
+          "<tr><td class=\"l\">mean</td><td class=\"l\"></td><td class=\"l\"></td><td></td>"
+          "<td>0.00%</td><td></td><td>0.00%</td><td>0.25</td><td></td><td>37.50%</td><td>0.75</td></tr>"),
+      std::string::npos)
+      << dom;
+
+  // --reference: another agent's modes; the teacher is then compared with gmm's:
+  //   fork_a (.75, .25, 0) vs (.5, .5, 0): 0.25; fork_b (.5, .5, 0) vs (.25, .75, 0): 0.25
+  //   student fork_a 1.00; fork_b (0, .5, .5) vs (.25, .75, 0): (.25 + .25 + .5) / 2 = 0.50
+  std::string by_gmm;
+  WriteLeaderboard({student, gmm, teacher}, (dir / "by_gmm").string(), &by_gmm, gmm);
+  EXPECT_NE(by_gmm.find("| fork\\_b | 1 | Accident | 1/3/0/0 | 0.00% (0/4) | 0/2/0/2 | 25.00% (1/4) | 0.50 | "
+                        "2/2/0/0 | 0.00% (0/4) | 0.25 |"),
+            std::string::npos)
+      << by_gmm;
+  EXPECT_NE(by_gmm.find("| mean |  |  |  | 0.00% |  | 37.50% | 0.75 |  | 0.00% | 0.25 |"), std::string::npos)
+      << by_gmm;
+
+  // without a teacher's file and --reference: the modes and collisions, no distance
+  std::string none;
+  WriteLeaderboard({student, gmm}, (dir / "none").string(), &none);
+  EXPECT_NE(none.find("| fork\\_a | 0 | ParkedObstacle | 2/2/0/0 | 0.00% (0/4) | 0/0/4/0 | 50.00% (2/4) |\n"),
+            std::string::npos)
+      << none;
+  EXPECT_EQ(none.find(" TV |"), std::string::npos) << none;
+  EXPECT_NE(none.find("No reference agent"), std::string::npos) << none;
+
+  // --reference must be one of the files: one line, exit 2, nothing written
+  const std::string other = (dir / "other.json").string();
+  EXPECT_THROW(WriteLeaderboard({student, gmm}, (dir / "bad").string(), nullptr, teacher), InputError);
+  EXPECT_FALSE(fs::exists(dir / "bad"));
+  const auto r = roadschool::testing::RunCli("leaderboard " + student + " " + gmm + " --reference " + other +
+                                             " --out " + (dir / "bad").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_EQ(r.out.find('\n'), r.out.size() - 1) << "one line: " << r.out;
+  EXPECT_NE(r.out.find("--reference " + other), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir / "bad"));
+  // the CLI's option gives the same page as the library's
+  const auto cli = roadschool::testing::RunCli("leaderboard " + student + " " + gmm + " " + teacher +
+                                               " --reference " + gmm + " --out " + (dir / "cli").string());
+  EXPECT_EQ(cli.code, 0) << cli.out;
+  EXPECT_EQ(Slurp((dir / "cli" / "leaderboard.md").string()), by_gmm);
+}
+
+TEST(Leaderboard, ModeDistanceIsTotalVariationOverLeftRightOther) {
+  ModeCounts teacher, student, gmm, same, none;
+  teacher.left = 3, teacher.right = 1;
+  student.through = 4;
+  gmm.left = 2, gmm.right = 2;
+  same.left = 6, same.right = 2;  // the teacher's distribution, twice the records
+  EXPECT_DOUBLE_EQ(ModeDistance(student, teacher), 1.0);
+  EXPECT_DOUBLE_EQ(ModeDistance(gmm, teacher), 0.25);
+  EXPECT_DOUBLE_EQ(ModeDistance(teacher, gmm), 0.25);  // symmetric
+  EXPECT_DOUBLE_EQ(ModeDistance(same, teacher), 0.0);
+  ModeCounts mixed;  // through and never passed are one mode, other
+  mixed.through = 1, mixed.none = 1;
+  ModeCounts stopped;
+  stopped.none = 2;
+  EXPECT_DOUBLE_EQ(ModeDistance(mixed, stopped), 0.0);
+  ModeCounts hit = teacher;  // collisions do not change the modes
+  hit.collided = 4;
+  EXPECT_DOUBLE_EQ(ModeDistance(hit, teacher), 0.0);
+  EXPECT_LT(ModeDistance(none, teacher), 0.0);  // no record: no distance
+  EXPECT_LT(ModeDistance(teacher, none), 0.0);
 }
 
 // the table behind it is Bench2Drive's

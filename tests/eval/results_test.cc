@@ -69,6 +69,42 @@ TEST(ReadResults, ReadsBackWhatItWrote) {
   EXPECT_DOUBLE_EQ(r.records[1].scores.composed, 80.0 * 0.6);
 }
 
+// issue 22: a record says which of its events are choice points (an obstacle with side: either), from the
+// model's plan, and the flag reads back; a file written before the key reads it as false
+TEST(ReadResults, ScenariosKeepTheirChoiceFlag) {
+  sim::RouteSpec route = roadschool::testing::Route("highway", "EB1", "EB3");
+  route.events.resize(2);
+  route.events[0].type = "ParkedObstacle", route.events[0].at_m = 500, route.events[0].side = "either";
+  route.events[1].type = "ParkedObstacle", route.events[1].at_m = 900, route.events[1].side = "left";
+  const sim::WorldModel model = sim::BuildWorldModel(route, roadschool::testing::Net("highway"));
+  std::vector<sim::EventStatus> status(2);
+  status[0].mode = "right";
+  status[1].mode = "left", status[1].collided = true;
+  RouteRecord rec = Record(0);
+  rec.scenarios = ScenarioRecords(model, status);
+  ASSERT_EQ(rec.scenarios.size(), 2u);
+  EXPECT_TRUE(rec.scenarios[0].choice);
+  EXPECT_FALSE(rec.scenarios[1].choice);
+  Results res;
+  res.suite = "s", res.agent = "a", res.track = "sensors", res.total = 1;
+  res.records = {rec};
+  const ScratchDir dir("results_choice");
+  const std::string path = (dir / "r.json").string();
+  WriteResults(path, res);
+  const Results back = ReadResults(path);
+  ASSERT_EQ(back.records.at(0).scenarios.size(), 2u);
+  const ScenarioRecord &a = back.records[0].scenarios[0], &b = back.records[0].scenarios[1];
+  EXPECT_TRUE(a.choice);
+  EXPECT_EQ(a.mode, "right");
+  EXPECT_FALSE(b.choice);
+  EXPECT_EQ(b.mode, "left");
+  EXPECT_TRUE(b.collided);
+  json j = json::parse(ToJson(res));
+  j["_checkpoint"]["records"][0]["roadschool"]["scenarios"][0].erase("choice");
+  std::ofstream(path) << j.dump();
+  EXPECT_FALSE(ReadResults(path).records.at(0).scenarios.at(0).choice);
+}
+
 // issue 27: a score of 1e308 reached the leaderboard as width="inf"
 TEST(ReadResults, RefusesValuesOutOfRangeNamingTheKey) {
   const ScratchDir dir("results_bad");

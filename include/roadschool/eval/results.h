@@ -26,6 +26,7 @@ struct ScenarioRecord {
   std::string outcome;         // the event's own verdict ("made room", "failed to yield", ...)
   std::string mode;            // at a choice point, the way the ego took ("left" | "right"), or ""
   bool collided = false;       // the ego hit one of the event's actors
+  bool choice = false;         // a choice point: an obstacle that may be passed on either side (side: either)
 };
 
 /// The records' scenario events from a model and what the run made of them (`status` may be
