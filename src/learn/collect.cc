@@ -252,7 +252,7 @@ std::string EpisodeEventsJson(const sim::WorldModel& model, const sim::WorldStat
 
 std::string EpisodeTeacherStyle(const sim::WorldModel& model) {
   if (model.route.teacher_style.empty()) return "";
-  return planner::StyleName(planner::DrawStyle(model.route.teacher_style, model.traffic.seed));
+  return planner::StyleName(planner::EpisodeStyle(model));
 }
 
 void DatasetRecorder::OnEnd(const agents::EpisodeEnd& end) {
