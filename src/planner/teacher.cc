@@ -97,6 +97,7 @@ Teacher::Teacher(const sim::WorldModel& model, TeacherConfig config) : model_(mo
   }
   centreline_.reserve(64);
   obstacles_.reserve(8);
+  scenario_speeds_.reserve(8);
 }
 
 double Teacher::Idm(double v, double v0, double gap, double lead_speed, double s0) const {
@@ -105,6 +106,23 @@ double Teacher::Idm(double v, double v0, double gap, double lead_speed, double s
   const double free = 1.0 - std::pow(std::max(v, 0.0) / std::max(v0, 0.1), 4);
   const double g = std::max(gap, 0.1);
   return a * (free - (s_star / g) * (s_star / g));
+}
+
+// a leader of role kScenario (a car that has cut in close ahead) that is not braking: the IDM's
+// answer to the small gap is an emergency stop, which no driver makes, and which spun the car out
+// of its merge on the highway. Treiber and Kesting's ACC model ("Traffic Flow Dynamics", 11.3.7)
+// blends the IDM with the constant-acceleration heuristic (CAH: what keeps us off a leader that
+// keeps its acceleration, here never taken as more than none) with coolness c; its tanh term,
+// here of amplitude cut_in_decel_mps2, is the gentle braking that opens the gap again.
+double Teacher::CutIn(double v, double v0, double gap, double lead_speed, double lead_accel, double s0) const {
+  const double a_idm = Idm(v, v0, gap, lead_speed, s0);
+  const double a_l = std::min(lead_accel, 0.0), s = std::max(gap, 0.1);
+  const double a_cah = lead_speed * (v - lead_speed) <= -2.0 * s * a_l
+                           ? v * v * a_l / std::max(lead_speed * lead_speed - 2.0 * s * a_l, 1e-6)
+                           : a_l - (v > lead_speed ? (v - lead_speed) * (v - lead_speed) / (2.0 * s) : 0.0);
+  if (a_idm >= a_cah) return a_idm;
+  const double c = config_.cut_in_coolness, b = config_.cut_in_decel_mps2;
+  return (1.0 - c) * std::max(a_idm, -config_.decel_max_mps2) + c * (a_cah + b * std::tanh((a_idm - a_cah) / b));
 }
 
 double Teacher::SpeedLimitAhead(double ego_s, double v, Reason* reason) const {
@@ -212,7 +230,20 @@ TeacherOutput Teacher::Plan(const sim::WorldState& s) {
   out.target_accel_mps2 = std::clamp(f.best.accel, -config_.decel_max_mps2, config_.accel_max_mps2);
   Steer(f, &out);
   PlanTrajectory(f, &out);
+  // scenario actors' speeds, for their accelerations next step
+  scenario_speeds_.clear();
+  for (const Actor& a : s.actors) {
+    if (a.role == ActorRole::kScenario) scenario_speeds_.push_back({a.handle, a.speed_mps});
+  }
   return out;
+}
+
+// [m/s^2] a scenario actor's acceleration since the last step (0 when first seen)
+double Teacher::ScenarioAccel(const Actor& a) const {
+  for (const auto& [handle, speed] : scenario_speeds_) {
+    if (handle == a.handle) return (a.speed_mps - speed) / model_.dt_s;
+  }
+  return 0.0;
 }
 
 Teacher::Frame Teacher::Begin(const sim::WorldState& s) const {
@@ -397,6 +428,9 @@ void Teacher::ConsiderActor(Frame& f, const Actor& a) const {
     const double s0 = a.kind == ActorKind::kPedestrian ? config_.pedestrian_gap_m : config_.gap_min_m;
     if (along < config_.standing_mps) {
       StopAt(f, front_s + gap - s0 + config_.stop_gap_m, why);  // standing: a stop line before it
+    } else if (const double lead_accel = ScenarioAccel(a); a.role == ActorRole::kScenario &&
+                                                            lead_accel > -config_.cut_in_braking_mps2) {
+      f.Consider(CutIn(v, f.v0, gap, along, lead_accel, s0), why);  // cut in ahead of us, not braking
     } else {
       f.Consider(Idm(v, f.v0, gap, along, s0), why);
     }

@@ -16,13 +16,18 @@ namespace {
 // the cosine blend from 0 to 1 over u in [0, 1]: its curvature peaks at (pi^2 / 2) offset / length^2
 double Blend(double u) { return 0.5 * (1.0 - std::cos(kPi * std::clamp(u, 0.0, 1.0))); }
 
-// [s] to cover d from speed v, accelerating at a up to v_max
-double TimeToCover(double d, double v, double a, double v_max) {
-  d = std::max(d, 0.0);
-  v_max = std::max({v_max, v, 0.1});
-  const double d_accel = (v_max * v_max - v * v) / (2.0 * a);
-  if (d <= d_accel) return (std::sqrt(v * v + 2.0 * a * d) - v) / a;
-  return (v_max - v) / a + (d - d_accel) / v_max;
+// [s] to cover d from speed v on a free road, accelerating as the IDM does (a (1 - (v / v0)^4))
+double TimeToCover(double d, double v, double a, double v0) {
+  constexpr double kStep_s = 0.1, kMax_s = 60.0;
+  v0 = std::max({v0, v, 0.1});
+  double t = 0.0, s = 0.0;
+  while (s < d && t < kMax_s) {
+    const double v_next = v + a * (1.0 - std::pow(v / v0, 4)) * kStep_s;
+    const double ds = 0.5 * (v + v_next) * kStep_s;
+    if (s + ds >= d) return t + kStep_s * (d - s) / std::max(ds, 1e-9);
+    s += ds, v = v_next, t += kStep_s;
+  }
+  return t;
 }
 
 // the car lane beside `lane` on its edge, to its left or right; -1 if none
@@ -50,6 +55,10 @@ int OncomingLane(const map::RoadNetwork& net, int lane) {
   }
   return -1;
 }
+
+// [m] the shortest blend of `offset_m` whose tightest radius is `radius_m` (the cosine blend's
+// peak curvature is (pi^2 / 2) offset / length^2)
+double BlendMin(double offset_m, double radius_m) { return kPi * std::sqrt(0.5 * std::abs(offset_m) * radius_m); }
 
 const Actor* FindActor(const sim::WorldState& s, ActorHandle h) {
   for (const Actor& a : s.actors) {
@@ -85,9 +94,15 @@ double Teacher::LateralOf(int lane, double s) const {
 }
 
 // [m] a blend of `offset_m` at speed v within `lat_accel_mps2` (the cosine blend's peak lateral
-// acceleration is (pi^2 / 2) offset v^2 / length^2), and never shorter than the turning circle allows
-double Teacher::BlendLength(double v, double offset_m, double lat_accel_mps2) const {
-  return std::max(config_.detour_blend_min_m, kPi * v * std::sqrt(std::abs(offset_m) / (2.0 * lat_accel_mps2)));
+// acceleration is (pi^2 / 2) offset v^2 / length^2), and never tighter than `radius_m`
+double Teacher::BlendLength(double v, double offset_m, double lat_accel_mps2, double radius_m) const {
+  return std::max(BlendMin(offset_m, radius_m), kPi * v * std::sqrt(std::abs(offset_m) / (2.0 * lat_accel_mps2)));
+}
+
+// [m/s^2] the lateral acceleration a blend is designed for: on the oncoming lane, more (to be
+// there for less time)
+double Teacher::LatAccel(bool oncoming) const {
+  return oncoming ? config_.oncoming_lat_accel_mps2 : config_.detour_lat_accel_mps2;
 }
 
 void Teacher::PlanDetour(Frame& f) {
@@ -121,7 +136,7 @@ void Teacher::UpdateDetour(Frame& f) {
   // not back across a junction (one no other traffic enters, where lanes are only added, is
   // none): on a lane our way, after it; from the oncoming lane, before it, more sharply if need be
   const double half_len = 0.5 * car.length_m, out_s0 = std::max(f.ego_s, d.in_s1_m);
-  double blend = BlendLength(f.v, d.offset_m, config_.detour_lat_accel_mps2);
+  double blend = BlendLength(f.v, d.offset_m, LatAccel(d.oncoming), config_.detour_radius_min_m);
   const auto& junctions = model_.path.junctions();
   for (size_t i = 0; i < junctions.size(); ++i) {
     const map::JunctionEntry& j = junctions[i];
@@ -130,7 +145,7 @@ void Teacher::UpdateDetour(Frame& f) {
       d.release_s_m = j.exit_s_m + half_len;
       return;
     }
-    blend = std::max(config_.detour_blend_min_m, j.s_m - half_len - out_s0);
+    blend = std::max(BlendMin(d.offset_m, config_.detour_radius_min_m), j.s_m - half_len - out_s0);
     break;
   }
   d.returning = true;
@@ -141,7 +156,7 @@ void Teacher::UpdateDetour(Frame& f) {
 
 // an emergency vehicle coming up behind on our lane: to the lane on our right if it has a gap
 // (the vehicle goes on in ours); with no lane on our right, keep right in ours (it passes by the
-// lane on our left), and slow down where there is no lane beside at all
+// lane on our left); and slow down until it has passed
 bool Teacher::MakeRoom(Frame& f) {
   const map::LanePath& path = model_.path;
   const map::RoadNetwork& net = *model_.net;
@@ -170,10 +185,11 @@ bool Teacher::MakeRoom(Frame& f) {
   } else {
     d.lane = lane;
     d.offset_m = -config_.emergency_keep_right_m;
-    if (LaneBeside(net, lane, true) < 0) d.slow_mps = config_.emergency_slow_mps;
   }
+  // slow, so that it gets by even where traffic on its way round holds it to our speed
+  d.slow_mps = config_.emergency_slow_mps;
   d.in_s0_m = f.ego_s;
-  d.in_s1_m = f.ego_s + BlendLength(f.v, d.offset_m, config_.detour_lat_accel_mps2);
+  d.in_s1_m = f.ego_s + BlendLength(f.v, d.offset_m, config_.detour_lat_accel_mps2, config_.detour_radius_min_m);
   detour_ = d;
   return true;
 }
@@ -250,11 +266,10 @@ int Teacher::WaysRound(const ObstacleGroup& g, Way ways[2]) const {
   return n;
 }
 
-// whether we may take the way round now: a gap on its lane (as for a lane change) and, on the
-// oncoming lane, no vehicle in the stretch we use while we are in it, with oncoming_margin_s to spare
+// whether we may take the way round now: a gap on its lane, as for a lane change; on the oncoming
+// lane, no vehicle in the stretch we use while we are in it
 bool Teacher::WayFree(const Frame& f, const Way& w, double in_s0, double in_s1, double out_s1) const {
-  if (!GapOnLane(w.lane, f.s)) return false;
-  return !w.oncoming || OncomingFree(f, w, in_s0, in_s1, out_s1);
+  return w.oncoming ? OncomingFree(f, w, in_s0, in_s1, out_s1) : GapOnLane(w.lane, f.s);
 }
 
 bool Teacher::OncomingFree(const Frame& f, const Way& w, double in_s0, double in_s1, double out_s1) const {
@@ -277,10 +292,12 @@ bool Teacher::OncomingFree(const Frame& f, const Way& w, double in_s0, double in
     const double along = a.speed_mps * std::cos(WrapAngle(a.pose.yaw_rad - heading));
     const double near = sa - 0.5 * a.length_m, far = sa + 0.5 * a.length_m;
     if (along < -config_.moving_mps) {
-      // coming towards us: the time it is in [in_mid, out_s1] must not meet the time we are
+      // coming towards us: the time it is in [in_mid, out_s1] must not meet the time we are (it
+      // reaches the stretch's end oncoming_margin_s after we are back, or is gone by its start
+      // oncoming_gone_s before we are out)
       const double t_reach = (near - (out_s1 + half_len)) / -along;
       const double t_gone = (far - (in_mid - half_len)) / -along;
-      if (t_reach < t_out + margin && t_gone > t_in - margin) return false;
+      if (t_reach < t_out + margin && t_gone > t_in - config_.oncoming_gone_s) return false;
     } else if (far < f.ego_s - half_len) {
       // going our way behind us (overtaking us by the oncoming lane): not if it closes in
       if (along > f.v && (f.ego_s - half_len - far) / (along - f.v) < t_out + margin) return false;
@@ -291,23 +308,26 @@ bool Teacher::OncomingFree(const Frame& f, const Way& w, double in_s0, double in
   return true;
 }
 
-// [m] how far our centre has still to go to leave the junction it is in (one other traffic
-// enters; 0 outside any)
-double Teacher::JunctionLeft(const Frame& f) const {
+// where a blend that ends at *hold_s may begin without crossing a junction box (one other
+// traffic enters; not a node where lanes are only added): past a box it would overlap, if a blend
+// fits between the box and *hold_s; else *hold_s moves to before the box (out by the whole offset
+// on entering it). Returns the first place the blend may begin (-inf: anywhere).
+double Teacher::BlendClearOfJunctions(double design, double offset_m, double* hold_s) const {
   const double half_len = 0.5 * model_.vehicle.length_m;
   const auto& junctions = model_.path.junctions();
-  for (size_t i = 0; i < junctions.size(); ++i) {
-    const map::JunctionEntry& j = junctions[i];
-    if (!foe_lanes_[i].empty() && f.ego_s > j.s_m - half_len && f.ego_s < j.exit_s_m + half_len) {
-      return j.exit_s_m + half_len - f.ego_s;
-    }
+  for (size_t i = junctions.size(); i-- > 0;) {
+    const double lo = junctions[i].s_m - half_len, hi = junctions[i].exit_s_m + half_len;
+    if (foe_lanes_[i].empty() || hi <= *hold_s - design || lo >= *hold_s) continue;
+    if (*hold_s - hi >= BlendMin(offset_m, config_.detour_radius_min_m)) return hi;
+    *hold_s = lo;
   }
-  return 0.0;
+  return -kInf;
 }
 
 // an obstacle ahead in our corridor: round it when the way is free, else wait behind it
 void Teacher::GoRound(Frame& f) {
   const vehicle::VehicleParams& car = model_.vehicle;
+  const double half_len = 0.5 * car.length_m;
   ObstacleGroup g;
   if (!FindObstacleGroup(f, &g)) return;
   Way ways[2];
@@ -317,22 +337,30 @@ void Teacher::GoRound(Frame& f) {
   f.obstacles_back_s = g.back_s_m;
   f.obstacles_front_s = g.front_s_m;
   // along the route, of our centre: out by the whole offset with the bumper obstacle_before_m
-  // before the obstacle, held until the rear is obstacle_after_m past it
-  const double hold_s = g.back_s_m - 0.5 * car.length_m - config_.obstacle_before_m;
-  const double release_s = g.front_s_m + 0.5 * car.length_m + config_.obstacle_after_m;
-  const double room = hold_s - f.ego_s;
+  // before the obstacle (or before a junction box in front of it), held until the rear is
+  // obstacle_after_m past it
+  const double release_s = g.front_s_m + half_len + config_.obstacle_after_m;
+  double wait_hold_s = kInf, wait_room = 0.0;
   for (int k = 0; k < n; ++k) {
     const Way& w = ways[k];
-    const double design = BlendLength(f.v, w.offset_m, config_.detour_lat_accel_mps2);
-    const double fit = BlendLength(f.v, w.offset_m, config_.detour_lat_accel_max_mps2);
-    const double in_s0 = std::max(f.ego_s, hold_s - design);
-    const double out_s1 =
-        release_s + BlendLength(std::max(f.v, f.v0), w.offset_m, config_.detour_lat_accel_mps2);
-    if (!WayFree(f, w, in_s0, hold_s, out_s1)) continue;
-    if (room > design) return;  // free so far: on to where the blend begins, without stopping
-    if (room < fit) break;      // too near for this speed: slow down behind it first
-    const double in_junction_m = JunctionLeft(f);
-    if (in_junction_m > 0.0 && room - in_junction_m >= fit) return;  // not inside a junction: once out of it
+    const double lat_accel = LatAccel(w.oncoming);
+    const double design = BlendLength(f.v, w.offset_m, lat_accel, config_.detour_radius_min_m);
+    const double fit = BlendLength(f.v, w.offset_m, config_.detour_lat_accel_max_mps2, config_.detour_radius_tight_m);
+    double hold_s = g.back_s_m - half_len - config_.obstacle_before_m;
+    const double start_s = std::max(hold_s - design, BlendClearOfJunctions(design, w.offset_m, &hold_s));
+    if (k == 0) wait_hold_s = hold_s, wait_room = BlendMin(w.offset_m, config_.detour_radius_min_m) + config_.obstacle_wait_slack_m;
+    const double out_s1 = release_s + BlendLength(std::max(f.v, f.v0), w.offset_m, lat_accel, config_.detour_radius_min_m);
+    if (!WayFree(f, w, std::max(f.ego_s, start_s), hold_s, out_s1)) continue;
+    if (f.ego_s < start_s) {
+      // free so far: on to where the blend begins, without stopping, slow enough for it there
+      const double v_blend = (hold_s - start_s) / (kPi * std::sqrt(std::abs(w.offset_m) / (2.0 * lat_accel)));
+      if (v_blend < f.v) f.Consider((v_blend * v_blend - f.v * f.v) / (2.0 * std::max(start_s - f.ego_s, 0.1)), Reason::kYield);
+      return;
+    }
+    if (hold_s - f.ego_s < fit) {  // too near for this speed: slow down behind it first
+      wait_hold_s = hold_s, wait_room = BlendMin(w.offset_m, config_.detour_radius_min_m) + config_.obstacle_wait_slack_m;
+      break;
+    }
     Detour d;
     d.active = true;
     d.oncoming = w.oncoming;
@@ -345,8 +373,9 @@ void Teacher::GoRound(Frame& f) {
     detour_ = d;
     return;
   }
-  // no way round yet: wait with the bumper obstacle_wait_m behind it
-  StopAt(f, g.back_s_m - config_.obstacle_wait_m + config_.stop_gap_m, Reason::kYield);
+  // no way round yet: wait with room for the tightest blend before the bumper, and some to spare
+  const double wait_front_s = wait_hold_s + half_len - wait_room;
+  StopAt(f, wait_front_s + config_.stop_gap_m, Reason::kYield);
 }
 
 }  // namespace roadschool::planner

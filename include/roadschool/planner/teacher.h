@@ -13,6 +13,7 @@
 #include <limits>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "roadschool/planner/control.h"
@@ -73,6 +74,9 @@ struct TeacherConfig {
   double forecast_reach_lengths =
       3.0;  // [lengths] a forecast meeting counts if we are within v t + this many car lengths
   double forecast_stop_gap_m = 2.0;  // [m] the stop before a forecast meeting, behind the mover's back
+  double cut_in_coolness = 0.99;     // [-] the ACC model's c, for a leader of role kScenario (one cut in)...
+  double cut_in_decel_mps2 = 1.5;    // [m/s^2] ... braking about this much more than the CAH needs...
+  double cut_in_braking_mps2 = 1.0;  // [m/s^2] ... unless it brakes harder than this (then the IDM's answer)
 
   // junctions: lights, stop signs, yielding
   double junction_passed_m = 0.3;       // [m] a junction's line this far behind the bumper is passed
@@ -134,20 +138,23 @@ struct TeacherConfig {
   PassSide pass_side = PassSide::kLeft;    // with lanes our way on both sides (kEither: the first with a gap, left first)
   double detour_lat_accel_mps2 = 1.0;      // [m/s^2] a blend is long enough for this lateral acceleration at our speed...
   double detour_lat_accel_max_mps2 = 2.5;  // [m/s^2] ... and not begun where it would need more (it slows first)
-  double detour_blend_min_m = 10.0;        // [m] ... and never shorter (the car's turning circle)
+  double detour_radius_min_m = 6.5;        // [m] ... and never tighter than this (1.4 times the car's turning circle)...
+  double detour_radius_tight_m = 5.0;      // [m] ... nor, begun at walking pace (stopped close behind), than this
   double obstacle_group_m = 10.0;          // [m] obstacle parts this near one another are gone round as one
   double obstacle_before_m = 1.5;          // [m] out by the whole offset with the bumper this far before them...
   double obstacle_after_m = 3.0;           // [m] ... until the rear is this far past their front
-  double obstacle_wait_m = 11.0;           // [m] waiting for a way round: the bumper this far behind them
+  double obstacle_wait_slack_m = 2.0;      // [m] waiting for a way round: room for the tightest blend and this much more
   double pass_clearance_m = 0.6;           // [m] room beside an obstacle passed by the oncoming lane (> vehicle_margin_m)
+  double oncoming_lat_accel_mps2 = 2.0;    // [m/s^2] a blend onto and off the oncoming lane is designed for this
   double oncoming_look_m = 250.0;          // [m] oncoming vehicles this far ahead are timed...
-  double oncoming_margin_s = 3.0;          // [s] ... and must be clear of the detour this long before and after we use it
+  double oncoming_margin_s = 2.0;          // [s] ... and reach the detour's end this long after we are back in lane,
+  double oncoming_gone_s = 0.5;            // [s] ... or be gone by its start this long before we are out
 
   // making room for an emergency vehicle (role kEmergency) coming up behind on our lane
   double emergency_near_m = 80.0;       // [m] this near behind: to the lane on our right, or keep right in ours
   double emergency_passed_m = 10.0;     // [m] ... until its rear is this far ahead of our front
-  double emergency_keep_right_m = 0.6;  // [m] keeping right: this far right of our lane's centre...
-  double emergency_slow_mps = 4.0;      // [m/s] ... and, with no lane beside for it to pass by, this slow
+  double emergency_keep_right_m = 0.6;  // [m] keeping right: this far right of our lane's centre
+  double emergency_slow_mps = 4.0;      // [m/s] until it has passed, at most this fast
 
   // steering and the planned trajectory
   double pursuit_reach_m = 30.0;  // [m] the centreline handed to pure pursuit reaches this far...
@@ -208,6 +215,8 @@ class Teacher {
     double left_m = 0.0, right_m = 0.0;      // [m] their extent across, left of the route's line (+ left)
   };
   double Idm(double v, double v0, double gap, double lead_speed, double s0) const;
+  double CutIn(double v, double v0, double gap, double lead_speed, double lead_accel, double s0) const;
+  double ScenarioAccel(const Actor& a) const;
   double SpeedLimitAhead(double ego_s, double v, Reason* reason) const;
   bool FoesComing(size_t junction, const sim::WorldState& s) const;
   bool GapOnLane(int lane, const sim::WorldState& s) const;
@@ -246,9 +255,10 @@ class Teacher {
   int WaysRound(const ObstacleGroup& g, Way ways[2]) const;
   bool WayFree(const Frame& f, const Way& w, double in_s0, double in_s1, double out_s1) const;
   bool OncomingFree(const Frame& f, const Way& w, double in_s0, double in_s1, double out_s1) const;
-  double BlendLength(double v, double offset_m, double lat_accel_mps2) const;
+  double BlendLength(double v, double offset_m, double lat_accel_mps2, double radius_m) const;
   double LateralOf(int lane, double s_m) const;
-  double JunctionLeft(const Frame& f) const;
+  double BlendClearOfJunctions(double design, double offset_m, double* hold_s) const;
+  double LatAccel(bool oncoming) const;
 
   const sim::WorldModel& model_;
   TeacherConfig config_;
@@ -264,6 +274,7 @@ class Teacher {
   std::vector<char> kerb_waits_;             // scratch, per crossing of the path: its pedestrians wait
   Detour detour_;                            // the offset of the driven line under way, if any
   std::vector<ObstacleGroup> obstacles_;     // scratch: obstacle parts ahead, by their back
+  std::vector<std::pair<ActorHandle, double>> scenario_speeds_;  // last step's speeds of scenario actors [m/s]
 };
 
 }  // namespace roadschool::planner
