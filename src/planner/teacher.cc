@@ -436,6 +436,17 @@ void Teacher::ConsiderActor(Frame& f, const Actor& a) const {
     }
     return;
   }
+  // a scenario actor standing just beside our way (a car about to pull out, someone about to
+  // step out: privileged knowledge) is passed at wary_mps, slow enough to stop if it does
+  if (a.role == ActorRole::kScenario && a.speed_mps < config_.moving_mps && sa > front_s &&
+      std::abs(lat) < half + config_.wary_lat_m) {
+    const double to_it = sa - lengthwise - front_s - config_.wary_m;
+    if (v > config_.wary_mps) {
+      f.Consider(to_it > 0.0 ? (config_.wary_mps * config_.wary_mps - v * v) / (2.0 * to_it)
+                             : longitudinal_.TowardSpeed(config_.wary_mps, v),
+                 why);
+    }
+  }
   // crossing movers: where they will be in the next forecast_s, at constant velocity
   if (a.speed_mps < config_.moving_mps) return;
   double heading;

@@ -155,8 +155,8 @@ void Teacher::UpdateDetour(Frame& f) {
 }
 
 // an emergency vehicle coming up behind on our lane: to the lane on our right if it has a gap
-// (the vehicle goes on in ours); with no lane on our right, keep right in ours (it passes by the
-// lane on our left); and slow down until it has passed
+// (the vehicle goes on in ours); with no lane on our right, keep right in ours and slow down
+// until it has passed (by the lane on our left)
 bool Teacher::MakeRoom(Frame& f) {
   const map::LanePath& path = model_.path;
   const map::RoadNetwork& net = *model_.net;
@@ -183,11 +183,12 @@ bool Teacher::MakeRoom(Frame& f) {
     d.lane = right;
     d.offset_m = LateralOf(right, f.ego_s);
   } else {
+    // keeping right in ours, slow, so that it gets by even where traffic on its way round holds
+    // it to our speed
     d.lane = lane;
     d.offset_m = -config_.emergency_keep_right_m;
+    d.slow_mps = config_.emergency_slow_mps;
   }
-  // slow, so that it gets by even where traffic on its way round holds it to our speed
-  d.slow_mps = config_.emergency_slow_mps;
   d.in_s0_m = f.ego_s;
   d.in_s1_m = f.ego_s + BlendLength(f.v, d.offset_m, config_.detour_lat_accel_mps2, config_.detour_radius_min_m);
   detour_ = d;

@@ -77,6 +77,9 @@ struct TeacherConfig {
   double cut_in_coolness = 0.99;     // [-] the ACC model's c, for a leader of role kScenario (one cut in)...
   double cut_in_decel_mps2 = 1.5;    // [m/s^2] ... braking about this much more than the CAH needs...
   double cut_in_braking_mps2 = 1.0;  // [m/s^2] ... unless it brakes harder than this (then the IDM's answer)
+  double wary_mps = 8.0;             // [m/s] past a standing scenario actor (role kScenario) beside our way...
+  double wary_m = 25.0;              // [m] ... from this far before it...
+  double wary_lat_m = 4.0;           // [m] ... when it is this near the corridor
 
   // junctions: lights, stop signs, yielding
   double junction_passed_m = 0.3;       // [m] a junction's line this far behind the bumper is passed
@@ -153,8 +156,8 @@ struct TeacherConfig {
   // making room for an emergency vehicle (role kEmergency) coming up behind on our lane
   double emergency_near_m = 80.0;       // [m] this near behind: to the lane on our right, or keep right in ours
   double emergency_passed_m = 10.0;     // [m] ... until its rear is this far ahead of our front
-  double emergency_keep_right_m = 0.6;  // [m] keeping right: this far right of our lane's centre
-  double emergency_slow_mps = 4.0;      // [m/s] until it has passed, at most this fast
+  double emergency_keep_right_m = 0.6;  // [m] keeping right in our lane: this far right of its centre...
+  double emergency_slow_mps = 4.0;      // [m/s] ... and at most this fast until it has passed
 
   // steering and the planned trajectory
   double pursuit_reach_m = 30.0;  // [m] the centreline handed to pure pursuit reaches this far...
