@@ -433,4 +433,27 @@ std::vector<int> RoadNetwork::CarConnections(int from_edge, int to_edge) const {
   return out;
 }
 
+int RoadNetwork::CarLaneBeside(int lane, bool left) const {
+  const Lane& l = lanes_[lane];
+  const auto& on_edge = edges_[l.edge].lanes;
+  const int k = l.index + (left ? 1 : -1);
+  if (k < 0 || k >= static_cast<int>(on_edge.size())) return -1;
+  return lanes_[on_edge[k]].allows_car ? on_edge[k] : -1;
+}
+
+int RoadNetwork::OncomingCarLane(int lane) const {
+  if (CarLaneBeside(lane, true) >= 0) return -1;  // not the leftmost lane: no oncoming lane beside
+  const Edge& ours = edges_[lanes_[lane].edge];
+  for (const Edge& e : edges_) {
+    if (e.function != EdgeFunction::kNormal || e.from_junction != ours.to_junction ||
+        e.to_junction != ours.from_junction) {
+      continue;
+    }
+    for (auto it = e.lanes.rbegin(); it != e.lanes.rend(); ++it) {
+      if (lanes_[*it].allows_car) return *it;
+    }
+  }
+  return -1;
+}
+
 }  // namespace roadschool::map

@@ -108,30 +108,8 @@ std::string Fmt(const char* format, double a, double b = 0.0) {
 
 // ---------------------------------------------------------------- geometry of the route
 
-// the car lane beside `lane` on its edge, to its left or right; -1 if none
-int LaneBeside(const map::RoadNetwork& net, int lane, bool left) {
-  const map::Lane& l = net.lanes()[lane];
-  const auto& lanes = net.edges()[l.edge].lanes;
-  const int k = l.index + (left ? 1 : -1);
-  if (k < 0 || k >= static_cast<int>(lanes.size())) return -1;
-  return net.lanes()[lanes[k]].allows_car ? lanes[k] : -1;
-}
-
-// the oncoming lane next to ours: the leftmost car lane of the edge running the other way
-int OncomingLane(const map::RoadNetwork& net, int lane) {
-  const map::Edge& ours = net.edges()[net.lanes()[lane].edge];
-  if (LaneBeside(net, lane, true) >= 0) return -1;  // not the leftmost lane: no oncoming lane beside
-  for (const map::Edge& e : net.edges()) {
-    if (e.function != map::EdgeFunction::kNormal || e.from_junction != ours.to_junction ||
-        e.to_junction != ours.from_junction) {
-      continue;
-    }
-    for (auto it = e.lanes.rbegin(); it != e.lanes.rend(); ++it) {
-      if (net.lanes()[*it].allows_car) return *it;
-    }
-  }
-  return -1;
-}
+int LaneBeside(const map::RoadNetwork& net, int lane, bool left) { return net.CarLaneBeside(lane, left); }
+int OncomingLane(const map::RoadNetwork& net, int lane) { return net.OncomingCarLane(lane); }
 
 // a point `lat` to the left of the route at s, and the route's heading there
 Vec2 Beside(const map::LanePath& path, double s, double lat, double* heading) {

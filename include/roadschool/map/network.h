@@ -104,6 +104,12 @@ class RoadNetwork {
   /// weighs it; infinity if two consecutive edges are not connected.
   double CarRouteTime_s(const std::vector<int>& edges) const;
 
+  /// The car lane beside `lane` on its edge, to its left or right; -1 if none.
+  int CarLaneBeside(int lane, bool left) const;
+  /// The oncoming lane beside `lane` (the leftmost car lane of its edge): the leftmost car lane of
+  /// the normal edge running between the same junctions the other way; -1 if none.
+  int OncomingCarLane(int lane) const;
+
   /// Connections from any car lane of `from_edge` into any car lane of `to_edge`.
   std::vector<int> CarConnections(int from_edge, int to_edge) const;
 
