@@ -418,10 +418,13 @@ void Teacher::ConsiderActor(Frame& f, const Actor& a) const {
   if (sa > ego_s && std::abs(lat) < half) {
     const double along = a.speed_mps * std::cos(rel);
     const double gap = sa - ego_s - 0.5 * car.length_m - lengthwise;
-    // a pedestrian walking across leaves the corridor before we get there: let it
+    // a pedestrian walking across leaves the corridor before we get there: let it; a scenario
+    // vehicle driving across (a red-light runner: it will not stop) too
     const double across_speed = a.speed_mps * std::sin(rel);
-    if (a.kind == ActorKind::kPedestrian && std::abs(across_speed) > config_.walk_across_mps &&
-        gap > config_.walk_across_gap_m) {
+    const bool crosses = a.kind == ActorKind::kPedestrian
+                             ? std::abs(across_speed) > config_.walk_across_mps
+                             : a.role == ActorRole::kScenario && std::abs(across_speed) > config_.drive_across_mps;
+    if (crosses && gap > config_.walk_across_gap_m) {
       const double to_leave_s = (half + (across_speed > 0 ? -lat : lat)) / std::abs(across_speed);
       if (gap / std::max(v, config_.plan_speed_min_mps) > to_leave_s + config_.walk_across_spare_s) return;
     }
@@ -459,7 +462,9 @@ void Teacher::ConsiderActor(Frame& f, const Actor& a) const {
       (crossing_angle < min_angle || crossing_angle > kPi - min_angle))
     return;
   const double own_s = own ? own->Project(a.pose.Position()) : 0.0;
-  for (double t = config_.forecast_step_s; t <= config_.forecast_s; t += config_.forecast_step_s) {
+  // (a scenario actor that will not yield, as a red-light runner, further: privileged knowledge)
+  const double forecast_s = a.role == ActorRole::kScenario ? config_.scenario_forecast_s : config_.forecast_s;
+  for (double t = config_.forecast_step_s; t <= forecast_s; t += config_.forecast_step_s) {
     Vec2 p = a.pose.Position() + (a.speed_mps * t) * a.pose.Heading();
     if (own) {
       const double ahead_s = own_s + a.speed_mps * t;

@@ -325,6 +325,21 @@ double Teacher::BlendClearOfJunctions(double design, double offset_m, double* ho
   return -kInf;
 }
 
+// [m] where the lane of a way round begins, looking back from hold_s to from_s along the route
+// (a lane added on the way: the blend cannot begin before it): the last place the route's lane
+// has none beside it on that side (junctions' lanes are let be), -inf if it is there throughout
+double Teacher::WayBeginsAt(const Way& w, double from_s, double hold_s) const {
+  constexpr double kStep_m = 2.0;
+  const map::RoadNetwork& net = *model_.net;
+  for (double s = hold_s; s >= std::max(from_s, 0.0); s -= kStep_m) {
+    const int lane = model_.path.SegmentAt(s).lane;
+    if (net.edges()[net.lanes()[lane].edge].function != map::EdgeFunction::kNormal) continue;
+    const int beside = w.oncoming ? OncomingLane(net, lane) : LaneBeside(net, lane, w.offset_m > 0.0);
+    if (beside < 0) return s;
+  }
+  return -kInf;
+}
+
 // an obstacle ahead in our corridor: round it when the way is free, else wait behind it
 void Teacher::GoRound(Frame& f) {
   const vehicle::VehicleParams& car = model_.vehicle;
@@ -348,8 +363,11 @@ void Teacher::GoRound(Frame& f) {
     const double design = BlendLength(f.v, w.offset_m, lat_accel, config_.detour_radius_min_m);
     const double fit = BlendLength(f.v, w.offset_m, config_.detour_lat_accel_max_mps2, config_.detour_radius_tight_m);
     double hold_s = g.back_s_m - half_len - config_.obstacle_before_m;
-    const double start_s = std::max(hold_s - design, BlendClearOfJunctions(design, w.offset_m, &hold_s));
+    const double after_junction_s = BlendClearOfJunctions(design, w.offset_m, &hold_s);  // may move hold_s
+    const double start_s =
+        std::max({hold_s - design, after_junction_s, WayBeginsAt(w, hold_s - design, hold_s)});
     if (k == 0) wait_hold_s = hold_s, wait_room = BlendMin(w.offset_m, config_.detour_radius_min_m) + config_.obstacle_wait_slack_m;
+    if (hold_s - start_s < BlendMin(w.offset_m, config_.detour_radius_tight_m)) continue;  // no room for it
     const double out_s1 = release_s + BlendLength(std::max(f.v, f.v0), w.offset_m, lat_accel, config_.detour_radius_min_m);
     if (!WayFree(f, w, std::max(f.ego_s, start_s), hold_s, out_s1)) continue;
     if (f.ego_s < start_s) {

@@ -67,9 +67,11 @@ struct TeacherConfig {
   double walk_across_mps = 0.5;      // [m/s] a pedestrian crossing the corridor faster is let leave it...
   double walk_across_gap_m = 3.0;    // [m] ... when at least this far ahead
   double walk_across_spare_s = 1.5;  // [s] ... and out of it this long before we arrive
+  double drive_across_mps = 4.0;     // [m/s] as a scenario vehicle driving across faster (it will not stop)
   double plan_speed_min_mps = 0.5;   // [m/s] arrival times are reckoned at no less than this speed
   double forecast_step_s = 0.5;      // [s] a mover's forecast positions are this far apart...
   double forecast_s = 3.0;           // [s] ... up to this far ahead, at constant speed
+  double scenario_forecast_s = 5.0;  // [s] ... and this far for a scenario actor (role kScenario: it will not yield)
   double forecast_min_angle_rad = 0.5;  // [rad] a laneless vehicle's forecast counts only crossing us at more
   double forecast_reach_lengths =
       3.0;  // [lengths] a forecast meeting counts if we are within v t + this many car lengths
@@ -261,6 +263,7 @@ class Teacher {
   double BlendLength(double v, double offset_m, double lat_accel_mps2, double radius_m) const;
   double LateralOf(int lane, double s_m) const;
   double BlendClearOfJunctions(double design, double offset_m, double* hold_s) const;
+  double WayBeginsAt(const Way& w, double from_s, double hold_s) const;
   double LatAccel(bool oncoming) const;
 
   const sim::WorldModel& model_;
