@@ -277,9 +277,8 @@ bool Teacher::OncomingFree(const Frame& f, const Way& w, double in_s0, double in
   const map::LanePath& path = model_.path;
   const vehicle::VehicleParams& car = model_.vehicle;
   const double half_len = 0.5 * car.length_m, margin = config_.oncoming_margin_s;
-  // we are over in the oncoming lane from about the middle of the blend until back at out_s1
-  const double in_mid = 0.5 * (in_s0 + in_s1);
-  const double t_in = TimeToCover(in_mid - f.ego_s, f.v, config_.accel_max_mps2, f.v0);
+  // we begin moving out at in_s0 and are back in our lane at out_s1
+  const double t_in = TimeToCover(in_s0 - f.ego_s, f.v, config_.accel_max_mps2, f.v0);
   const double t_out = TimeToCover(out_s1 - f.ego_s, f.v, config_.accel_max_mps2, f.v0);
   const double lane_lat = LateralOf(w.lane, in_s1), lane_w = model_.net->lanes()[w.lane].width_m;
   for (const Actor& a : f.s.actors) {
@@ -293,11 +292,10 @@ bool Teacher::OncomingFree(const Frame& f, const Way& w, double in_s0, double in
     const double along = a.speed_mps * std::cos(WrapAngle(a.pose.yaw_rad - heading));
     const double near = sa - 0.5 * a.length_m, far = sa + 0.5 * a.length_m;
     if (along < -config_.moving_mps) {
-      // coming towards us: the time it is in [in_mid, out_s1] must not meet the time we are (it
-      // reaches the stretch's end oncoming_margin_s after we are back, or is gone by its start
-      // oncoming_gone_s before we are out)
+      // coming towards us: it reaches the stretch's end oncoming_margin_s after we are back, or
+      // has gone by us (past our rear where we begin to move out) oncoming_gone_s before
       const double t_reach = (near - (out_s1 + half_len)) / -along;
-      const double t_gone = (far - (in_mid - half_len)) / -along;
+      const double t_gone = (far - (in_s0 - half_len)) / -along;
       if (t_reach < t_out + margin && t_gone > t_in - config_.oncoming_gone_s) return false;
     } else if (far < f.ego_s - half_len) {
       // going our way behind us (overtaking us by the oncoming lane): not if it closes in

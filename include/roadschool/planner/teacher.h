@@ -153,7 +153,7 @@ struct TeacherConfig {
   double oncoming_lat_accel_mps2 = 2.0;    // [m/s^2] a blend onto and off the oncoming lane is designed for this
   double oncoming_look_m = 250.0;          // [m] oncoming vehicles this far ahead are timed...
   double oncoming_margin_s = 2.0;          // [s] ... and reach the detour's end this long after we are back in lane,
-  double oncoming_gone_s = 0.5;            // [s] ... or be gone by its start this long before we are out
+  double oncoming_gone_s = 0.5;            // [s] ... or have gone by us this long before we begin to move out
 
   // making room for an emergency vehicle (role kEmergency) coming up behind on our lane
   double emergency_near_m = 80.0;       // [m] this near behind: to the lane on our right, or keep right in ours
