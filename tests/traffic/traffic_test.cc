@@ -71,6 +71,29 @@ TEST(TrafficSim, ActorsAreCentredOnTheirLanesFacingAlong) {
   EXPECT_GE(lengths.size(), 3u);  // a fleet of several vehicle sizes
 }
 
+// a standing event vehicle's stop is where SUMO departs it: its position as written (6 digits, here
+// rounded up) once lay past the stop, and SUMO refused the stop ("not downstream the current route")
+TEST(TrafficSim, AnEventVehicleStandsWhereItIsPlacedWhateverItsPositionsDigits) {
+  const auto net = Net("suburb");
+  TrafficSim sumo(Config("suburb", 0), *net);
+  EventVehicle v;
+  v.edges = {"LJ2"};
+  v.lane_index = 1;
+  v.front_s_m = 71.234567;  // written "71.2346"
+  v.stand_s = 100.0;
+  v.role = ActorRole::kObstacle;
+  const ActorHandle h = sumo.AddEventVehicle(v);
+  for (int i = 0; i < 40; ++i) sumo.Step();
+  ASSERT_TRUE(sumo.is_present(h));
+  std::vector<Actor> actors;
+  sumo.ReadActors(&actors);
+  ASSERT_EQ(actors.size(), 1u);
+  EXPECT_EQ(actors[0].role, ActorRole::kObstacle);
+  EXPECT_LT(actors[0].speed_mps, 0.01);
+  const map::Lane& lane = net->lanes()[net->FindLane("LJ2_1")];
+  EXPECT_NEAR(lane.Project(actors[0].pose.Position()) + 0.5 * actors[0].length_m, 71.2346, 0.05);
+}
+
 TEST(TrafficSim, LightsReportStatesAndSwitch) {
   const auto net = Net("grid");
   TrafficSim sumo(Config("grid", 0), *net);
