@@ -30,31 +30,8 @@ double TimeToCover(double d, double v, double a, double v0) {
   return t;
 }
 
-// the car lane beside `lane` on its edge, to its left or right; -1 if none
-int LaneBeside(const map::RoadNetwork& net, int lane, bool left) {
-  const map::Lane& l = net.lanes()[lane];
-  const auto& lanes = net.edges()[l.edge].lanes;
-  const int k = l.index + (left ? 1 : -1);
-  if (k < 0 || k >= static_cast<int>(lanes.size())) return -1;
-  return net.lanes()[lanes[k]].allows_car ? lanes[k] : -1;
-}
-
-// the oncoming lane beside ours (ours the leftmost car lane of its edge): the leftmost car lane
-// of the edge that runs between the same junctions the other way; -1 if none
-int OncomingLane(const map::RoadNetwork& net, int lane) {
-  if (LaneBeside(net, lane, true) >= 0) return -1;
-  const map::Edge& ours = net.edges()[net.lanes()[lane].edge];
-  for (const map::Edge& e : net.edges()) {
-    if (e.function != map::EdgeFunction::kNormal || e.from_junction != ours.to_junction ||
-        e.to_junction != ours.from_junction) {
-      continue;
-    }
-    for (auto it = e.lanes.rbegin(); it != e.lanes.rend(); ++it) {
-      if (net.lanes()[*it].allows_car) return *it;
-    }
-  }
-  return -1;
-}
+int LaneBeside(const map::RoadNetwork& net, int lane, bool left) { return net.CarLaneBeside(lane, left); }
+int OncomingLane(const map::RoadNetwork& net, int lane) { return net.OncomingCarLane(lane); }
 
 // [m] the shortest blend of `offset_m` whose tightest radius is `radius_m` (the cosine blend's
 // peak curvature is (pi^2 / 2) offset / length^2)
@@ -277,9 +254,8 @@ bool Teacher::OncomingFree(const Frame& f, const Way& w, double in_s0, double in
   const map::LanePath& path = model_.path;
   const vehicle::VehicleParams& car = model_.vehicle;
   const double half_len = 0.5 * car.length_m, margin = config_.oncoming_margin_s;
-  // we are over in the oncoming lane from about the middle of the blend until back at out_s1
-  const double in_mid = 0.5 * (in_s0 + in_s1);
-  const double t_in = TimeToCover(in_mid - f.ego_s, f.v, config_.accel_max_mps2, f.v0);
+  // we begin moving out at in_s0 and are back in our lane at out_s1
+  const double t_in = TimeToCover(in_s0 - f.ego_s, f.v, config_.accel_max_mps2, f.v0);
   const double t_out = TimeToCover(out_s1 - f.ego_s, f.v, config_.accel_max_mps2, f.v0);
   const double lane_lat = LateralOf(w.lane, in_s1), lane_w = model_.net->lanes()[w.lane].width_m;
   for (const Actor& a : f.s.actors) {
@@ -293,11 +269,10 @@ bool Teacher::OncomingFree(const Frame& f, const Way& w, double in_s0, double in
     const double along = a.speed_mps * std::cos(WrapAngle(a.pose.yaw_rad - heading));
     const double near = sa - 0.5 * a.length_m, far = sa + 0.5 * a.length_m;
     if (along < -config_.moving_mps) {
-      // coming towards us: the time it is in [in_mid, out_s1] must not meet the time we are (it
-      // reaches the stretch's end oncoming_margin_s after we are back, or is gone by its start
-      // oncoming_gone_s before we are out)
+      // coming towards us: it reaches the stretch's end oncoming_margin_s after we are back, or
+      // has gone by us (past our rear where we begin to move out) oncoming_gone_s before
       const double t_reach = (near - (out_s1 + half_len)) / -along;
-      const double t_gone = (far - (in_mid - half_len)) / -along;
+      const double t_gone = (far - (in_s0 - half_len)) / -along;
       if (t_reach < t_out + margin && t_gone > t_in - config_.oncoming_gone_s) return false;
     } else if (far < f.ego_s - half_len) {
       // going our way behind us (overtaking us by the oncoming lane): not if it closes in
@@ -325,6 +300,21 @@ double Teacher::BlendClearOfJunctions(double design, double offset_m, double* ho
   return -kInf;
 }
 
+// [m] where the lane of a way round begins, looking back from hold_s to from_s along the route
+// (a lane added on the way: the blend cannot begin before it): the last place the route's lane
+// has none beside it on that side (junctions' lanes are let be), -inf if it is there throughout
+double Teacher::WayBeginsAt(const Way& w, double from_s, double hold_s) const {
+  constexpr double kStep_m = 2.0;
+  const map::RoadNetwork& net = *model_.net;
+  for (double s = hold_s; s >= std::max(from_s, 0.0); s -= kStep_m) {
+    const int lane = model_.path.SegmentAt(s).lane;
+    if (net.edges()[net.lanes()[lane].edge].function != map::EdgeFunction::kNormal) continue;
+    const int beside = w.oncoming ? OncomingLane(net, lane) : LaneBeside(net, lane, w.offset_m > 0.0);
+    if (beside < 0) return s;
+  }
+  return -kInf;
+}
+
 // an obstacle ahead in our corridor: round it when the way is free, else wait behind it
 void Teacher::GoRound(Frame& f) {
   const vehicle::VehicleParams& car = model_.vehicle;
@@ -348,8 +338,11 @@ void Teacher::GoRound(Frame& f) {
     const double design = BlendLength(f.v, w.offset_m, lat_accel, config_.detour_radius_min_m);
     const double fit = BlendLength(f.v, w.offset_m, config_.detour_lat_accel_max_mps2, config_.detour_radius_tight_m);
     double hold_s = g.back_s_m - half_len - config_.obstacle_before_m;
-    const double start_s = std::max(hold_s - design, BlendClearOfJunctions(design, w.offset_m, &hold_s));
+    const double after_junction_s = BlendClearOfJunctions(design, w.offset_m, &hold_s);  // may move hold_s
+    const double start_s =
+        std::max({hold_s - design, after_junction_s, WayBeginsAt(w, hold_s - design, hold_s)});
     if (k == 0) wait_hold_s = hold_s, wait_room = BlendMin(w.offset_m, config_.detour_radius_min_m) + config_.obstacle_wait_slack_m;
+    if (hold_s - start_s < BlendMin(w.offset_m, config_.detour_radius_tight_m)) continue;  // no room for it
     const double out_s1 = release_s + BlendLength(std::max(f.v, f.v0), w.offset_m, lat_accel, config_.detour_radius_min_m);
     if (!WayFree(f, w, std::max(f.ego_s, start_s), hold_s, out_s1)) continue;
     if (f.ego_s < start_s) {

@@ -67,9 +67,11 @@ struct TeacherConfig {
   double walk_across_mps = 0.5;      // [m/s] a pedestrian crossing the corridor faster is let leave it...
   double walk_across_gap_m = 3.0;    // [m] ... when at least this far ahead
   double walk_across_spare_s = 1.5;  // [s] ... and out of it this long before we arrive
+  double drive_across_mps = 4.0;     // [m/s] as a scenario vehicle driving across faster (it will not stop)
   double plan_speed_min_mps = 0.5;   // [m/s] arrival times are reckoned at no less than this speed
   double forecast_step_s = 0.5;      // [s] a mover's forecast positions are this far apart...
   double forecast_s = 3.0;           // [s] ... up to this far ahead, at constant speed
+  double scenario_forecast_s = 5.0;  // [s] ... and this far for a scenario actor (role kScenario: it will not yield)
   double forecast_min_angle_rad = 0.5;  // [rad] a laneless vehicle's forecast counts only crossing us at more
   double forecast_reach_lengths =
       3.0;  // [lengths] a forecast meeting counts if we are within v t + this many car lengths
@@ -151,7 +153,7 @@ struct TeacherConfig {
   double oncoming_lat_accel_mps2 = 2.0;    // [m/s^2] a blend onto and off the oncoming lane is designed for this
   double oncoming_look_m = 250.0;          // [m] oncoming vehicles this far ahead are timed...
   double oncoming_margin_s = 2.0;          // [s] ... and reach the detour's end this long after we are back in lane,
-  double oncoming_gone_s = 0.5;            // [s] ... or be gone by its start this long before we are out
+  double oncoming_gone_s = 0.5;            // [s] ... or have gone by us this long before we begin to move out
 
   // making room for an emergency vehicle (role kEmergency) coming up behind on our lane
   double emergency_near_m = 80.0;       // [m] this near behind: to the lane on our right, or keep right in ours
@@ -261,6 +263,7 @@ class Teacher {
   double BlendLength(double v, double offset_m, double lat_accel_mps2, double radius_m) const;
   double LateralOf(int lane, double s_m) const;
   double BlendClearOfJunctions(double design, double offset_m, double* hold_s) const;
+  double WayBeginsAt(const Way& w, double from_s, double hold_s) const;
   double LatAccel(bool oncoming) const;
 
   const sim::WorldModel& model_;
