@@ -234,7 +234,11 @@ routes:
   const EpisodeMeta m = ReadEpisodeMeta((dir / "either_rep0.h5").string());
   EXPECT_EQ(m.route, "either");
   EXPECT_EQ(m.seed, 7u);
-  EXPECT_EQ(m.teacher_style, planner::StyleName(planner::DrawStyle("random", 7)));
+  sim::WorldModel styled;  // the episode's style: drawn from its seed and its route's id
+  styled.route.id = "either";
+  styled.route.teacher_style = "random";
+  styled.traffic.seed = 7;
+  EXPECT_EQ(m.teacher_style, planner::StyleName(planner::EpisodeStyle(styled)));
   EXPECT_EQ(m.teacher_style.rfind("side=", 0), 0u) << m.teacher_style;
   EXPECT_EQ(m.events_json,
             "[{\"type\": \"ParkedObstacle\", \"at_m\": 500.00, \"choice\": true, \"mode\": \"" + st.mode +
