@@ -30,8 +30,6 @@ double TimeToCover(double d, double v, double a, double v0) {
   return t;
 }
 
-int LaneBeside(const map::RoadNetwork& net, int lane, bool left) { return net.CarLaneBeside(lane, left); }
-int OncomingLane(const map::RoadNetwork& net, int lane) { return net.OncomingCarLane(lane); }
 
 // [m] the shortest blend of `offset_m` whose tightest radius is `radius_m` (the cosine blend's
 // peak curvature is (pi^2 / 2) offset / length^2)
@@ -150,7 +148,7 @@ bool Teacher::MakeRoom(Frame& f) {
     if (std::abs(lat) < 0.5 * net.lanes()[lane].width_m) ev = &a;
   }
   if (!ev) return false;
-  const int right = LaneBeside(net, lane, false);
+  const int right = net.CarLaneBeside(lane, false);
   Detour d;
   d.active = d.emergency = true;
   d.actor = ev->handle;
@@ -223,7 +221,7 @@ int Teacher::WaysRound(const ObstacleGroup& g, Way ways[2]) const {
     const double clear = off > 0.0 ? off - half_w - g.left_m : g.right_m - (off + half_w);
     if (clear > config_.vehicle_margin_m) ways[n++] = {l, false, off};
   };
-  const int left = LaneBeside(net, lane, true), right = LaneBeside(net, lane, false);
+  const int left = net.CarLaneBeside(lane, true), right = net.CarLaneBeside(lane, false);
   switch (config_.pass_side) {
     case PassSide::kLeft: add_beside(left >= 0 ? left : right); break;
     case PassSide::kRight: add_beside(right >= 0 ? right : left); break;
@@ -234,7 +232,7 @@ int Teacher::WaysRound(const ObstacleGroup& g, Way ways[2]) const {
   }
   if (n > 0) return n;
   // the oncoming lane: as far over as clears the obstacle by pass_clearance_m, within that lane
-  const int oncoming = OncomingLane(net, lane);
+  const int oncoming = net.OncomingCarLane(lane);
   if (oncoming < 0) return 0;
   const double off =
       g.left_m + half_w + std::max(config_.pass_clearance_m, config_.vehicle_margin_m + config_.creep_margin_m);
@@ -309,7 +307,7 @@ double Teacher::WayBeginsAt(const Way& w, double from_s, double hold_s) const {
   for (double s = hold_s; s >= std::max(from_s, 0.0); s -= kStep_m) {
     const int lane = model_.path.SegmentAt(s).lane;
     if (net.edges()[net.lanes()[lane].edge].function != map::EdgeFunction::kNormal) continue;
-    const int beside = w.oncoming ? OncomingLane(net, lane) : LaneBeside(net, lane, w.offset_m > 0.0);
+    const int beside = w.oncoming ? net.OncomingCarLane(lane) : net.CarLaneBeside(lane, w.offset_m > 0.0);
     if (beside < 0) return s;
   }
   return -kInf;

@@ -108,8 +108,6 @@ std::string Fmt(const char* format, double a, double b = 0.0) {
 
 // ---------------------------------------------------------------- geometry of the route
 
-int LaneBeside(const map::RoadNetwork& net, int lane, bool left) { return net.CarLaneBeside(lane, left); }
-int OncomingLane(const map::RoadNetwork& net, int lane) { return net.OncomingCarLane(lane); }
 
 // a point `lat` to the left of the route at s, and the route's heading there
 Vec2 Beside(const map::LanePath& path, double s, double lat, double* heading) {
@@ -171,23 +169,23 @@ struct Planner {
     if (e->at_m + len + kEndMargin_m > path.length_m()) Fail("the obstacle stands past the route's end; move `at` back");
     e->two_ways = spec.type.find("TwoWays") != std::string::npos;
     if (e->two_ways) {
-      e->side_lane = OncomingLane(net, e->lane);
+      e->side_lane = net.OncomingCarLane(e->lane);
       if (e->side_lane < 0) {
         Fail("no oncoming lane beside the route's lane '" + l.id + "' to go round by; use " +
              spec.type.substr(0, spec.type.size() - 7) + " on a road with a lane beside, or move `at`");
       }
     } else if (spec.side == "either") {
       // a choice point: round by the left or the right, both right
-      e->side_lane = LaneBeside(net, e->lane, true);
-      e->other_side_lane = LaneBeside(net, e->lane, false);
+      e->side_lane = net.CarLaneBeside(e->lane, true);
+      e->other_side_lane = net.CarLaneBeside(e->lane, false);
       e->choice = true;
       if (e->side_lane < 0 || e->other_side_lane < 0) {
         Fail("side: either needs a lane on both sides of the route's lane '" + l.id +
              "' (it is not a middle lane there); move `at` or give left or right");
       }
     } else {
-      e->side_lane = LaneBeside(net, e->lane, Left());
-      if (e->side_lane < 0 && spec.side.empty()) e->side_lane = LaneBeside(net, e->lane, false);
+      e->side_lane = net.CarLaneBeside(e->lane, Left());
+      if (e->side_lane < 0 && spec.side.empty()) e->side_lane = net.CarLaneBeside(e->lane, false);
       if (e->side_lane < 0) {
         Fail("no lane beside the route's lane '" + l.id + "' (" + (spec.side.empty() ? "either side" : spec.side) +
              ") to go round by; use " + spec.type + "TwoWays on a two-way road, or move `at`");
@@ -202,8 +200,8 @@ struct Planner {
     e->lane_s_m = path.SegmentAt(e->at_m).LaneS(e->at_m);
     // StaticCutIn from the right by default (CARLA's parked cars), HighwayCutIn from the left
     bool left = spec.side.empty() ? highway : spec.side == "left";
-    e->side_lane = LaneBeside(net, e->lane, left);
-    if (e->side_lane < 0 && spec.side.empty()) e->side_lane = LaneBeside(net, e->lane, left = !left);
+    e->side_lane = net.CarLaneBeside(e->lane, left);
+    if (e->side_lane < 0 && spec.side.empty()) e->side_lane = net.CarLaneBeside(e->lane, left = !left);
     if (e->side_lane < 0) {
       Fail("no lane beside the route's lane '" + net.lanes()[e->lane].id + "' " + (spec.side.empty() ? std::string("on either side") : "on the " + spec.side) +
            " for the car to cut in from; give side, or move `at` to a road with two lanes");
@@ -223,7 +221,7 @@ struct Planner {
       Fail("edge '" + net.edges()[l.edge].id + "' has no sidewalk on the right for the pedestrian to start from; "
            "move `at` to a street with sidewalks");
     }
-    if (LaneBeside(net, e->lane, false) >= 0) {
+    if (net.CarLaneBeside(e->lane, false) >= 0) {
       Fail("the route's lane '" + l.id + "' is not the kerb lane: the pedestrian would be hidden by nothing; "
            "move `at` where the route keeps to the right");
     }
@@ -287,8 +285,8 @@ struct Planner {
   void Emergency(PlannedEvent* e) const {
     e->lane = RoadLaneAt(e->at_m, "the ego's place when the ambulance comes");
     e->lane_s_m = path.SegmentAt(e->at_m).LaneS(e->at_m);
-    e->side_lane = LaneBeside(net, e->lane, true);
-    if (e->side_lane < 0) e->side_lane = LaneBeside(net, e->lane, false);
+    e->side_lane = net.CarLaneBeside(e->lane, true);
+    if (e->side_lane < 0) e->side_lane = net.CarLaneBeside(e->lane, false);
     if (e->side_lane < 0) {
       Fail("no lane beside the route's lane '" + net.lanes()[e->lane].id +
            "' to make room on; move `at` to a road with two lanes or more");
@@ -503,7 +501,7 @@ void EventDirector::Update(const WorldState& s, std::vector<EventStatus>* status
     const PlannedEvent& e = model_.events[i];
     Running& r = running_[i];
     EventStatus& st = (*status)[i];
-    st.actors = r.actors;
+    if (st.actors.size() != r.actors.size()) st.actors = r.actors;  // actors are only ever added
     if (!r.failure.empty() && st.outcome.empty()) st.outcome = "not placed: " + r.failure;
     // what stands from the start is placed once SUMO has it
     if (!st.placed && !r.actors.empty() && r.phase == Running::Phase::kWaiting &&
@@ -533,7 +531,7 @@ void EventDirector::Update(const WorldState& s, std::vector<EventStatus>* status
         r.phase = Running::Phase::kDone;
       }
     }
-    st.actors = r.actors;
+    if (st.actors.size() != r.actors.size()) st.actors = r.actors;  // Start may have added some
     Observe(e, s, &st);
     if (st.triggered && !st.done && front_s >= e.end_m) st.done = true;
     // an obstacle the ego has not got past in this long (CARLA's ScenarioTimeoutTest)
@@ -605,7 +603,7 @@ void EventDirector::Start(size_t i, const WorldState& s, EventStatus* st) {
     double far = 0.5 * lane.width_m;
     const auto& lanes = net.edges()[lane.edge].lanes;
     for (size_t k = lane.index + 1; k < lanes.size(); ++k) far += net.lanes()[lanes[k]].width_m;
-    if (const int oncoming = OncomingLane(net, e.lane); oncoming >= 0) {
+    if (const int oncoming = net.OncomingCarLane(e.lane); oncoming >= 0) {
       for (int l : net.edges()[net.lanes()[oncoming].edge].lanes) {
         if (net.lanes()[l].allows_car) far += net.lanes()[l].width_m;
       }
