@@ -44,7 +44,7 @@ function(roadschool_module name)
 endfunction()
 
 roadschool_module(core SOURCES src/core/core.cc src/core/kernels.cc src/core/process.cc)
-roadschool_module(map SOURCES src/map/network.cc src/map/lane_path.cc
+roadschool_module(map SOURCES src/map/network.cc src/map/lane_path.cc src/map/signals.cc
                   DEPS roadschool_core PRIVATE_DEPS pugixml::pugixml)
 roadschool_module(traffic SOURCES src/traffic/traffic.cc
                   DEPS roadschool_map PRIVATE_DEPS SUMO::libsumocpp)

@@ -23,7 +23,7 @@ endfunction()
 
 set(WITH_GL PkgConfig::OSMESA)
 roadschool_test(core_test core/rng_test.cc core/types_test.cc LIBS roadschool_core)
-roadschool_test(map_test map/network_test.cc map/lane_path_test.cc LIBS roadschool_map)
+roadschool_test(map_test map/network_test.cc map/lane_path_test.cc map/signals_test.cc LIBS roadschool_map pugixml::pugixml)
 roadschool_test(traffic_test traffic/traffic_test.cc LIBS ${WITH_GL} roadschool_traffic roadschool_agents)
 roadschool_test(vehicle_test vehicle/physics_test.cc LIBS roadschool_vehicle)
 roadschool_test(sim_test sim/world_test.cc sim/events_test.cc LIBS ${WITH_GL} roadschool_sim roadschool_agents)

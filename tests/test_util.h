@@ -11,8 +11,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -102,6 +104,19 @@ class ScratchDir {
 /// A path from the shipped source tree.
 inline std::string Source(const std::string& relative) {
   return std::string(ROADSCHOOL_SOURCE_DIR) + "/" + relative;
+}
+
+/// A copy of the grid town, at `file`, whose signal A0 stays in its first phase for `seconds` (as
+/// a game network's light that a player switches); returns `file`.
+inline std::string FrozenGrid(const std::filesystem::path& file, int seconds) {
+  std::ifstream in(MapFile("grid"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string xml = text.str();
+  const size_t phase = xml.find("duration=\"", xml.find("<tlLogic id=\"A0\"")) + 10;
+  xml.replace(phase, xml.find('"', phase) - phase, std::to_string(seconds));
+  std::ofstream(file) << xml;
+  return file.string();
 }
 
 }  // namespace roadschool::testing

@@ -80,6 +80,7 @@ Verb AddCollect(CLI::App& app) {
     const io::Suite suite = io::LoadSuite(DataFile(a->o.config.suite_file));
     a->o.config.suite_file = suite.file;
     if (a->route.empty()) {
+      io::PrintWarnings(suite);
       a->o.exe = std::filesystem::canonical("/proc/self/exe").string();
       return learn::RunCollect(suite, a->o);
     }

@@ -26,6 +26,7 @@ struct DriveOptions {
 
 int Drive(const DriveOptions& o) {
   const io::Suite suite = io::LoadSuite(DataFile(o.suite_file));
+  io::PrintWarnings(suite);
   const sim::RouteSpec* route = suite.FindRoute(o.route_id);
   if (!route) {
     std::string ids;

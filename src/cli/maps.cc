@@ -69,6 +69,7 @@ Verb AddSuites(CLI::App& app) {
     }
     for (const auto& file : *files) {
       const io::Suite suite = io::LoadSuite(DataFile(file));
+      io::PrintWarnings(suite);
       std::printf("%s (%s): %zu routes%s%s\n", suite.name.c_str(), suite.file.c_str(), suite.routes.size(),
                   suite.description.empty() ? "" : " - ", suite.description.c_str());
       for (const auto& r : suite.routes) {

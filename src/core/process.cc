@@ -200,6 +200,7 @@ TaskEnd WorkerPool::Start(Task task) {
     sigemptyset(&none);
     sigprocmask(SIG_SETMASK, &none, nullptr);
     dup2(err[1], STDERR_FILENO);
+    if (task.stdout_to_stderr) dup2(err[1], STDOUT_FILENO);
     execve(argv[0], argv.data(), envp.data());
     const int e = errno;
     [[maybe_unused]] const ssize_t n = write(exec_err[1], &e, sizeof e);

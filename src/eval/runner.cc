@@ -536,6 +536,7 @@ std::string FingerprintDifference(const std::string& before, const std::string& 
 
 int RunEval(const EvalOptions& o, std::ostream& log) {
   EvalRun run{o, io::LoadSuite(o.suite_file), LogsDirOf(o.out), {}, {}, {}, 0};
+  io::PrintWarnings(run.suite);
   const std::vector<std::string> sensors = CheckOptions(o);
   CheckOut(o.out);
   const FileLock lock(o.out + ".lock");

@@ -1,5 +1,6 @@
 #include "roadschool/io/suite.h"
 
+#include "roadschool/map/signals.h"
 #include "roadschool/planner/style.h"
 
 #include <yaml-cpp/yaml.h>
@@ -232,6 +233,8 @@ void ParseSetting(const Ctx& ctx, const std::string& key, const YAML::Node& v, s
     ParseTimeLimit(ctx, v, &r->time_limit);
   } else if (key == "map") {
     r->map = ctx.Str(v, "map");
+  } else if (key == "signals") {
+    r->signals = ctx.OneOf(v, "signals", {"as_is", "default_timing"});
   } else if (key == "teacher_style") {
     r->teacher_style = ctx.Str(v, "teacher_style");
     const std::string why = planner::CheckStyleSpec(r->teacher_style);
@@ -316,6 +319,19 @@ void CheckBuiltRoute(const Ctx& ctx, const YAML::Node& rn, const sim::RouteSpec&
   }
 }
 
+// signals whose programs never switch, named with their phase (the fix: signals: default_timing)
+void WarnFrozen(const Ctx& ctx, const YAML::Node& map_node, const std::string& map_name, const map::RoadNetwork& net,
+                Suite* suite) {
+  for (const map::FrozenPhase& f : map::FrozenSignals(net)) {
+    char dur[32];
+    std::snprintf(dur, sizeof dur, "%.0f", f.duration_s);
+    suite->warnings.push_back(ctx.At(map_node) + ": map '" + map_name + "': signal '" + f.signal + "' (program '" +
+                              f.program + "') stays in phase " + std::to_string(f.phase) + " (" + f.state +
+                              ") for " + dur + " s, so it never switches in a run; `signals: default_timing` "
+                              "gives it SUMO's default timing");
+  }
+}
+
 }  // namespace
 
 std::string MapsDir() {
@@ -382,7 +398,7 @@ Suite ParseSuite(const std::string& path) {
   sim::RouteSpec defaults;
   if (root["defaults"]) {
     ctx.CheckKeys(root["defaults"], "defaults",
-                  {"map", "traffic", "pedestrians", "seed", "condition", "time_limit", "teacher_style"});
+                  {"map", "traffic", "pedestrians", "seed", "condition", "time_limit", "teacher_style", "signals"});
     for (const auto& kv : root["defaults"]) {
       ParseSetting(ctx, kv.first.as<std::string>(), kv.second, &defaults);
     }
@@ -392,10 +408,10 @@ Suite ParseSuite(const std::string& path) {
     throw InputError(path + ":1: key 'routes' must be a non-empty list of routes");
   }
   const std::string suite_dir = fs::path(path).parent_path().string();
-  std::set<std::string> ids;
+  std::set<std::string> ids, warned;
   for (const auto& rn : routes) {
     ctx.CheckKeys(rn, "route", {"id", "map", "start", "end", "waypoints", "traffic", "pedestrians",
-                                "seed", "condition", "time_limit", "events", "teacher_style"});
+                                "seed", "condition", "time_limit", "events", "teacher_style", "signals"});
     sim::RouteSpec r = defaults;
     r.source = ctx.At(rn);
     if (!rn["id"]) ctx.Fail(rn, "route: missing key 'id'");
@@ -428,6 +444,7 @@ Suite ParseSuite(const std::string& path) {
     }
     auto& net = suite.networks[r.net_file];
     if (!net) net = std::make_shared<const map::RoadNetwork>(map::RoadNetwork::Load(r.net_file));
+    if (r.signals == "as_is" && warned.insert(r.net_file).second) WarnFrozen(ctx, map_node, r.map, *net, &suite);
     for (const auto& f : r.flows) {
       if (net->FindEdge(f.from_edge) < 0 || net->FindEdge(f.to_edge) < 0 ||
           net->FastestCarRoute(net->FindEdge(f.from_edge), net->FindEdge(f.to_edge)).empty()) {
@@ -444,6 +461,10 @@ Suite ParseSuite(const std::string& path) {
 }
 
 }  // namespace
+
+void PrintWarnings(const Suite& suite) {
+  for (const std::string& w : suite.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+}
 
 Suite LoadSuite(const std::string& path) {
   try {

@@ -302,6 +302,15 @@ RoadNetwork RoadNetwork::Load(const std::string& path) {
     net.junctions_.push_back(std::move(junction));
   }
 
+  for (pugi::xml_node t : root.children("tlLogic")) {
+    SignalProgram program{t.attribute("id").value(), t.attribute("programID").value(), t.attribute("type").value(), {}};
+    for (pugi::xml_node ph : t.children("phase")) {
+      program.phases.push_back({ph.attribute("duration").as_double(), ph.attribute("maxDur").as_double(),
+                                ph.attribute("state").value()});
+    }
+    net.signal_programs_.push_back(std::move(program));
+  }
+
   // connections between non-internal lanes, with their chain of internal lanes
   const std::vector<std::vector<Link>> links = ReadLinks(root, net);
   for (size_t from = 0; from < net.lanes_.size(); ++from) {

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "roadschool/core/timer.h"
+#include "roadschool/map/signals.h"
 
 namespace roadschool::sim {
 namespace {
@@ -161,6 +162,16 @@ WorldModel BuildWorldModel(const RouteSpec& route, std::shared_ptr<const map::Ro
           : static_cast<int>(std::lround(PedestriansPerSidewalkKm(route.pedestrians) *
                                          net->SidewalkLength_m() / 1000.0));
   m.traffic.flows = route.flows;
+  if (route.signals == "default_timing") {
+    for (const map::FrozenPhase& f : map::FrozenSignals(*net)) m.traffic.signal_programs.push_back(f.signal);
+    if (!m.traffic.signal_programs.empty()) {
+      try {
+        m.traffic.signal_programs_file = map::DefaultSignalPrograms(net->path(), m.traffic.signal_programs);
+      } catch (const InputError& e) {
+        throw InputError(route.source + ": signals: " + e.what());
+      }
+    }
+  }
 
   // the Leaderboard 1.0's route timeout, int(0.8 s/m x length + 5 s), unless the suite fixes one;
   // eval::ApplyRules puts another rule set's in

@@ -1,5 +1,7 @@
 #include "roadschool/traffic/traffic.h"
 
+#include "roadschool/map/signals.h"
+
 #include <libsumo/libsumo.h>
 
 #include <algorithm>
@@ -217,7 +219,9 @@ TrafficSim::TrafficSim(const TrafficConfig& config, const map::RoadNetwork& net)
     }
   } remove_types{types};
   try {
-    libsumo::Simulation::start({"sumo", "-n", config.net_file, "-a", types.string(), "--step-length", Num(config.dt_s),
+    const std::string additional =
+        types.string() + (config.signal_programs_file.empty() ? "" : "," + config.signal_programs_file);
+    libsumo::Simulation::start({"sumo", "-n", config.net_file, "-a", additional, "--step-length", Num(config.dt_s),
                                 "--seed", std::to_string(config.seed % 2147483647), "--begin", "0",
                                 "--no-step-log", "true", "--no-warnings", "true",
                                 "--collision.action", "warn", "--time-to-teleport",
@@ -270,6 +274,13 @@ TrafficSim::TrafficSim(const TrafficConfig& config, const map::RoadNetwork& net)
                        "' is not in the network");
     }
     m.flow_next_s.push_back(0.0);
+  }
+  for (const std::string& id : config.signal_programs) {
+    try {
+      libsumo::TrafficLight::setProgram(id, map::kDefaultProgramId);
+    } catch (const libsumo::TraCIException& e) {
+      throw InputError(config.signal_programs_file + ": SUMO refused the program of signal '" + id + "' (" + e.what() + ")");
+    }
   }
   m.light_ids = libsumo::TrafficLight::getIDList();
   std::sort(m.light_ids.begin(), m.light_ids.end());

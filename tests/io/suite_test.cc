@@ -4,6 +4,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
+
+#include "roadschool/traffic/traffic.h"
 
 #include "test_util.h"
 
@@ -114,6 +117,8 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadCase{"unknown_key", "suite: t\nroutes:\n  - id: a\n    map: grid\n    trafic: dense\n"
                                "    start: {edge: A0B0}\n    end: {edge: B1C1}\n", "5", "trafic"},
+        BadCase{"bad_signals", "suite: t\nroutes:\n  - id: a\n    map: grid\n    signals: rebuild\n"
+                               "    start: {edge: A0B0}\n    end: {edge: B1C1}\n", "5", "signals: unknown value 'rebuild'"},
         BadCase{"unknown_top_key", "suite: t\nrootes: []\n", "2", "rootes"},
         BadCase{"wrong_type", "suite: t\nroutes:\n  - id: a\n    map: grid\n    seed: many\n"
                               "    start: {edge: A0B0}\n    end: {edge: B1C1}\n", "5", "seed"},
@@ -201,6 +206,54 @@ TEST(LoadSuite, ReadsEventsWithTheirKeysAndTriggers) {
   EXPECT_EQ(b.decel_mps2, 5.5);
   EXPECT_EQ(b.trigger_time_s, 9.0);
   EXPECT_LT(b.trigger_route_m, 0.0);
+}
+
+// a network whose signal never switches: a warning naming the signal and its phase, and the key
+// that gives it SUMO's default timing, which then switches within a cycle
+std::string FrozenSuite(const std::string& signals) {
+  static const roadschool::testing::ScratchDir dir("suite_test_frozen");
+  roadschool::testing::FrozenGrid(dir / "frozen.net.xml", 10000);
+  const std::string file = (dir / "frozen.yaml").string();
+  std::ofstream(file) << "suite: f\nroutes:\n  - id: a\n    map: frozen.net.xml\n" << signals
+                      << "    start: {edge: A0B0}\n    end: {edge: B1C1}\n";
+  return file;
+}
+
+// the distinct states signal `id` shows over `seconds` of simulated time
+int StatesShown(const sim::WorldModel& m, const std::string& id, double seconds) {
+  traffic::TrafficSim sumo(m.traffic, *m.net);
+  std::set<std::vector<Light>> seen;
+  std::vector<LightState> lights;
+  for (int i = 0; i * m.dt_s < seconds; ++i) {
+    sumo.Step();
+    sumo.ReadLights(&lights);
+    for (const LightState& l : lights) {
+      if (l.id == id) seen.insert(l.state);
+    }
+  }
+  return static_cast<int>(seen.size());
+}
+
+TEST(LoadSuite, WarnsOfASignalThatNeverSwitches) {
+  const Suite s = LoadSuite(FrozenSuite(""));
+  ASSERT_EQ(s.warnings.size(), 1u);
+  const std::string& w = s.warnings[0];
+  EXPECT_NE(w.find("frozen.yaml:4: map 'frozen.net.xml': signal 'A0' (program '0') stays in phase 0"), std::string::npos) << w;
+  EXPECT_NE(w.find("for 10000 s"), std::string::npos) << w;
+  EXPECT_NE(w.find("signals: default_timing"), std::string::npos) << w;
+  EXPECT_TRUE(LoadSuite(Write("g.yaml", kGood)).warnings.empty());
+  const sim::WorldModel m = sim::BuildWorldModel(s.routes[0], s.NetworkOf(s.routes[0]));
+  EXPECT_TRUE(m.traffic.signal_programs.empty());
+  EXPECT_EQ(StatesShown(m, "A0", 120.0), 1);  // frozen: one state for two minutes
+}
+
+TEST(LoadSuite, DefaultTimingGivesAFrozenSignalSumosDefaultProgram) {
+  const Suite s = LoadSuite(FrozenSuite("    signals: default_timing\n"));
+  EXPECT_TRUE(s.warnings.empty());
+  const sim::WorldModel m = sim::BuildWorldModel(s.routes[0], s.NetworkOf(s.routes[0]));
+  EXPECT_EQ(m.traffic.signal_programs, std::vector<std::string>{"A0"});
+  EXPECT_TRUE(fs::is_regular_file(m.traffic.signal_programs_file));
+  EXPECT_EQ(StatesShown(m, "A0", 120.0), 10);  // netconvert's program: 10 phases in a 90 s cycle
 }
 
 TEST(LoadSuite, MissingFileNamesIt) {

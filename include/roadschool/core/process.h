@@ -53,6 +53,8 @@ struct Task {
   /// signal, time limit), the pool removes their temporaries: PATH.tmp.PID for an entry PATH (PID:
   /// the task's), or the entry itself with "{pid}" replaced by the PID when it holds "{pid}".
   std::vector<std::string> outputs = {};
+  /// Its stdout goes where its stderr goes (read by the pool), not to ours: a tool's chatter.
+  bool stdout_to_stderr = false;
 };
 
 /// How a task ended.

@@ -22,6 +22,9 @@ struct Suite {
   std::vector<sim::RouteSpec> routes;
   /// Loaded networks by file, shared by the routes that use them.
   std::map<std::string, std::shared_ptr<const map::RoadNetwork>> networks;
+  /// What loading found suspicious but ran anyway (one line each, naming file and line): signals
+  /// that never switch. The commands print them on stderr.
+  std::vector<std::string> warnings;
 
   const sim::RouteSpec* FindRoute(const std::string& id) const;
   std::shared_ptr<const map::RoadNetwork> NetworkOf(const sim::RouteSpec& route) const {
@@ -31,6 +34,8 @@ struct Suite {
 
 /// Parses and validates a suite (building every route's model once).
 Suite LoadSuite(const std::string& path);
+/// Prints the suite's warnings on stderr, one "warning: ..." line each.
+void PrintWarnings(const Suite& suite);
 
 /// Where map names resolve: $ROADSCHOOL_MAPS_DIR, else the build's maps folder.
 std::string MapsDir();

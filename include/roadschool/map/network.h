@@ -71,6 +71,21 @@ struct Junction {
   std::vector<Vec2> shape;
 };
 
+/// One phase of a signal program: how long it lasts and the state of every link.
+struct SignalPhase {
+  double duration_s = 0.0;
+  double max_duration_s = 0.0;  // actuated programs' upper bound (0: not given)
+  std::string state;            // one character a link index (r, y, g, G, s, u, o, O)
+};
+
+/// A <tlLogic> of the network: the program SUMO runs at the signal unless told otherwise.
+struct SignalProgram {
+  std::string id;       // the traffic light's id (Connection::tl)
+  std::string program;  // programID
+  std::string type;     // static, actuated, delay_based, ...
+  std::vector<SignalPhase> phases;
+};
+
 /// The whole network, immutable after Load.
 class RoadNetwork {
  public:
@@ -82,6 +97,8 @@ class RoadNetwork {
   const std::vector<Edge>& edges() const { return edges_; }
   const std::vector<Connection>& connections() const { return connections_; }
   const std::vector<Junction>& junctions() const { return junctions_; }
+  /// The signal programs the network ships (its <tlLogic> elements), in file order.
+  const std::vector<SignalProgram>& signal_programs() const { return signal_programs_; }
   /// Some lane is raised (a bridge): places in the plane can be on two levels.
   bool has_elevation() const { return has_elevation_; }
 
@@ -129,6 +146,7 @@ class RoadNetwork {
   std::vector<Edge> edges_;
   std::vector<Connection> connections_;
   std::vector<Junction> junctions_;
+  std::vector<SignalProgram> signal_programs_;
   std::unordered_map<std::string, int> edge_index_, lane_index_, junction_index_;
   struct Successor {
     int edge;

@@ -90,6 +90,9 @@ struct RouteSpec {
   std::vector<ScenarioEvent> events;  // scenario events, in the order given
   /// The teacher's per-episode style (planner/style.h): "" none, "random", or "side=left,gap=0.8,...".
   std::string teacher_style;
+  /// Signals whose programs never switch (map/signals.h): "as_is" (warned of at load) or
+  /// "default_timing" (SUMO's default program instead).
+  std::string signals = "as_is";
   std::string source;  // "file:line" where the route is defined, for messages
 };
 

@@ -35,6 +35,10 @@ struct TrafficConfig {
   // evaluator's 180 s blocked rule, so a gridlock of background traffic (an off-ramp starved by
   // a saturated crossroad) clears before the ego waiting behind it counts as blocked
   double time_to_teleport_s = 120.0;
+  // signals run by another program than the network's: an additional file with their programs
+  // (map::DefaultSignalPrograms) and the signals, each switched to map::kDefaultProgramId
+  std::string signal_programs_file;
+  std::vector<std::string> signal_programs;
 };
 
 /// The ego as SUMO should know it.
