@@ -13,6 +13,7 @@ constexpr double kStoppedSpeed_mps = 0.1;   // below this the ego counts as stop
 constexpr double kCompletionSlack_m = 2.0;  // reaching this close to the end completes the route
 constexpr double kMaxSnap_m = 20.0;         // a map point may lie this far from a car lane
 constexpr double kMinTimeoutSpeed_mps = 1.0;  // a growing timeout counts a lane at least this fast
+constexpr double kOnRouteLateral_m = 1.2;   // the ego this close to its path is on its route's lanes (SUMO)
 
 struct Resolved {
   int edge;
@@ -267,7 +268,8 @@ void Simulation::Step(Driver& driver) {
   lap(kPhaseDynamics);
 
   // 6. push: SUMO learns where the ego is, so traffic reacts to it
-  traffic_->PushEgo(s.ego.pose, *edge_hint_);
+  // (near its path: within a lane's half width of it at the last projection)
+  traffic_->PushEgo(s.ego.pose, *edge_hint_, std::abs(s.route_lateral_m) < kOnRouteLateral_m);
   lap(kPhasePush);
 
   // 7. criteria: progress, collisions, and the end of the episode

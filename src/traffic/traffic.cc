@@ -77,6 +77,8 @@ struct TrafficSim::Impl {
 
   // ego
   bool has_ego = false;
+  size_t ego_route_edges = 0;     // the ego's route in SUMO, as AddEgo gave it
+  bool ego_route_intact = false;  // SUMO still has that route (no keepRoute=2 mapping replaced it)
   Pose2 ego_pose;
   double ego_length_m = 4.8;
 
@@ -326,6 +328,8 @@ void TrafficSim::AddEgo(const EgoSpec& ego) {
                 front.y - 0.5 * ego.length_m * std::sin(heading), heading};
   m.ego_length_m = ego.length_m;
   m.has_ego = true;
+  m.ego_route_edges = ego.edges.size();
+  m.ego_route_intact = true;
   ego_in_sumo_ = true;
 }
 
@@ -608,15 +612,23 @@ void TrafficSim::ReadLights(std::vector<LightState>* out) {
   }
 }
 
-void TrafficSim::PushEgo(const Pose2& centre, const std::string& edge_hint) {
+void TrafficSim::PushEgo(const Pose2& centre, const std::string& edge_hint, bool on_route) {
   Impl& m = *impl_;
   m.ego_pose = centre;
   if (!ego_in_sumo_) return;
   const Vec2 front = centre.ToWorld({0.5 * m.ego_length_m, 0.0});
   try {
-    // keepRoute=2: SUMO maps the ego to whatever lane it is on, off its route too
-    libsumo::Vehicle::moveToXY(kEgoId, edge_hint, -1, front.x, front.y, YawToCompassDeg(centre.yaw_rad), 2,
-                                 kEgoMatchRadius_m);
+    // on its route, keepRoute=1: SUMO maps the ego onto its route's lanes only. keepRoute=2 maps it
+    // to whatever lane it is on, off its route too, but inside a junction it may pick another link's
+    // internal lane, and SUMO 1.15 then keeps the ego registered on lanes it no longer occupies: a
+    // car asking for its back position there fails an assertion (MSVehicle::getBackPositionOnLane,
+    // docs/sumo.md). Once mapped off its route, SUMO has replaced the ego's route: 2 from then on.
+    const bool keep_route = on_route && m.ego_route_intact;
+    libsumo::Vehicle::moveToXY(kEgoId, edge_hint, -1, front.x, front.y, YawToCompassDeg(centre.yaw_rad),
+                               keep_route ? 1 : 2, kEgoMatchRadius_m);
+    if (!keep_route && m.ego_route_intact) {
+      m.ego_route_intact = libsumo::Vehicle::getRoute(kEgoId).size() == m.ego_route_edges;
+    }
   } catch (const libsumo::TraCIException&) {
     ego_in_sumo_ = false;  // not inserted or removed by SUMO; traffic no longer sees it
   }

@@ -131,7 +131,8 @@ class TrafficSim {
   /// speed from the displacement), so that traffic reacts to it.
   /// `edge_hint`: the edge the ego should be on, where the plane is ambiguous (a bridge over
   /// a road: without it SUMO may put the ego on the road under it); "" lets SUMO choose.
-  void PushEgo(const Pose2& centre, const std::string& edge_hint = "");
+  /// `on_route`: the ego is on its route's lanes (near its path), where SUMO maps it onto them only.
+  void PushEgo(const Pose2& centre, const std::string& edge_hint = "", bool on_route = false);
   /// Whether SUMO still has the ego: false once it is gone from SUMO's vehicles (arrived,
   /// removed, never inserted); the simulation then ends the episode (sim::EndReason::kEgoLost).
   bool ego_in_sumo() const { return ego_in_sumo_; }
