@@ -44,7 +44,7 @@ function(roadschool_module name)
 endfunction()
 
 roadschool_module(core SOURCES src/core/core.cc src/core/kernels.cc src/core/process.cc)
-roadschool_module(map SOURCES src/map/network.cc src/map/lane_path.cc
+roadschool_module(map SOURCES src/map/network.cc src/map/lane_path.cc src/map/carla_routes.cc
                   DEPS roadschool_core PRIVATE_DEPS pugixml::pugixml)
 roadschool_module(traffic SOURCES src/traffic/traffic.cc
                   DEPS roadschool_map PRIVATE_DEPS SUMO::libsumocpp)
@@ -55,7 +55,7 @@ roadschool_module(sim SOURCES src/sim/world.cc src/sim/events.cc
 roadschool_module(planner SOURCES src/planner/control.cc src/planner/teacher.cc src/planner/teacher_detour.cc
                   src/planner/style.cc DEPS roadschool_sim)
 roadschool_module(agents SOURCES src/agents/agent.cc src/agents/builtin.cc src/agents/observer.cc src/agents/radar.cc DEPS roadschool_planner roadschool_render)
-roadschool_module(io SOURCES src/io/suite.cc DEPS roadschool_sim PRIVATE_DEPS roadschool_planner yaml-cpp)
+roadschool_module(io SOURCES src/io/suite.cc src/io/carla_import.cc DEPS roadschool_sim PRIVATE_DEPS roadschool_planner yaml-cpp)
 target_compile_definitions(roadschool_io PRIVATE
   ROADSCHOOL_DEFAULT_MAPS_DIR="${ROADSCHOOL_MAPS_DIR}"
   ROADSCHOOL_SUMO_HOME="${ROADSCHOOL_SUMO_HOME}")
@@ -64,7 +64,7 @@ roadschool_module(eval SOURCES src/eval/criteria.cc src/eval/results.cc src/eval
                   DEPS roadschool_io roadschool_agents PRIVATE_DEPS nlohmann_json::nlohmann_json)
 target_compile_definitions(roadschool_eval PRIVATE ROADSCHOOL_VERSION="${PROJECT_VERSION}")
 add_executable(roadschool src/cli/main.cc src/cli/maps.cc src/cli/drive.cc src/cli/bench_verb.cc
-  src/cli/eval_verbs.cc)
+  src/cli/eval_verbs.cc src/cli/carla.cc)
 target_link_libraries(roadschool PRIVATE roadschool_bench CLI11::CLI11 roadschool_warnings)
 target_compile_definitions(roadschool PRIVATE ROADSCHOOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            ROADSCHOOL_VERSION="${PROJECT_VERSION}")

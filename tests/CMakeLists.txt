@@ -27,7 +27,7 @@ roadschool_test(map_test map/network_test.cc map/lane_path_test.cc LIBS roadscho
 roadschool_test(traffic_test traffic/traffic_test.cc LIBS ${WITH_GL} roadschool_traffic roadschool_agents)
 roadschool_test(vehicle_test vehicle/physics_test.cc LIBS roadschool_vehicle)
 roadschool_test(sim_test sim/world_test.cc sim/events_test.cc LIBS ${WITH_GL} roadschool_sim roadschool_agents)
-roadschool_test(io_test io/suite_test.cc LIBS roadschool_io)
+roadschool_test(io_test io/suite_test.cc io/carla_import_test.cc RUNS_CLI LIBS roadschool_io)
 roadschool_test(agents_test agents/builtin_test.cc agents/radar_test.cc LIBS ${WITH_GL} roadschool_agents)
 roadschool_test(cli_test cli/cli_test.cc cli/kernels_test.cc RUNS_CLI LIBS roadschool_core)
 roadschool_test(planner_test planner/teacher_test.cc planner/teacher_events_test.cc planner/style_test.cc LIBS ${WITH_GL} roadschool_planner roadschool_eval)

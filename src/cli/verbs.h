@@ -32,6 +32,7 @@ Verb AddRender(CLI::App& app);       // render_log.cc
 Verb AddCollect(CLI::App& app);      // collect.cc
 Verb AddTrain(CLI::App& app);        // train.cc
 Verb AddDagger(CLI::App& app);       // dagger.cc
+Verb AddImportCarlaRoutes(CLI::App& app);  // carla.cc
 
 // train.cc: the training options every training verb shares, and a training
 // run that prints progress with an ETA and writes OUT, its CSV log and loss curve

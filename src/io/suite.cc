@@ -23,7 +23,6 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr double kMaxCoordinate_m = 1e7;  // bounds map points and positions before the map checks them
-constexpr double kMinRouteLength_m = 20.0;  // a shorter route would be scored on next to no driving
 constexpr size_t kMaxIdLength = 100;
 
 // text from the file as a message shows it: printable, one line, not too long

@@ -266,6 +266,22 @@ RoadNetwork RoadNetwork::Load(const std::string& path) {
   net.path_ = path;
   net.min_ = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
   net.max_ = {-net.min_.x, -net.min_.y};
+  if (const pugi::xml_attribute offset = root.child("location").attribute("netOffset")) {
+    // "x,y": netconvert's shift of the source coordinates
+    const std::string_view text = offset.value();
+    const size_t comma = text.find(',');
+    double v[2];
+    const bool ok = comma != std::string_view::npos &&
+                    std::from_chars(text.data(), text.data() + comma, v[0]).ptr == text.data() + comma &&
+                    std::from_chars(text.data() + comma + 1, text.data() + text.size(), v[1]).ptr ==
+                        text.data() + text.size() &&
+                    std::isfinite(v[0]) && std::isfinite(v[1]);
+    if (!ok) {
+      throw InputError(path + ": <location netOffset=\"" + std::string(text.substr(0, 40)) +
+                       "\"> is not an x,y pair of numbers");
+    }
+    net.net_offset_ = {v[0], v[1]};
+  }
 
   // edges and their lanes, with the network's totals and bounds
   for (pugi::xml_node e : root.children("edge")) {

@@ -15,6 +15,9 @@
 
 namespace roadschool::io {
 
+/// [m] the shortest route a suite may give (a shorter one would be scored on next to no driving).
+inline constexpr double kMinRouteLength_m = 20.0;
+
 struct Suite {
   std::string name;
   std::string description;

@@ -84,6 +84,9 @@ class RoadNetwork {
   const std::vector<Junction>& junctions() const { return junctions_; }
   /// Some lane is raised (a bridge): places in the plane can be on two levels.
   bool has_elevation() const { return has_elevation_; }
+  /// The shift netconvert added to the source's coordinates (`<location netOffset>`; 0,0 when
+  /// the file gives none): network x, y = source x, y + offset.
+  Vec2 net_offset() const { return net_offset_; }
 
   /// Index of the edge / lane / junction with this id, or -1.
   int FindEdge(std::string_view id) const;
@@ -137,6 +140,7 @@ class RoadNetwork {
   std::vector<std::vector<Successor>> car_successors_;  // edge -> edges one junction on
   double car_lane_length_m_ = 0.0, sidewalk_length_m_ = 0.0;
   Vec2 min_, max_;
+  Vec2 net_offset_;
   bool has_elevation_ = false;
 };
 
