@@ -1,5 +1,5 @@
-// Fuzzing the three readers of user files: the suite loader, the run-log reader and the
-// results reader. A seeded mutation loop (bit flips, byte sets, inserts of tokens that
+// Fuzzing the readers of user files: the suite loader, the run-log reader, the results reader
+// and the CARLA route import. A seeded mutation loop (bit flips, byte sets, inserts of tokens that
 // readers trip on, deletions, duplications, truncations) starts from real inputs: the
 // shipped suites, a run log and a results file that `roadschool eval` writes here. Every
 // mutant must load cleanly or give an InputError of one line; any other exception fails
@@ -28,6 +28,7 @@
 
 #include "roadschool/eval/results.h"
 #include "roadschool/eval/runlog.h"
+#include "roadschool/io/carla_import.h"
 #include "roadschool/io/suite.h"
 #include "test_util.h"
 
@@ -291,6 +292,42 @@ TEST_F(Fuzz, ResultsReader) {
                    eval::ReadResults(path + ".again");
                  },
                  1500};
+  EXPECT_GT(RunTarget(t, *dir_), 0);
+}
+
+// a CARLA route file on grid (its netOffset is 0,0: CARLA x, y is the network's x, -y): a route's
+// positions every 30 m, with scenarios we map and one we do not; each mutant is imported whole
+// (read, snapped, routed, written, loaded again)
+TEST_F(Fuzz, CarlaRouteImport) {
+  sim::RouteSpec spec = testing::Route("grid", "W1A1", "D1E1");
+  const sim::WorldModel model = sim::BuildWorldModel(spec, testing::Net("grid"));
+  std::string routes = "<routes>\n<route id=\"0\" town=\"grid\">\n<waypoints>\n";
+  char buf[160];
+  for (double s = 0.0; s < model.path.length_m(); s += 30.0) {
+    const Vec2 p = model.path.PointAt(s);
+    std::snprintf(buf, sizeof buf, "<position x=\"%.2f\" y=\"%.2f\" z=\"0.0\"/>\n", p.x, -p.y);
+    routes += buf;
+  }
+  routes += "</waypoints>\n<scenarios>\n";
+  for (const auto& [type, at] : {std::pair<const char*, double>{"HardBreakRoute", 150.0}, {"Accident", 110.0},
+                                 {"ControlLoss", 60.0}, {"OppositeVehicleRunningRedLight", 100.0}}) {
+    double heading;
+    const Vec2 p = model.path.PointAt(at, &heading);
+    std::snprintf(buf, sizeof buf, "<scenario name=\"%s_1\" type=\"%s\"><trigger_point x=\"%.2f\" y=\"%.2f\" z=\"0\" yaw=\"%.1f\"/>",
+                  type, type, p.x, -p.y, -heading * 57.29577951308232);
+    routes += std::string(buf) + "<distance value=\"20\"/><direction value=\"right\"/></scenario>\n";
+  }
+  routes += "</scenarios>\n</route>\n</routes>\n";
+  const std::string out = (*dir_ / "carla.yaml").string();
+  const Target t{"carla_routes", {routes}, ".xml",
+                 [out](const std::string& path) {
+                   io::CarlaImportOptions o;
+                   o.routes_file = path;
+                   o.net = "grid";
+                   o.out = out;
+                   io::ImportCarlaRoutes(o);
+                 },
+                 150};
   EXPECT_GT(RunTarget(t, *dir_), 0);
 }
 
