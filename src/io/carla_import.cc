@@ -289,45 +289,72 @@ sim::ScenarioEvent MapScenario(const Job& job, const map::CarlaScenario& sc, dou
   return e;
 }
 
-// the route's events: each scenario of a type we play, placed and checked on the route alone
+// a scenario as an event on the route, checked there as the suite's loader checks it
+struct Candidate {
+  sim::ScenarioEvent event;
+  sim::PlannedEvent planned;
+  double span_from_m = 0.0;  // [m] the event acts on the route from here to planned.end_m
+  std::string what, how;
+};
+
+Candidate PlaceScenario(const Job& job, const map::CarlaScenario& sc, const sim::WorldModel& model) {
+  if (!sim::FindScenarioType(sc.type)) throw Skip{"no roadschool event of this type"};
+  double lateral, d;
+  const Vec2 p = ToNet(sc.trigger, job.result->offset);
+  const double s = model.path.ProjectWindow(p, 0.0, model.path.length_m(), &lateral, &d);
+  if (d > kCarlaTriggerNear_m) {
+    throw Skip{Fmt("its trigger point is %.1f m from the route (at most %.0f m)", d, kCarlaTriggerNear_m)};
+  }
+  double heading;
+  model.path.PointAt(s, &heading);
+  const double off = AngleOff_deg(heading, NetHeading(sc.trigger.yaw_deg));
+  if (sc.trigger.has_yaw && off > kTriggerHeading_deg) {
+    throw Skip{Fmt("its trigger faces %.0f degrees off the route's heading there (a scenario of the other way)", off)};
+  }
+  Candidate c;
+  c.event = MapScenario(job, sc, s, &c.how);
+  c.event.at_m = std::round(c.event.at_m * 10.0) / 10.0;  // as written
+  if (c.event.trigger_route_m >= 0) c.event.trigger_route_m = std::round(c.event.trigger_route_m * 10.0) / 10.0;
+  try {
+    c.planned = sim::PlanEvents({c.event}, job.net, model.path).front();  // what the suite's loader checks
+  } catch (const InputError& err) {
+    const std::string why = err.what();
+    throw Skip{why.rfind(": ", 0) == 0 ? why.substr(2) : why};
+  }
+  // HardBreakRoute's leader drives ahead of the ego from the route's start (sim/events.cc)
+  c.span_from_m = c.event.type == "HardBreakRoute" ? 0.0 : std::min(c.planned.trigger_m, c.planned.at_m);
+  c.how = Shown(sc.name) + " (line " + std::to_string(sc.line) + "): " + c.how;
+  return c;
+}
+
+// the route's events: each scenario of a type we play, placed on the route, in route order, one at
+// a time (an event whose stretch of the route overlaps the one before it is skipped)
 void ImportScenarios(const Job& job, const map::CarlaRoute& route, const sim::WorldModel& model,
                      CarlaImportedRoute* out) {
-  std::vector<std::pair<sim::ScenarioEvent, std::string>> events;
+  std::vector<Candidate> candidates;
   for (const map::CarlaScenario& sc : route.scenarios) {
     const std::string what = "scenario " + Shown(sc.name) + " (" + Shown(sc.type) + ", line " + std::to_string(sc.line) + ")";
     try {
-      if (!sim::FindScenarioType(sc.type)) throw Skip{"no roadschool event of this type"};
-      double lateral, d;
-      const Vec2 p = ToNet(sc.trigger, job.result->offset);
-      const double s = model.path.ProjectWindow(p, 0.0, model.path.length_m(), &lateral, &d);
-      if (d > kCarlaTriggerNear_m) {
-        throw Skip{Fmt("its trigger point is %.1f m from the route (at most %.0f m)", d, kCarlaTriggerNear_m)};
-      }
-      double heading;
-      model.path.PointAt(s, &heading);
-      if (sc.trigger.has_yaw && AngleOff_deg(heading, NetHeading(sc.trigger.yaw_deg)) > kTriggerHeading_deg) {
-        throw Skip{Fmt("its trigger faces %.0f degrees off the route's heading there (a scenario of the other way)",
-                       AngleOff_deg(heading, NetHeading(sc.trigger.yaw_deg)))};
-      }
-      std::string how;
-      sim::ScenarioEvent e = MapScenario(job, sc, s, &how);
-      e.at_m = std::round(e.at_m * 10.0) / 10.0;  // as written
-      if (e.trigger_route_m >= 0) e.trigger_route_m = std::round(e.trigger_route_m * 10.0) / 10.0;
-      try {
-        sim::PlanEvents({e}, job.net, model.path);  // what the suite's loader checks
-      } catch (const InputError& err) {
-        std::string why = err.what();
-        throw Skip{why.rfind(": ", 0) == 0 ? why.substr(2) : why};
-      }
-      events.emplace_back(e, Shown(sc.name) + " (line " + std::to_string(sc.line) + "): " + how);
+      candidates.push_back(PlaceScenario(job, sc, model));
+      candidates.back().what = what;
     } catch (const Skip& skip) {
       out->skipped.push_back({what, skip.why});
     }
   }
-  std::stable_sort(events.begin(), events.end(), [](const auto& a, const auto& b) { return a.first.at_m < b.first.at_m; });
-  for (auto& [e, how] : events) {
-    out->events.push_back(e.type + Fmt(" at %.1f m <- ", e.at_m) + how);
-    out->spec.events.push_back(e);
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.span_from_m < b.span_from_m; });
+  const Candidate* last = nullptr;
+  for (const Candidate& c : candidates) {
+    if (last && c.span_from_m < last->planned.end_m) {
+      out->skipped.push_back({c.what, last->event.type + Fmt(" at %.1f m acts on the route up to %.1f m, ", last->event.at_m, last->planned.end_m) +
+                                          Fmt("this one from %.1f m", c.span_from_m) +
+                                          (c.event.type == "HardBreakRoute" ? " (its leader drives ahead of the ego from the start)" : "") +
+                                          ": one event at a time"});
+      continue;
+    }
+    out->events.push_back(c.event.type + Fmt(" at %.1f m <- ", c.event.at_m) + c.how);
+    out->spec.events.push_back(c.event);
+    last = &c;
   }
 }
 

@@ -77,11 +77,10 @@ std::string Scenario(const std::string& name, const std::string& type, double s,
          "</scenario>\n";
 }
 
-// the reference route's first signalled junction entry, and the path's first stretch with a lane
-// on the left of the route's lane (for an obstacle passed on the left)
-double FirstLightS() {
+// where the reference route meets its k-th signalled junction (0: the first)
+double LightS(int k) {
   for (const map::JunctionEntry& j : Reference().path.junctions()) {
-    if (j.control == map::Control::kTrafficLight) return j.s_m;
+    if (j.control == map::Control::kTrafficLight && k-- == 0) return j.s_m;
   }
   return -1.0;
 }
@@ -125,16 +124,17 @@ std::string ReadAll(const std::string& file) {
 // the route file of the main test: the reference route, a second route on another town, and
 // scenarios of types we play, of types we do not, and one off the route
 std::string MainRouteFile() {
-  const double light = FirstLightS();
-  std::string scenarios = Scenario("HardBreakRoute_1", "HardBreakRoute", 150.0) +
-                          Scenario("ControlLoss_1", "ControlLoss", 60.0) +
-                          Scenario("OppositeVehicleRunningRedLight_1", "OppositeVehicleRunningRedLight", light - 20.0,
-                                   "<direction value=\"left\"/>") +
-                          Scenario("Accident_1", "Accident", EdgeStartS("A2B2") + 5.0, "<distance value=\"10\"/><direction value=\"right\"/>"
-                                                                   "<speed value=\"50\"/>") +
-                          Scenario("DynamicObjectCrossing_1", "DynamicObjectCrossing", 300.0, "<direction value=\"left\"/>") +
-                          Scenario("HardBreakRoute_far", "HardBreakRoute", 250.0, "", 40.0) +
-                          Scenario("ParkingExit_1", "ParkingExit", 5.0, "<direction value=\"right\"/>");
+  const double a2b2 = EdgeStartS("A2B2");
+  std::string scenarios =
+      Scenario("HardBreakRoute_1", "HardBreakRoute", 40.0) + Scenario("ControlLoss_1", "ControlLoss", 60.0) +
+      Scenario("OppositeVehicleRunningRedLight_1", "OppositeVehicleRunningRedLight", LightS(3) - 20.0,
+               "<direction value=\"left\"/>") +
+      Scenario("Accident_1", "Accident", a2b2 - 25.0, "<distance value=\"40\"/><direction value=\"right\"/><speed value=\"50\"/>") +
+      Scenario("ParkedObstacle_1", "ParkedObstacle", a2b2 + 20.0, "<distance value=\"20\"/>") +
+      Scenario("HardBreakRoute_2", "HardBreakRoute", 300.0) +
+      Scenario("DynamicObjectCrossing_1", "DynamicObjectCrossing", 300.0, "<direction value=\"left\"/>") +
+      Scenario("HardBreakRoute_far", "HardBreakRoute", 250.0, "", 40.0) +
+      Scenario("ParkingExit_1", "ParkingExit", 5.0, "<direction value=\"right\"/>");
   return "<?xml version=\"1.0\"?>\n<routes>\n<route id=\"7\" town=\"Town01\">\n"
          "<weathers><weather route_percentage=\"0\" cloudiness=\"5.0\"/></weathers>\n" +
          Positions(25.0, false) + "<scenarios>\n" + scenarios + "</scenarios>\n</route>\n" +
@@ -177,28 +177,36 @@ TEST(CarlaImport, MapsTheScenariosWePlayAndListsTheRest) {
   const CarlaImportedRoute& r = imp.routes[0];
   std::map<std::string, const sim::ScenarioEvent*> events;
   for (const sim::ScenarioEvent& e : r.spec.events) events[e.type] = &e;
-  // HardBreakRoute: at its trigger point, 150 m along the reference route
-  ASSERT_TRUE(events.count("HardBreakRoute")) << ::testing::PrintToString(CarlaImportReport(imp));
-  EXPECT_NEAR(events["HardBreakRoute"]->at_m, 150.0 - kFirst_m, 0.15);
-  // Accident: `distance` 10 m past its trigger (5 m into edge A2B2), leaning right in CARLA: passed
-  // on the left
-  ASSERT_TRUE(events.count("Accident")) << ::testing::PrintToString(CarlaImportReport(imp));
+  // HardBreakRoute: at its trigger point, 40 m along the reference route
+  const std::string report = ::testing::PrintToString(CarlaImportReport(imp));
+  ASSERT_TRUE(events.count("HardBreakRoute")) << report;
+  EXPECT_NEAR(events["HardBreakRoute"]->at_m, 40.0 - kFirst_m, 0.15);
+  // Accident: `distance` 40 m past its trigger (25 m before edge A2B2), leaning right in CARLA:
+  // passed on the left
+  ASSERT_TRUE(events.count("Accident")) << report;
   EXPECT_NEAR(events["Accident"]->at_m, EdgeStartS("A2B2") + 15.0 - kFirst_m, 0.15);
   EXPECT_EQ(events["Accident"]->side, "left");
   // the red-light runner: at its trigger, from the left
-  ASSERT_TRUE(events.count("OppositeVehicleRunningRedLight")) << ::testing::PrintToString(CarlaImportReport(imp));
-  EXPECT_NEAR(events["OppositeVehicleRunningRedLight"]->at_m, FirstLightS() - 20.0 - kFirst_m, 0.15);
+  ASSERT_TRUE(events.count("OppositeVehicleRunningRedLight")) << report;
+  EXPECT_NEAR(events["OppositeVehicleRunningRedLight"]->at_m, LightS(3) - 20.0 - kFirst_m, 0.15);
   EXPECT_EQ(events["OppositeVehicleRunningRedLight"]->side, "left");
-  EXPECT_EQ(r.spec.events.size(), 3u);
+  ASSERT_EQ(r.spec.events.size(), 3u) << report;
+  EXPECT_EQ(r.spec.events[0].type, "HardBreakRoute");  // in route order
+  EXPECT_EQ(r.spec.events[2].type, "OppositeVehicleRunningRedLight");
 
   // the rest, each with its reason
   std::map<std::string, std::string> skipped;
   for (const CarlaSkip& s : r.skipped) skipped[s.what.substr(9, s.what.find(' ', 9) - 9)] = s.why;
-  ASSERT_EQ(skipped.size(), 4u) << ::testing::PrintToString(CarlaImportReport(imp));
+  ASSERT_EQ(skipped.size(), 6u) << report;
   EXPECT_EQ(skipped["ControlLoss_1"], "no roadschool event of this type");
   EXPECT_EQ(skipped["ParkingExit_1"], "no roadschool event of this type");
   EXPECT_NE(skipped["HardBreakRoute_far"].find("40.0 m from the route"), std::string::npos) << skipped["HardBreakRoute_far"];
   EXPECT_NE(skipped["DynamicObjectCrossing_1"].find("direction left"), std::string::npos);
+  // one event at a time: the parked car stands where the accident is still being passed, and the
+  // second leader would drive ahead of the ego from the start
+  EXPECT_NE(skipped["ParkedObstacle_1"].find("Accident at"), std::string::npos) << skipped["ParkedObstacle_1"];
+  EXPECT_NE(skipped["HardBreakRoute_2"].find("HardBreakRoute at 39.0 m acts on the route up to"), std::string::npos)
+      << skipped["HardBreakRoute_2"];
 
   // the written file says so too, and its events are the ones loaded
   const std::string text = ReadAll(Options(scratch, routes).out);
