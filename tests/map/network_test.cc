@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <fstream>
+#include <sstream>
 
 #include "test_util.h"
 
@@ -90,6 +92,35 @@ TEST(RoadNetwork, NearestCarLaneSnapsAPoint) {
   ASSERT_GE(found, 0);
   EXPECT_TRUE(net->lanes()[found].allows_car);
   EXPECT_LT(d, 1.0);
+}
+
+// <location netOffset>: CARLA's co-simulation networks carry theirs (Town01: 0.06,328.61)
+TEST(RoadNetwork, ReadsTheNetOffsetAndRefusesAMalformedOne) {
+  EXPECT_DOUBLE_EQ(testing::Net("grid")->net_offset().x, 0.0);
+  EXPECT_DOUBLE_EQ(testing::Net("grid")->net_offset().y, 0.0);
+  std::stringstream text;
+  text << std::ifstream(testing::MapFile("grid")).rdbuf();
+  const std::string grid = text.str(), from = "netOffset=\"0.00,0.00\"";
+  ASSERT_NE(grid.find(from), std::string::npos);
+  const testing::ScratchDir dir("net_offset");
+  auto with = [&](const std::string& offset) {
+    std::string net = grid;
+    net.replace(net.find(from), from.size(), "netOffset=\"" + offset + "\"");
+    const std::string file = (dir / "Town01.net.xml").string();
+    std::ofstream(file) << net;
+    return file;
+  };
+  const RoadNetwork town = RoadNetwork::Load(with("0.06,328.61"));
+  EXPECT_DOUBLE_EQ(town.net_offset().x, 0.06);
+  EXPECT_DOUBLE_EQ(town.net_offset().y, 328.61);
+  for (const char* bad : {"0.06", "a,b", "1,2,3", "nan,1", ""}) {
+    try {
+      RoadNetwork::Load(with(bad));
+      ADD_FAILURE() << "loaded netOffset " << bad;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("is not an x,y pair of numbers"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(RoadNetwork, TheHighwayBridgeIsRaisedAndTheGridIsFlat) {
