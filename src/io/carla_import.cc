@@ -20,10 +20,12 @@ namespace fs = std::filesystem;
 namespace {
 
 // CARLA's towns (the Leaderboard's and the co-simulation's); "_Opt" names the same layout
-constexpr const char* kCarlaTowns[] = {"Town01", "Town02", "Town03", "Town04", "Town05",   "Town06",
+constexpr const char* kCarlaTowns[] = {"Town01", "Town02",   "Town03", "Town04", "Town05", "Town06",
                                        "Town07", "Town10HD", "Town11", "Town12", "Town13", "Town15"};
-constexpr double kSameEdgeSlack_m = 1.0;        // a position this little behind the last on its edge is the same place
-constexpr double kTriggerHeading_deg = 45.0;    // a trigger facing farther off the route's heading belongs to another way
+constexpr double kSameEdgeSlack_m =
+    1.0;  // a position this little behind the last on its edge is the same place
+constexpr double kTriggerHeading_deg =
+    45.0;  // a trigger facing farther off the route's heading belongs to another way
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -66,20 +68,20 @@ std::string BaseTown(const std::string& town) {
   return town;
 }
 bool IsCarlaTown(const std::string& town) {
-  return std::any_of(std::begin(kCarlaTowns), std::end(kCarlaTowns), [&](const char* t) { return BaseTown(town) == t; });
+  return std::any_of(std::begin(kCarlaTowns), std::end(kCarlaTowns),
+                     [&](const char* t) { return BaseTown(town) == t; });
 }
 
 bool StartsWith(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
 bool IsObstacle(const std::string& t) {
-  return StartsWith(t, "ParkedObstacle") || StartsWith(t, "Accident") || StartsWith(t, "ConstructionObstacle");
+  return StartsWith(t, "ParkedObstacle") || StartsWith(t, "Accident") ||
+         StartsWith(t, "ConstructionObstacle");
 }
 
 // CARLA is left-handed (y to the right): the network's y is the offset's minus CARLA's
 Vec2 ToNet(const map::CarlaPoint& p, Vec2 offset) { return {p.x + offset.x, offset.y - p.y}; }
 double NetHeading(double yaw_deg) { return -yaw_deg * kPi / 180.0; }
-double AngleOff_deg(double a, double b) {
-  return std::abs(std::remainder(a - b, 2.0 * kPi)) * 180.0 / kPi;
-}
+double AngleOff_deg(double a, double b) { return std::abs(std::remainder(a - b, 2.0 * kPi)) * 180.0 / kPi; }
 
 // a route or a scenario that cannot be imported (listed, never dropped silently)
 struct Skip {
@@ -132,9 +134,11 @@ bool Snap(const Job& job, const map::CarlaPoint& cp, const char* element, Place*
   if (best_any > kCarlaOffNetwork_m) {
     job.Fail(cp.line, element,
              Fmt("CARLA (%.1f, %.1f) is (%.1f, ", cp.x, cp.y, p.x) + Fmt("%.1f) on the network, ", p.y) +
-                 (std::isfinite(best_any) ? Fmt("%.1f m from its nearest car lane", best_any) : std::string("which has no car lane")) +
+                 (std::isfinite(best_any) ? Fmt("%.1f m from its nearest car lane", best_any)
+                                          : std::string("which has no car lane")) +
                  Fmt(" (at most %.0f m): is the offset right? (", kCarlaOffNetwork_m) +
-                 Fmt("%.2f,%.2f from ", job.result->offset.x, job.result->offset.y) + job.result->offset_source +
+                 Fmt("%.2f,%.2f from ", job.result->offset.x, job.result->offset.y) +
+                 job.result->offset_source +
                  "; --offset X,Y sets it: network x = CARLA x + X, y = Y - CARLA y)");
   }
   // a road's lane, unless the point lies inside a junction
@@ -167,7 +171,8 @@ std::vector<Place> Reduce(const Job& job, const std::vector<Place>& places) {
   // the last of its
   std::vector<Place> merged;
   for (const Place& p : places) {
-    if (!merged.empty() && merged.back().edge == p.edge && p.s_m >= merged.back().s_m - kSameEdgeSlack_m) continue;
+    if (!merged.empty() && merged.back().edge == p.edge && p.s_m >= merged.back().s_m - kSameEdgeSlack_m)
+      continue;
     merged.push_back(p);
   }
   const Place& last = places.back();  // in the last run, always
@@ -176,11 +181,13 @@ std::vector<Place> Reduce(const Job& job, const std::vector<Place>& places) {
   merged.back().line = last.line;
   for (size_t i = 1; i < merged.size(); ++i) {
     if (Leg(job.net, merged[i - 1], merged[i]).empty()) {
-      const std::string why = merged[i - 1].edge == merged[i].edge
-                                  ? Fmt("the position at line %.0f lies behind the one before it on edge '", merged[i].line) +
-                                        job.net.edges()[merged[i].edge].id + "' (a loop: not a route of ours)"
-                                  : "edge '" + job.net.edges()[merged[i].edge].id + Fmt("' (line %.0f) cannot be reached by car from edge '", merged[i].line) +
-                                        job.net.edges()[merged[i - 1].edge].id + "'";
+      const std::string why =
+          merged[i - 1].edge == merged[i].edge
+              ? Fmt("the position at line %.0f lies behind the one before it on edge '", merged[i].line) +
+                    job.net.edges()[merged[i].edge].id + "' (a loop: not a route of ours)"
+              : "edge '" + job.net.edges()[merged[i].edge].id +
+                    Fmt("' (line %.0f) cannot be reached by car from edge '", merged[i].line) +
+                    job.net.edges()[merged[i - 1].edge].id + "'";
       throw Skip{why};
     }
   }
@@ -188,7 +195,8 @@ std::vector<Place> Reduce(const Job& job, const std::vector<Place>& places) {
   std::vector<Place> kept = {merged.front()};
   for (size_t i = 1; i + 1 < merged.size(); ++i) {
     const Place& prev = kept.back();
-    const std::vector<int> with = Joined(Leg(job.net, prev, merged[i]), Leg(job.net, merged[i], merged[i + 1]));
+    const std::vector<int> with =
+        Joined(Leg(job.net, prev, merged[i]), Leg(job.net, merged[i], merged[i + 1]));
     if (Leg(job.net, prev, merged[i + 1]) != with) kept.push_back(merged[i]);
   }
   kept.push_back(merged.back());
@@ -219,14 +227,16 @@ std::string Direction(const Job& job, const map::CarlaScenario& sc) {
   if (!p) return "right";
   for (const auto& [key, value] : p->attrs) {
     if (key != "value") continue;
-    if (value != "left" && value != "right") job.Fail(p->line, "direction", "value \"" + Shown(value) + "\" is not left or right");
+    if (value != "left" && value != "right")
+      job.Fail(p->line, "direction", "value \"" + Shown(value) + "\" is not left or right");
     return value;
   }
   job.Fail(p->line, "direction", "missing attribute 'value'");
 }
 
 // a CARLA scenario as our event, placed where CARLA places its actors; `how` says so
-sim::ScenarioEvent MapScenario(const Job& job, const map::CarlaScenario& sc, double trigger_s, std::string* how) {
+sim::ScenarioEvent MapScenario(const Job& job, const map::CarlaScenario& sc, double trigger_s,
+                               std::string* how) {
   sim::ScenarioEvent e;
   e.type = sc.type;
   std::set<std::string> read;
@@ -262,7 +272,8 @@ sim::ScenarioEvent MapScenario(const Job& job, const map::CarlaScenario& sc, dou
     // object_crash_vehicle.py: the blocker and the pedestrian `distance` past the trigger
     const double d = ParamNumber(job, sc, "distance", 12.0);
     read.insert({"distance", "direction"});
-    if (Direction(job, sc) == "left") throw Skip{"direction left: roadschool's pedestrian steps out from the right kerb only"};
+    if (Direction(job, sc) == "left")
+      throw Skip{"direction left: roadschool's pedestrian steps out from the right kerb only"};
     e.at_m = trigger_s + d;
     *how += Fmt(" + distance %.0f m", d);
   } else if (StartsWith(t, "OppositeVehicle")) {
@@ -283,7 +294,8 @@ sim::ScenarioEvent MapScenario(const Job& job, const map::CarlaScenario& sc, dou
   }
   std::string unread;
   for (const map::CarlaParam& p : sc.params) {
-    if (!read.count(p.name) && unread.find(" " + p.name + ",") == std::string::npos) unread += " " + p.name + ",";
+    if (!read.count(p.name) && unread.find(" " + p.name + ",") == std::string::npos)
+      unread += " " + p.name + ",";
   }
   if (!unread.empty()) *how += "; not mapped:" + unread.substr(0, unread.size() - 1);
   return e;
@@ -309,12 +321,14 @@ Candidate PlaceScenario(const Job& job, const map::CarlaScenario& sc, const sim:
   model.path.PointAt(s, &heading);
   const double off = AngleOff_deg(heading, NetHeading(sc.trigger.yaw_deg));
   if (sc.trigger.has_yaw && off > kTriggerHeading_deg) {
-    throw Skip{Fmt("its trigger faces %.0f degrees off the route's heading there (a scenario of the other way)", off)};
+    throw Skip{Fmt(
+        "its trigger faces %.0f degrees off the route's heading there (a scenario of the other way)", off)};
   }
   Candidate c;
   c.event = MapScenario(job, sc, s, &c.how);
   c.event.at_m = std::round(c.event.at_m * 10.0) / 10.0;  // as written
-  if (c.event.trigger_route_m >= 0) c.event.trigger_route_m = std::round(c.event.trigger_route_m * 10.0) / 10.0;
+  if (c.event.trigger_route_m >= 0)
+    c.event.trigger_route_m = std::round(c.event.trigger_route_m * 10.0) / 10.0;
   try {
     c.planned = sim::PlanEvents({c.event}, job.net, model.path).front();  // what the suite's loader checks
   } catch (const InputError& err) {
@@ -333,7 +347,8 @@ void ImportScenarios(const Job& job, const map::CarlaRoute& route, const sim::Wo
                      CarlaImportedRoute* out) {
   std::vector<Candidate> candidates;
   for (const map::CarlaScenario& sc : route.scenarios) {
-    const std::string what = "scenario " + Shown(sc.name) + " (" + Shown(sc.type) + ", line " + std::to_string(sc.line) + ")";
+    const std::string what =
+        "scenario " + Shown(sc.name) + " (" + Shown(sc.type) + ", line " + std::to_string(sc.line) + ")";
     try {
       candidates.push_back(PlaceScenario(job, sc, model));
       candidates.back().what = what;
@@ -346,10 +361,14 @@ void ImportScenarios(const Job& job, const map::CarlaRoute& route, const sim::Wo
   const Candidate* last = nullptr;
   for (const Candidate& c : candidates) {
     if (last && c.span_from_m < last->planned.end_m) {
-      out->skipped.push_back({c.what, last->event.type + Fmt(" at %.1f m acts on the route up to %.1f m, ", last->event.at_m, last->planned.end_m) +
-                                          Fmt("this one from %.1f m", c.span_from_m) +
-                                          (c.event.type == "HardBreakRoute" ? " (its leader drives ahead of the ego from the start)" : "") +
-                                          ": one event at a time"});
+      out->skipped.push_back(
+          {c.what,
+           last->event.type +
+               Fmt(" at %.1f m acts on the route up to %.1f m, ", last->event.at_m, last->planned.end_m) +
+               Fmt("this one from %.1f m", c.span_from_m) +
+               (c.event.type == "HardBreakRoute" ? " (its leader drives ahead of the ego from the start)"
+                                                 : "") +
+               ": one event at a time"});
       continue;
     }
     out->events.push_back(c.event.type + Fmt(" at %.1f m <- ", c.event.at_m) + c.how);
@@ -372,7 +391,8 @@ CarlaImportedRoute ImportRoute(const Job& job, const map::CarlaRoute& route, con
     Place p;
     if (Snap(job, cp, element, &p)) places.push_back(p);  // a junction's point is only checked below
   }
-  if (places.size() < 2) throw Skip{"fewer than 2 of its positions lie on a road's lane (the others inside junctions)"};
+  if (places.size() < 2)
+    throw Skip{"fewer than 2 of its positions lie on a road's lane (the others inside junctions)"};
   const std::vector<Place> kept = Reduce(job, places);
 
   sim::RouteSpec& r = out.spec;
@@ -397,7 +417,8 @@ CarlaImportedRoute ImportRoute(const Job& job, const map::CarlaRoute& route, con
     throw Skip{e.what()};
   }
   out.length_m = model.path.length_m();
-  if (out.length_m < kMinRouteLength_m) throw Skip{Fmt("it is %.1f m long (at least %.0f m)", out.length_m, kMinRouteLength_m)};
+  if (out.length_m < kMinRouteLength_m)
+    throw Skip{Fmt("it is %.1f m long (at least %.0f m)", out.length_m, kMinRouteLength_m)};
   // the route found must pass every CARLA position, in order
   double s = 0.0;
   for (const map::CarlaPoint& cp : route.positions) {
@@ -434,12 +455,15 @@ std::string SuiteYaml(const CarlaImport& imp, const std::string& name) {
   std::string y = "# written by roadschool import-carla-routes (docs/carla.md); the report:\n";
   for (const std::string& line : CarlaImportReport(imp)) y += "#   " + Shown(line, 400) + "\n";
   y += "suite: " + Quote(name) + "\n";
-  y += "description: " + Quote("CARLA Leaderboard routes of " + fs::path(imp.routes_file).filename().string() +
-                               " (town " + imp.town + ") on " + fs::path(imp.net_file).filename().string()) + "\n";
+  y += "description: " +
+       Quote("CARLA Leaderboard routes of " + fs::path(imp.routes_file).filename().string() + " (town " +
+             imp.town + ") on " + fs::path(imp.net_file).filename().string()) +
+       "\n";
   y += "routes:\n";
   for (const CarlaImportedRoute& r : imp.routes) {
     y += "  # CARLA route " + Shown(r.carla_id) + " (line " + std::to_string(r.line) + ")\n";
-    for (const CarlaSkip& s : r.skipped) y += "  #   skipped " + Shown(s.what, 200) + ": " + Shown(s.why, 300) + "\n";
+    for (const CarlaSkip& s : r.skipped)
+      y += "  #   skipped " + Shown(s.what, 200) + ": " + Shown(s.why, 300) + "\n";
     y += "  - id: " + Quote(r.spec.id) + "\n";
     y += "    map: " + Quote(r.spec.map) + "\n";
     y += "    start: " + PlaceYaml(r.spec.start, true) + "\n";
@@ -472,7 +496,8 @@ void WriteSuite(const CarlaImport& imp, const std::string& out, const std::strin
     LoadSuite(tmp);
   } catch (const InputError& e) {
     fs::remove(tmp, ec);
-    throw std::runtime_error(std::string("the imported suite does not load (a bug of the import): ") + e.what());
+    throw std::runtime_error(std::string("the imported suite does not load (a bug of the import): ") +
+                             e.what());
   }
   fs::rename(tmp, out, ec);
   if (ec) {
@@ -501,7 +526,8 @@ CarlaImport ImportCarlaRoutes(const CarlaImportOptions& o) {
   const std::vector<map::CarlaRoute> routes = map::ReadCarlaRoutes(o.routes_file);
   imp.net_file = ResolveMap(o.net, ".");
   if (imp.net_file.empty()) {
-    throw InputError("--net: no network '" + Shown(o.net) + "' (a .net.xml file, a built map name or sumo:RELATIVE)");
+    throw InputError("--net: no network '" + Shown(o.net) +
+                     "' (a .net.xml file, a built map name or sumo:RELATIVE)");
   }
   const fs::path out_folder = fs::absolute(fs::path(o.out)).parent_path();
   std::error_code ec;
@@ -517,21 +543,24 @@ CarlaImport ImportCarlaRoutes(const CarlaImportOptions& o) {
   // the routes of the network's town; another town's are listed, an unknown town is an error
   std::set<std::string> towns, ids;
   for (const map::CarlaRoute& r : routes) {
-    const std::string what = "route " + Shown(r.id) + " (town " + Shown(r.town) + ", line " + std::to_string(r.line) + ")";
+    const std::string what =
+        "route " + Shown(r.id) + " (town " + Shown(r.town) + ", line " + std::to_string(r.line) + ")";
     towns.insert(r.town);
     if (BaseTown(r.town) != BaseTown(imp.town)) {
       if (!IsCarlaTown(r.town)) {
         std::string list;
         for (const char* t : kCarlaTowns) list += (list.empty() ? "" : ", ") + std::string(t);
-        job.Fail(r.line, "route", "route '" + Shown(r.id) + "': unknown town '" + Shown(r.town) + "' (CARLA's: " + list +
-                                      "; the network's: " + imp.town + ", --town names it)");
+        job.Fail(r.line, "route",
+                 "route '" + Shown(r.id) + "': unknown town '" + Shown(r.town) + "' (CARLA's: " + list +
+                     "; the network's: " + imp.town + ", --town names it)");
       }
       imp.skipped_routes.push_back({what, "on " + r.town + ", not on the network's town " + imp.town});
       continue;
     }
     std::string id = BaseTown(r.town) + "_" + r.id;
     for (char& c : id) {
-      const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' || c == '.';
+      const bool ok =
+          (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' || c == '.';
       if (!ok) c = '_';
     }
     id = id.substr(0, 90);
@@ -545,7 +574,9 @@ CarlaImport ImportCarlaRoutes(const CarlaImportOptions& o) {
   if (imp.routes.empty()) {
     std::string list;
     for (const std::string& t : towns) list += (list.empty() ? "" : ", ") + Shown(t);
-    std::string why = imp.skipped_routes.empty() ? "" : imp.skipped_routes.front().what + ": " + imp.skipped_routes.front().why;
+    std::string why = imp.skipped_routes.empty()
+                          ? ""
+                          : imp.skipped_routes.front().what + ": " + imp.skipped_routes.front().why;
     throw InputError(o.routes_file + ": no route could be imported onto " + file + " (town " + imp.town +
                      "; the file's towns: " + list + "); first: " + why);
   }
@@ -557,19 +588,24 @@ CarlaImport ImportCarlaRoutes(const CarlaImportOptions& o) {
 
 std::vector<std::string> CarlaImportReport(const CarlaImport& imp) {
   std::vector<std::string> lines;
-  lines.push_back(std::to_string(imp.routes.size()) + " of " + std::to_string(imp.routes.size() + imp.skipped_routes.size()) +
-                  " routes of " + fs::path(imp.routes_file).filename().string() + " imported onto " +
-                  fs::path(imp.net_file).filename().string() + " (town " + imp.town + Fmt("); CARLA to network: x + %.2f, %.2f - y (", imp.offset.x, imp.offset.y) +
+  lines.push_back(std::to_string(imp.routes.size()) + " of " +
+                  std::to_string(imp.routes.size() + imp.skipped_routes.size()) + " routes of " +
+                  fs::path(imp.routes_file).filename().string() + " imported onto " +
+                  fs::path(imp.net_file).filename().string() + " (town " + imp.town +
+                  Fmt("); CARLA to network: x + %.2f, %.2f - y (", imp.offset.x, imp.offset.y) +
                   imp.offset_source + ")");
   std::map<std::string, int> skipped_types;
   for (const CarlaImportedRoute& r : imp.routes) {
     std::string waypoints;
     for (const sim::Place& w : r.spec.waypoints) waypoints += (waypoints.empty() ? "" : " ") + w.edge;
-    lines.push_back("route " + Shown(r.carla_id) + " (line " + std::to_string(r.line) + ") -> " + r.spec.id + ": " +
-                    std::to_string(r.positions) + " positions -> start " + r.spec.start.edge + ", waypoints " +
-                    (waypoints.empty() ? std::string("none") : waypoints) + ", end " + r.spec.end.edge +
-                    Fmt("; %.0f m; every position within %.1f m of the route", r.length_m, r.farthest_m) +
-                    Fmt(" (at most %.0f m)", kCarlaFollow_m) + (r.leaderboard1 ? "; Leaderboard 1.0 form: its scenarios are in a separate JSON file, not read" : ""));
+    lines.push_back(
+        "route " + Shown(r.carla_id) + " (line " + std::to_string(r.line) + ") -> " + r.spec.id + ": " +
+        std::to_string(r.positions) + " positions -> start " + r.spec.start.edge + ", waypoints " +
+        (waypoints.empty() ? std::string("none") : waypoints) + ", end " + r.spec.end.edge +
+        Fmt("; %.0f m; every position within %.1f m of the route", r.length_m, r.farthest_m) +
+        Fmt(" (at most %.0f m)", kCarlaFollow_m) +
+        (r.leaderboard1 ? "; Leaderboard 1.0 form: its scenarios are in a separate JSON file, not read"
+                        : ""));
     for (const std::string& e : r.events) lines.push_back("  event " + e);
     for (const CarlaSkip& s : r.skipped) {
       lines.push_back("  skipped " + s.what + ": " + s.why);
@@ -582,7 +618,8 @@ std::vector<std::string> CarlaImportReport(const CarlaImport& imp) {
   for (const CarlaSkip& s : imp.skipped_routes) lines.push_back("skipped " + s.what + ": " + s.why);
   if (!skipped_types.empty()) {
     std::string list;
-    for (const auto& [type, n] : skipped_types) list += (list.empty() ? "" : ", ") + type + " (" + std::to_string(n) + ")";
+    for (const auto& [type, n] : skipped_types)
+      list += (list.empty() ? "" : ", ") + type + " (" + std::to_string(n) + ")";
     lines.push_back("scenario types skipped (no roadschool event): " + list);
   }
   return lines;

@@ -1,11 +1,10 @@
 #include "roadschool/map/carla_routes.h"
 
-#include <pugixml.hpp>
-
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <pugixml.hpp>
 #include <set>
 #include <sstream>
 
@@ -35,8 +34,9 @@ struct Source {
   int LineAt(ptrdiff_t offset) const {
     if (offset < 0) return 0;
     // line 1, plus one for each line break before the offset
-    return 1 + static_cast<int>(std::upper_bound(line_starts.begin(), line_starts.end(), static_cast<size_t>(offset)) -
-                            line_starts.begin());
+    return 1 + static_cast<int>(
+                   std::upper_bound(line_starts.begin(), line_starts.end(), static_cast<size_t>(offset)) -
+                   line_starts.begin());
   }
   int Line(const pugi::xml_node& n) const { return LineAt(n.offset_debug()); }
   [[noreturn]] void Fail(const pugi::xml_node& n, const std::string& what) const {
@@ -62,8 +62,10 @@ double Number(const Source& src, const pugi::xml_node& n, const char* name, bool
     src.Fail(n, std::string(name) + "=\"" + Shown(a.value()) + "\" is not a number");
   }
   if (!std::isfinite(v) || std::abs(v) > limit) {
-    src.Fail(n, std::string(name) + "=\"" + Shown(a.value()) + "\" is out of range (finite, |" + name + "| <= " +
-                    (limit == kMaxCoordinate_m ? std::string("1e7 m") : std::to_string(static_cast<int>(limit))) + ")");
+    src.Fail(
+        n, std::string(name) + "=\"" + Shown(a.value()) + "\" is out of range (finite, |" + name + "| <= " +
+               (limit == kMaxCoordinate_m ? std::string("1e7 m") : std::to_string(static_cast<int>(limit))) +
+               ")");
   }
   return v;
 }
@@ -124,7 +126,8 @@ CarlaRoute ReadRoute(const Source& src, const pugi::xml_node& r) {
       has_waypoints = true;
       for (pugi::xml_node p : c.children()) {
         if (p.type() != pugi::node_element) continue;
-        if (std::string_view(p.name()) != "position") src.Fail(p, "unexpected element in <waypoints> (it holds <position x y z/>)");
+        if (std::string_view(p.name()) != "position")
+          src.Fail(p, "unexpected element in <waypoints> (it holds <position x y z/>)");
         route.positions.push_back(ReadPoint(src, p, false));
       }
     } else if (name == "waypoint") {
@@ -134,14 +137,16 @@ CarlaRoute ReadRoute(const Source& src, const pugi::xml_node& r) {
     } else if (name == "scenarios") {
       for (pugi::xml_node s : c.children()) {
         if (s.type() != pugi::node_element) continue;
-        if (std::string_view(s.name()) != "scenario") src.Fail(s, "unexpected element in <scenarios> (it holds <scenario>)");
+        if (std::string_view(s.name()) != "scenario")
+          src.Fail(s, "unexpected element in <scenarios> (it holds <scenario>)");
         route.scenarios.push_back(ReadScenario(src, s));
       }
     }
     // <weathers>, <weather> and anything else CARLA adds are not read
   }
   if (has_waypoints && route.leaderboard1) {
-    src.Fail(r, "route '" + Shown(route.id) + "' mixes <waypoints> (Leaderboard 2.0) with <waypoint> (1.0); use one form");
+    src.Fail(r, "route '" + Shown(route.id) +
+                    "' mixes <waypoints> (Leaderboard 2.0) with <waypoint> (1.0); use one form");
   }
   if (route.positions.size() < 2) {
     src.Fail(r, "route '" + Shown(route.id) + "' has " + std::to_string(route.positions.size()) +
@@ -179,7 +184,9 @@ std::vector<CarlaRoute> ReadCarlaRoutes(const std::string& path) {
   }
   const pugi::xml_node root = doc.child("routes");
   if (!root) {
-    throw InputError(path + ":1: not a CARLA route file (no <routes> element; the Leaderboard's data/routes_*.xml have one)");
+    throw InputError(
+        path +
+        ":1: not a CARLA route file (no <routes> element; the Leaderboard's data/routes_*.xml have one)");
   }
   std::vector<CarlaRoute> routes;
   std::set<std::string> ids;
@@ -190,7 +197,8 @@ std::vector<CarlaRoute> ReadCarlaRoutes(const std::string& path) {
     }
     routes.push_back(std::move(route));
   }
-  if (routes.empty()) throw InputError(path + ":" + std::to_string(src.Line(root)) + ": <routes>: no <route> in it");
+  if (routes.empty())
+    throw InputError(path + ":" + std::to_string(src.Line(root)) + ": <routes>: no <route> in it");
   return routes;
 }
 

@@ -23,7 +23,8 @@ constexpr Vec2 kOffset{120.5, 330.25};
 
 std::string Xy(Vec2 net_point) {
   char buf[96];
-  std::snprintf(buf, sizeof buf, "x=\"%.3f\" y=\"%.3f\" z=\"0.0\"", net_point.x - kOffset.x, kOffset.y - net_point.y);
+  std::snprintf(buf, sizeof buf, "x=\"%.3f\" y=\"%.3f\" z=\"0.0\"", net_point.x - kOffset.x,
+                kOffset.y - net_point.y);
   return buf;
 }
 
@@ -66,15 +67,15 @@ std::string Positions(double step_m, bool leaderboard1) {
 }
 
 // a <scenario> whose trigger point is the reference route's point at s (shifted `aside_m` left)
-std::string Scenario(const std::string& name, const std::string& type, double s, const std::string& params = "",
-                     double aside_m = 0.0) {
+std::string Scenario(const std::string& name, const std::string& type, double s,
+                     const std::string& params = "", double aside_m = 0.0) {
   double heading;
   Vec2 p = Reference().path.PointAt(s, &heading);
   p = p + aside_m * Vec2{-std::sin(heading), std::cos(heading)};
   char yaw[32];
   std::snprintf(yaw, sizeof yaw, " yaw=\"%.1f\"", Yaw(heading));
-  return "<scenario name=\"" + name + "\" type=\"" + type + "\"><trigger_point " + Xy(p) + yaw + "/>" + params +
-         "</scenario>\n";
+  return "<scenario name=\"" + name + "\" type=\"" + type + "\"><trigger_point " + Xy(p) + yaw + "/>" +
+         params + "</scenario>\n";
 }
 
 // where the reference route meets its k-th signalled junction (0: the first)
@@ -129,7 +130,8 @@ std::string MainRouteFile() {
       Scenario("HardBreakRoute_1", "HardBreakRoute", 40.0) + Scenario("ControlLoss_1", "ControlLoss", 60.0) +
       Scenario("OppositeVehicleRunningRedLight_1", "OppositeVehicleRunningRedLight", LightS(3) - 20.0,
                "<direction value=\"left\"/>") +
-      Scenario("Accident_1", "Accident", a2b2 - 25.0, "<distance value=\"40\"/><direction value=\"right\"/><speed value=\"50\"/>") +
+      Scenario("Accident_1", "Accident", a2b2 - 25.0,
+               "<distance value=\"40\"/><direction value=\"right\"/><speed value=\"50\"/>") +
       Scenario("ParkedObstacle_1", "ParkedObstacle", a2b2 + 20.0, "<distance value=\"20\"/>") +
       Scenario("HardBreakRoute_2", "HardBreakRoute", 300.0) +
       Scenario("DynamicObjectCrossing_1", "DynamicObjectCrossing", 300.0, "<direction value=\"left\"/>") +
@@ -138,7 +140,8 @@ std::string MainRouteFile() {
   return "<?xml version=\"1.0\"?>\n<routes>\n<route id=\"7\" town=\"Town01\">\n"
          "<weathers><weather route_percentage=\"0\" cloudiness=\"5.0\"/></weathers>\n" +
          Positions(25.0, false) + "<scenarios>\n" + scenarios + "</scenarios>\n</route>\n" +
-         "<route id=\"8\" town=\"Town02\">\n<waypoints><position x=\"1\" y=\"2\" z=\"0\"/><position x=\"3\" y=\"4\" z=\"0\"/>"
+         "<route id=\"8\" town=\"Town02\">\n<waypoints><position x=\"1\" y=\"2\" z=\"0\"/><position x=\"3\" "
+         "y=\"4\" z=\"0\"/>"
          "</waypoints>\n</route>\n</routes>\n";
 }
 
@@ -200,18 +203,23 @@ TEST(CarlaImport, MapsTheScenariosWePlayAndListsTheRest) {
   ASSERT_EQ(skipped.size(), 6u) << report;
   EXPECT_EQ(skipped["ControlLoss_1"], "no roadschool event of this type");
   EXPECT_EQ(skipped["ParkingExit_1"], "no roadschool event of this type");
-  EXPECT_NE(skipped["HardBreakRoute_far"].find("40.0 m from the route"), std::string::npos) << skipped["HardBreakRoute_far"];
+  EXPECT_NE(skipped["HardBreakRoute_far"].find("40.0 m from the route"), std::string::npos)
+      << skipped["HardBreakRoute_far"];
   EXPECT_NE(skipped["DynamicObjectCrossing_1"].find("direction left"), std::string::npos);
   // one event at a time: the parked car stands where the accident is still being passed, and the
   // second leader would drive ahead of the ego from the start
-  EXPECT_NE(skipped["ParkedObstacle_1"].find("Accident at"), std::string::npos) << skipped["ParkedObstacle_1"];
-  EXPECT_NE(skipped["HardBreakRoute_2"].find("HardBreakRoute at 39.0 m acts on the route up to"), std::string::npos)
+  EXPECT_NE(skipped["ParkedObstacle_1"].find("Accident at"), std::string::npos)
+      << skipped["ParkedObstacle_1"];
+  EXPECT_NE(skipped["HardBreakRoute_2"].find("HardBreakRoute at 39.0 m acts on the route up to"),
+            std::string::npos)
       << skipped["HardBreakRoute_2"];
 
   // the written file says so too, and its events are the ones loaded
   const std::string text = ReadAll(Options(scratch, routes).out);
   EXPECT_NE(text.find("#   skipped scenario ControlLoss_1 (ControlLoss, line"), std::string::npos) << text;
-  EXPECT_NE(text.find("scenario types skipped (no roadschool event): ControlLoss (1), ParkingExit (1)"), std::string::npos) << text;
+  EXPECT_NE(text.find("scenario types skipped (no roadschool event): ControlLoss (1), ParkingExit (1)"),
+            std::string::npos)
+      << text;
   EXPECT_NE(text.find("not mapped: speed"), std::string::npos) << text;
   const Suite suite = LoadSuite(Options(scratch, routes).out);
   ASSERT_EQ(suite.routes[0].events.size(), 3u);
@@ -227,8 +235,9 @@ TEST(CarlaImport, ReadsTheLeaderboard1FormAndTheNetworksOwnOffsetAndTown) {
   ASSERT_NE(net.find(from), std::string::npos);
   net.replace(net.find(from), from.size(), "netOffset=\"120.50,330.25\"");
   const std::string net_file = scratch.Write("Town01.net.xml", net);
-  const std::string routes = scratch.Write(
-      "routes_1.xml", "<routes>\n<route id=\"0\" town=\"Town01\">\n" + Positions(40.0, true) + "</route>\n</routes>\n");
+  const std::string routes =
+      scratch.Write("routes_1.xml", "<routes>\n<route id=\"0\" town=\"Town01\">\n" + Positions(40.0, true) +
+                                        "</route>\n</routes>\n");
   CarlaImportOptions o = Options(scratch, routes);
   o.net = net_file;
   o.has_offset = false;
@@ -277,36 +286,54 @@ TEST(CarlaImport, RefusesBadInputWithOneLineNamingFileLineAndElement) {
   // unknown towns, and a file with no route on the network's town
   EXPECT_EQ(ErrorOf(route("Atlantis", good)).rfind(":2: <route>: route '1': unknown town 'Atlantis'", 0), 0u)
       << ErrorOf(route("Atlantis", good));
-  EXPECT_NE(ErrorOf(route("Town02", good)).find("no route could be imported onto grid.net.xml (town Town01; the file's towns: Town02)"),
-            std::string::npos) << ErrorOf(route("Town02", good));
+  EXPECT_NE(ErrorOf(route("Town02", good))
+                .find("no route could be imported onto grid.net.xml (town Town01; the file's towns: Town02)"),
+            std::string::npos)
+      << ErrorOf(route("Town02", good));
   // malformed positions
-  EXPECT_EQ(ErrorOf(route("Town01", "<waypoints>\n<position x=\"1\" y=\"2\"/>\n<position x=\"abc\" y=\"2\"/>\n</waypoints>\n")),
+  EXPECT_EQ(ErrorOf(route(
+                "Town01",
+                "<waypoints>\n<position x=\"1\" y=\"2\"/>\n<position x=\"abc\" y=\"2\"/>\n</waypoints>\n")),
             ":5: <position>: x=\"abc\" is not a number");
-  EXPECT_EQ(ErrorOf(route("Town01", "<waypoints>\n<position x=\"1\" y=\"2\"/>\n<position x=\"1\"/>\n</waypoints>\n")),
+  EXPECT_EQ(ErrorOf(route("Town01",
+                          "<waypoints>\n<position x=\"1\" y=\"2\"/>\n<position x=\"1\"/>\n</waypoints>\n")),
             ":5: <position>: missing attribute 'y' (a number)");
-  EXPECT_EQ(ErrorOf(route("Town01", "<waypoints>\n<position x=\"nan\" y=\"2\"/>\n<position x=\"1\" y=\"1\"/>\n</waypoints>\n")),
+  EXPECT_EQ(ErrorOf(route(
+                "Town01",
+                "<waypoints>\n<position x=\"nan\" y=\"2\"/>\n<position x=\"1\" y=\"1\"/>\n</waypoints>\n")),
             ":4: <position>: x=\"nan\" is out of range (finite, |x| <= 1e7 m)");
   // an offset that puts the positions off the network
-  EXPECT_NE(ErrorOf(route("Town01", good), kOffset.y + 1000.0).find(": <position>: CARLA ("), std::string::npos);
-  EXPECT_NE(ErrorOf(route("Town01", good), kOffset.y + 1000.0).find("is the offset right? (120.50,1330.25 from --offset"),
-            std::string::npos) << ErrorOf(route("Town01", good), kOffset.y + 1000.0);
+  EXPECT_NE(ErrorOf(route("Town01", good), kOffset.y + 1000.0).find(": <position>: CARLA ("),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(route("Town01", good), kOffset.y + 1000.0)
+                .find("is the offset right? (120.50,1330.25 from --offset"),
+            std::string::npos)
+      << ErrorOf(route("Town01", good), kOffset.y + 1000.0);
   // missing elements
-  EXPECT_EQ(ErrorOf(route("Town01", "")), ":2: <route>: route '1' has 0 positions (needs <waypoints> with at least 2 <position x y z/>)");
-  EXPECT_EQ(ErrorOf("<routes>\n<route town=\"Town01\">\n" + good + "</route>\n</routes>\n"), ":2: <route>: missing attribute 'id'");
+  EXPECT_EQ(ErrorOf(route("Town01", "")),
+            ":2: <route>: route '1' has 0 positions (needs <waypoints> with at least 2 <position x y z/>)");
+  EXPECT_EQ(ErrorOf("<routes>\n<route town=\"Town01\">\n" + good + "</route>\n</routes>\n"),
+            ":2: <route>: missing attribute 'id'");
   EXPECT_EQ(ErrorOf("<routes>\n<route id=\"1\">\n" + good + "</route>\n</routes>\n"),
             ":2: <route>: route '1': missing attribute 'town' (e.g. Town01)");
-  EXPECT_EQ(ErrorOf(route("Town01", good + "<scenarios>\n<scenario name=\"A_1\" type=\"Accident\">\n</scenario>\n</scenarios>\n")),
-            ":" + std::to_string(4 + static_cast<int>(std::count(good.begin(), good.end(), '\n'))) +
-                ": <scenario>: scenario 'A_1' has no <trigger_point x y z yaw/>");
+  EXPECT_EQ(
+      ErrorOf(route(
+          "Town01",
+          good + "<scenarios>\n<scenario name=\"A_1\" type=\"Accident\">\n</scenario>\n</scenarios>\n")),
+      ":" + std::to_string(4 + static_cast<int>(std::count(good.begin(), good.end(), '\n'))) +
+          ": <scenario>: scenario 'A_1' has no <trigger_point x y z yaw/>");
   EXPECT_EQ(ErrorOf("<routes>\n</routes>\n"), ":1: <routes>: no <route> in it");
   EXPECT_EQ(ErrorOf("<routs/>\n").rfind(":1: not a CARLA route file", 0), 0u);
-  const std::string broken = "<routes>\n<route id=\"1\" town=\"Town01\">\n<waypoints><position x=\"1\" y=\"2\"></waypoints>\n";
+  const std::string broken =
+      "<routes>\n<route id=\"1\" town=\"Town01\">\n<waypoints><position x=\"1\" y=\"2\"></waypoints>\n";
   EXPECT_EQ(ErrorOf(broken).rfind(":3: not valid XML (", 0), 0u) << ErrorOf(broken);
-  const std::string twice = "<routes>\n<route id=\"1\" town=\"Town01\">\n" + good + "</route>\n<route id=\"1\" town=\"Town01\">\n" +
-                            good + "</route>\n</routes>\n";
-  EXPECT_NE(ErrorOf(twice).find(": <route>: route id '1' is given twice"), std::string::npos) << ErrorOf(twice);
+  const std::string twice = "<routes>\n<route id=\"1\" town=\"Town01\">\n" + good +
+                            "</route>\n<route id=\"1\" town=\"Town01\">\n" + good + "</route>\n</routes>\n";
+  EXPECT_NE(ErrorOf(twice).find(": <route>: route id '1' is given twice"), std::string::npos)
+      << ErrorOf(twice);
   // a scenario parameter that is not a number
-  EXPECT_NE(ErrorOf(route("Town01", good + "<scenarios>\n" + Scenario("A_1", "Accident", 20.0, "\n<distance value=\"far\"/>") +
+  EXPECT_NE(ErrorOf(route("Town01", good + "<scenarios>\n" +
+                                        Scenario("A_1", "Accident", 20.0, "\n<distance value=\"far\"/>") +
                                         "</scenarios>\n"))
                 .find(": <distance>: value \"far\" is not a number"),
             std::string::npos);
@@ -317,9 +344,12 @@ TEST(CarlaImport, CommandWritesASuiteThatDrives) {
   const Scratch scratch;
   const std::string routes = scratch.Write("routes.xml", MainRouteFile());
   const std::string out = (scratch.dir / "carla.yaml").string();
-  const auto r = RunCli("import-carla-routes " + routes + " --net grid --offset 120.5,330.25 --town Town01 --out " + out);
+  const auto r = RunCli("import-carla-routes " + routes +
+                        " --net grid --offset 120.5,330.25 --town Town01 --out " + out);
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("1 of 2 routes of routes.xml imported onto grid.net.xml (town Town01)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("1 of 2 routes of routes.xml imported onto grid.net.xml (town Town01)"),
+            std::string::npos)
+      << r.out;
   EXPECT_NE(r.out.find("  skipped scenario ControlLoss_1 (ControlLoss, line"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("skipped route 8 (town Town02"), std::string::npos) << r.out;
   const auto suites = RunCli("suites " + out);

@@ -27,7 +27,7 @@ struct CarlaPoint {
   double x = 0.0, y = 0.0, z = 0.0;  // [m]
   double yaw_deg = 0.0;              // [deg]
   bool has_yaw = false;
-  int line = 0;                      // the line of its element in the file
+  int line = 0;  // the line of its element in the file
 };
 
 /// A scenario's parameter: `<distance value="80"/>`, `<frequency from="35" to="110"/>`, ...
