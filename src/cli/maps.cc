@@ -51,9 +51,12 @@ Verb AddSuites(CLI::App& app) {
   v.command = app.add_subcommand("suites", "list and validate suites (default: scenarios/*.yaml)");
   auto files = std::make_shared<std::vector<std::string>>();
   auto events = std::make_shared<bool>(false);
+  auto all_errors = std::make_shared<bool>(false);
   v.command->add_option("files", *files, "suite files");
+  v.command->add_flag("--all-errors", *all_errors,
+                      "check every route and print the error of each that fails (exit 2 if any), not only the first");
   v.command->add_flag("--events", *events, "list the scenario event types a suite may give (docs/suites.md)");
-  v.run = [files, events] {
+  v.run = [files, events, all_errors] {
     if (*events) {
       for (const sim::ScenarioType& t : sim::ScenarioTypes()) {
         std::printf("%-31s %s%s%s\n", t.name, t.summary, *t.keys ? "; keys: " : "", t.keys);
@@ -67,8 +70,9 @@ Verb AddSuites(CLI::App& app) {
       }
       std::sort(files->begin(), files->end());
     }
+    std::vector<std::string> errors;
     for (const auto& file : *files) {
-      const io::Suite suite = io::LoadSuite(DataFile(file));
+      const io::Suite suite = io::LoadSuite(DataFile(file), *all_errors ? &errors : nullptr);
       io::PrintWarnings(suite);
       std::printf("%s (%s): %zu routes%s%s\n", suite.name.c_str(), suite.file.c_str(), suite.routes.size(),
                   suite.description.empty() ? "" : " - ", suite.description.c_str());
@@ -86,7 +90,8 @@ Verb AddSuites(CLI::App& app) {
         }
       }
     }
-    return 0;
+    for (const std::string& e : errors) std::fprintf(stderr, "roadschool: %s\n", e.c_str());
+    return errors.empty() ? 0 : 2;
   };
   return v;
 }

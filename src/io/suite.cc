@@ -376,7 +376,61 @@ const sim::RouteSpec* Suite::FindRoute(const std::string& id) const {
 
 namespace {
 
-Suite ParseSuite(const std::string& path) {
+// one route of the suite, checked and built once; throws InputError naming its file and line
+sim::RouteSpec ParseRoute(const Ctx& ctx, const YAML::Node& root, const YAML::Node& rn, const sim::RouteSpec& defaults,
+                          const std::string& suite_dir, std::set<std::string>* ids_seen, std::set<std::string>* warned,
+                          Suite* out) {
+  Suite& suite = *out;
+  std::set<std::string>& ids = *ids_seen;
+  ctx.CheckKeys(rn, "route", {"id", "map", "start", "end", "waypoints", "traffic", "pedestrians",
+                              "seed", "condition", "time_limit", "events", "teacher_style", "signals"});
+  sim::RouteSpec r = defaults;
+  r.source = ctx.At(rn);
+  if (!rn["id"]) ctx.Fail(rn, "route: missing key 'id'");
+  r.id = ctx.Str(rn["id"], "id");
+  CheckRouteId(ctx, rn["id"], r.id);
+  if (!ids.insert(r.id).second) ctx.Fail(rn["id"], "id: route id '" + r.id + "' is used twice");
+  r.source = ctx.At(rn) + ": route " + r.id;
+  for (const auto& kv : rn) ParseSetting(ctx, kv.first.as<std::string>(), kv.second, &r);
+  if (!rn["start"] || !rn["end"]) ctx.Fail(rn, "route " + r.id + ": needs start and end");
+  r.start = ParsePlace(ctx, rn["start"], "start");
+  r.end = ParsePlace(ctx, rn["end"], "end");
+  if (rn["waypoints"]) {
+    if (!rn["waypoints"].IsSequence()) ctx.Fail(rn["waypoints"], "waypoints: expected a list");
+    for (const auto& w : rn["waypoints"]) r.waypoints.push_back(ParsePlace(ctx, w, "waypoints[]"));
+  }
+  if (rn["events"]) {
+    if (!rn["events"].IsSequence()) ctx.Fail(rn["events"], "events: expected a list of events");
+    for (size_t k = 0; k < rn["events"].size(); ++k) {
+      r.events.push_back(ParseEvent(ctx, rn["events"][k], "events[" + std::to_string(k) + "]"));
+    }
+  }
+  if (r.map.empty()) ctx.Fail(rn, "route " + r.id + ": missing key 'map' (here or in defaults)");
+  const YAML::Node map_node = rn["map"] ? rn["map"] : root["defaults"]["map"];
+  r.net_file = ResolveMap(r.map, suite_dir);
+  if (r.net_file.empty()) {
+    std::string known;
+    for (const auto& m : ListMaps()) known += (known.empty() ? "" : ", ") + m;
+    ctx.Fail(map_node, "map: unknown map '" + r.map + "' (built maps: " +
+                           (known.empty() ? "none; run make" : known) + "; or a .net.xml path)");
+  }
+  auto& net = suite.networks[r.net_file];
+  if (!net) net = std::make_shared<const map::RoadNetwork>(map::RoadNetwork::Load(r.net_file));
+  if (r.signals == "as_is" && warned->insert(r.net_file).second) WarnFrozen(ctx, map_node, r.map, *net, &suite);
+  for (const auto& f : r.flows) {
+    if (net->FindEdge(f.from_edge) < 0 || net->FindEdge(f.to_edge) < 0 ||
+        net->FastestCarRoute(net->FindEdge(f.from_edge), net->FindEdge(f.to_edge)).empty()) {
+      // the flows are the route's own or the defaults'
+      ctx.Fail(rn["traffic"] ? rn["traffic"] : root["defaults"]["traffic"], "traffic.flows: no car route from '" + f.from_edge + "' to '" +
+                                  f.to_edge + "' in map '" + r.map + "'");
+    }
+  }
+  // validates edges, positions and reachability
+  CheckBuiltRoute(ctx, rn, r, sim::BuildWorldModel(r, net));
+  return r;
+}
+
+Suite ParseSuite(const std::string& path, std::vector<std::string>* errors) {
   Ctx ctx{path};
   YAML::Node root;
   try {
@@ -409,52 +463,18 @@ Suite ParseSuite(const std::string& path) {
   const std::string suite_dir = fs::path(path).parent_path().string();
   std::set<std::string> ids, warned;
   for (const auto& rn : routes) {
-    ctx.CheckKeys(rn, "route", {"id", "map", "start", "end", "waypoints", "traffic", "pedestrians",
-                                "seed", "condition", "time_limit", "events", "teacher_style", "signals"});
-    sim::RouteSpec r = defaults;
-    r.source = ctx.At(rn);
-    if (!rn["id"]) ctx.Fail(rn, "route: missing key 'id'");
-    r.id = ctx.Str(rn["id"], "id");
-    CheckRouteId(ctx, rn["id"], r.id);
-    if (!ids.insert(r.id).second) ctx.Fail(rn["id"], "id: route id '" + r.id + "' is used twice");
-    r.source = ctx.At(rn) + ": route " + r.id;
-    for (const auto& kv : rn) ParseSetting(ctx, kv.first.as<std::string>(), kv.second, &r);
-    if (!rn["start"] || !rn["end"]) ctx.Fail(rn, "route " + r.id + ": needs start and end");
-    r.start = ParsePlace(ctx, rn["start"], "start");
-    r.end = ParsePlace(ctx, rn["end"], "end");
-    if (rn["waypoints"]) {
-      if (!rn["waypoints"].IsSequence()) ctx.Fail(rn["waypoints"], "waypoints: expected a list");
-      for (const auto& w : rn["waypoints"]) r.waypoints.push_back(ParsePlace(ctx, w, "waypoints[]"));
+    if (!errors) {
+      suite.routes.push_back(ParseRoute(ctx, root, rn, defaults, suite_dir, &ids, &warned, &suite));
+      continue;
     }
-    if (rn["events"]) {
-      if (!rn["events"].IsSequence()) ctx.Fail(rn["events"], "events: expected a list of events");
-      for (size_t k = 0; k < rn["events"].size(); ++k) {
-        r.events.push_back(ParseEvent(ctx, rn["events"][k], "events[" + std::to_string(k) + "]"));
-      }
+    try {
+      suite.routes.push_back(ParseRoute(ctx, root, rn, defaults, suite_dir, &ids, &warned, &suite));
+    } catch (const InputError& e) {
+      errors->push_back(e.what());
+    } catch (const YAML::Exception& e) {
+      errors->push_back(path + ":" + (e.mark.line >= 0 ? std::to_string(e.mark.line + 1) : std::string("?")) +
+                        ": not a valid route (" + Shown(e.msg) + ")");
     }
-    if (r.map.empty()) ctx.Fail(rn, "route " + r.id + ": missing key 'map' (here or in defaults)");
-    const YAML::Node map_node = rn["map"] ? rn["map"] : root["defaults"]["map"];
-    r.net_file = ResolveMap(r.map, suite_dir);
-    if (r.net_file.empty()) {
-      std::string known;
-      for (const auto& m : ListMaps()) known += (known.empty() ? "" : ", ") + m;
-      ctx.Fail(map_node, "map: unknown map '" + r.map + "' (built maps: " +
-                             (known.empty() ? "none; run make" : known) + "; or a .net.xml path)");
-    }
-    auto& net = suite.networks[r.net_file];
-    if (!net) net = std::make_shared<const map::RoadNetwork>(map::RoadNetwork::Load(r.net_file));
-    if (r.signals == "as_is" && warned.insert(r.net_file).second) WarnFrozen(ctx, map_node, r.map, *net, &suite);
-    for (const auto& f : r.flows) {
-      if (net->FindEdge(f.from_edge) < 0 || net->FindEdge(f.to_edge) < 0 ||
-          net->FastestCarRoute(net->FindEdge(f.from_edge), net->FindEdge(f.to_edge)).empty()) {
-        // the flows are the route's own or the defaults'
-        ctx.Fail(rn["traffic"] ? rn["traffic"] : root["defaults"]["traffic"], "traffic.flows: no car route from '" + f.from_edge + "' to '" +
-                                    f.to_edge + "' in map '" + r.map + "'");
-      }
-    }
-    // validates edges, positions and reachability
-    CheckBuiltRoute(ctx, rn, r, sim::BuildWorldModel(r, net));
-    suite.routes.push_back(std::move(r));
   }
   return suite;
 }
@@ -465,9 +485,9 @@ void PrintWarnings(const Suite& suite) {
   for (const std::string& w : suite.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
 }
 
-Suite LoadSuite(const std::string& path) {
+Suite LoadSuite(const std::string& path, std::vector<std::string>* route_errors) {
   try {
-    return ParseSuite(path);
+    return ParseSuite(path, route_errors);
   } catch (const YAML::Exception& e) {
     // anything else yaml-cpp refuses is the file's fault too (ParseSuite names the common cases)
     throw InputError(path + ":" + (e.mark.line >= 0 ? std::to_string(e.mark.line + 1) : std::string("?")) +

@@ -95,9 +95,50 @@ Teacher::Teacher(const sim::WorldModel& model, TeacherConfig config) : model_(mo
     std::sort(foes.begin(), foes.end());
     foes.erase(std::unique(foes.begin(), foes.end()), foes.end());
   }
+  FindFoeApproaches();
   centreline_.reserve(64);
   obstacles_.reserve(8);
   scenario_speeds_.reserve(8);
+}
+
+void Teacher::FindFoeApproaches() {
+  const map::RoadNetwork& net = *model_.net;
+  const auto& lanes = net.lanes();
+  // the car links into each lane: from which lane, and the length through the junction
+  std::vector<std::vector<std::pair<int, double>>> into(lanes.size());
+  for (const map::Connection& c : net.connections()) {
+    if (!lanes[c.from_lane].allows_car || !lanes[c.to_lane].allows_car) continue;
+    double via_m = 0.0;
+    for (int v : c.via) via_m += lanes[v].length_m;
+    into[c.to_lane].push_back({c.from_lane, via_m});
+  }
+  foe_approaches_.assign(foe_lanes_.size(), {});
+  for (size_t i = 0; i < foe_lanes_.size(); ++i) {
+    std::vector<std::pair<int, double>> frontier, found;
+    for (int l : foe_lanes_[i]) {
+      if (net.edges()[lanes[l].edge].function == map::EdgeFunction::kNormal) frontier.push_back({l, 0.0});
+    }
+    // breadth first up the foes' approaches, to config_.foe_approach_m before their lines
+    while (!frontier.empty()) {
+      const auto [lane, ahead_m] = frontier.back();
+      frontier.pop_back();
+      const double start_m = ahead_m + lanes[lane].length_m;  // this lane's start to the foe's line
+      for (const auto& [from, via_m] : into[lane]) {
+        const double end_m = start_m + via_m;
+        if (end_m >= config_.foe_approach_m || std::binary_search(foe_lanes_[i].begin(), foe_lanes_[i].end(), from)) continue;
+        auto seen = std::find_if(found.begin(), found.end(), [&](const auto& p) { return p.first == from; });
+        if (seen != found.end() && seen->second <= end_m) continue;
+        if (seen != found.end()) {
+          seen->second = end_m;
+        } else {
+          found.push_back({from, end_m});
+        }
+        frontier.push_back({from, end_m});
+      }
+    }
+    std::sort(found.begin(), found.end());
+    foe_approaches_[i] = std::move(found);
+  }
 }
 
 double Teacher::Idm(double v, double v0, double gap, double lead_speed, double s0) const {
@@ -196,9 +237,18 @@ bool Teacher::FoesComing(size_t i, const sim::WorldState& s) const {
   const double clear_s = (-v + std::sqrt(v * v + 2.0 * a_max * std::max(clear_m, 0.0))) / a_max;
   const double horizon_s = std::max(config_.yield_horizon_s, clear_s + config_.yield_clear_margin_s);
   const auto& lanes = model_.net->lanes();
+  const auto& approaches = foe_approaches_[i];
   for (const Actor& a : s.actors) {
     if (a.kind != ActorKind::kVehicle || a.lane < 0) continue;
-    if (!std::binary_search(foes.begin(), foes.end(), a.lane)) continue;
+    if (!std::binary_search(foes.begin(), foes.end(), a.lane)) {
+      // a foe further up its approach, timed to its line
+      const auto it = std::lower_bound(approaches.begin(), approaches.end(), std::make_pair(a.lane, -1.0));
+      if (it == approaches.end() || it->first != a.lane || a.speed_mps <= config_.foe_timed_mps) continue;
+      const map::Lane& up = lanes[a.lane];
+      const double to_line = it->second + up.length_m - up.Project(a.pose.Position()) - 0.5 * a.length_m;
+      if (to_line / a.speed_mps < horizon_s) return true;
+      continue;
+    }
     const map::Lane& lane = lanes[a.lane];
     if (model_.net->edges()[lane.edge].function == map::EdgeFunction::kInternal) {
       if (a.speed_mps > config_.moving_mps) return true;  // crossing our link now

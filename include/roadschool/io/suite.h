@@ -35,8 +35,10 @@ struct Suite {
   }
 };
 
-/// Parses and validates a suite (building every route's model once).
-Suite LoadSuite(const std::string& path);
+/// Parses and validates a suite (building every route's model once). With `route_errors`, a route
+/// that fails is left out and its error kept there, and the other routes are still checked (the
+/// suite's own keys still throw).
+Suite LoadSuite(const std::string& path, std::vector<std::string>* route_errors = nullptr);
 /// Prints the suite's warnings on stderr, one "warning: ..." line each.
 void PrintWarnings(const Suite& suite);
 

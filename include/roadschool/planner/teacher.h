@@ -93,6 +93,7 @@ struct TeacherConfig {
   double yield_clear_margin_s = 2.0;    // [s] ... as are those arriving before we clear the junction + this
   double foe_timed_mps = 1.0;           // [m/s] foes slower than this are not timed to the junction
   double foe_pulling_away_m = 6.0;      // [m] a foe moving this near its line is on its way in
+  double foe_approach_m = 80.0;         // [m] foes are watched this far up their approaches, across edges
   double deadlock_s = 12.0;             // [s] waiting at a yield this long: go, carefully
   double junction_box_min_m = 3.0;      // [m] junctions at least this long are keep-clear boxes
 
@@ -224,6 +225,7 @@ class Teacher {
   double ScenarioAccel(const Actor& a) const;
   double SpeedLimitAhead(double ego_s, double v, Reason* reason) const;
   bool FoesComing(size_t junction, const sim::WorldState& s) const;
+  void FindFoeApproaches();  // fills foe_approaches_ from foe_lanes_
   bool GapOnLane(int lane, const sim::WorldState& s) const;
 
   // the steps of Plan, in order
@@ -271,6 +273,9 @@ class Teacher {
   LateralController lateral_;
   LongitudinalController longitudinal_;
   std::vector<std::vector<int>> foe_lanes_;  // per junction entry: lanes whose traffic crosses ours
+  // per junction entry: the lanes upstream of its foe lanes (sorted by lane), each with the distance
+  // from its end to the foe's stop line: on short edges (OpenStreetMap's) a fast foe is still there
+  std::vector<std::vector<std::pair<int, double>>> foe_approaches_;
   std::vector<char> stop_done_;              // per junction entry: full stop made
   std::vector<double> waiting_s_;            // per junction entry: time spent yielding
   double lane_change_wait_s_ = 0.0;          // time held back from a lane change at a standstill
