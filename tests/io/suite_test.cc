@@ -276,6 +276,29 @@ TEST(LoadSuite, EveryShippedSuiteLoads) {
   EXPECT_GE(suites, 4);  // smoke, train, val, test (and bench)
 }
 
+// issue 23: the held-out test to report: >= 60 routes on >= 3 towns outside train, >= 2 of them
+// OpenStreetMap-derived networks shipped with SUMO, events on most routes, held-out conditions
+TEST(LoadSuite, HeldoutTestIsLargeOnUnseenRealTowns) {
+  const Suite train = LoadSuite(roadschool::testing::Source("scenarios/train.yaml"));
+  const Suite held = LoadSuite(roadschool::testing::Source("scenarios/heldout.yaml"));
+  std::set<std::string> train_towns, towns, sumo_towns;
+  for (const auto& r : train.routes) train_towns.insert(r.net_file);
+  size_t with_events = 0;
+  for (const auto& r : held.routes) {
+    EXPECT_EQ(train_towns.count(r.net_file), 0u) << r.id;
+    EXPECT_EQ(r.map.find("A10KW"), std::string::npos) << "kept unseen for a blind check";
+    EXPECT_EQ(r.map.find("bs3d"), std::string::npos) << "kept unseen for a blind check";
+    EXPECT_NE(r.condition, "clear_noon") << r.id;
+    towns.insert(r.net_file);
+    if (r.map.rfind("sumo:", 0) == 0) sumo_towns.insert(r.map);
+    with_events += !r.events.empty();
+  }
+  EXPECT_GE(held.routes.size(), 60u);
+  EXPECT_GE(towns.size(), 3u);
+  EXPECT_GE(sumo_towns.size(), 2u);
+  EXPECT_GT(2 * with_events, held.routes.size());
+}
+
 TEST(LoadSuite, TestTownIsNotInTrain) {
   const Suite train = LoadSuite(roadschool::testing::Source("scenarios/train.yaml"));
   const Suite test = LoadSuite(roadschool::testing::Source("scenarios/test.yaml"));
