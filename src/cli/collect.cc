@@ -16,6 +16,7 @@ namespace {
 struct CollectArgs {
   learn::CollectOptions o;
   std::string conditions, route, video;  // a worker's route and video
+  std::string shard;                     // i/N
   int repetition = 0, parent = 0;        // a worker's repetition, and the collect that runs it
 };
 
@@ -26,6 +27,11 @@ void AddCollectOptions(CLI::App* c, CollectArgs* a) {
   c->add_option("--out", a->o.out, "dataset folder, new or empty, e.g. data/train")->required();
   c->add_flag("--resume", a->o.resume,
               "finish a collect that was stopped: keep its finished episodes, redo the rest (same options)");
+  c->add_option("--shard", a->shard,
+                "collect the slice i/N of the episodes into the folder the other shards write into "
+                "(a cluster's array job); then --merge");
+  c->add_flag("--merge", a->o.merge,
+              "write the manifest of a collect split into shards, once all are done (the shards' options)");
   c->add_option("--max-steps", k.max_steps, "at most this many steps a route (0: to its end)");
   c->add_option("--jobs", a->o.jobs, "worker processes at once (one episode each)")->capture_default_str();
   c->add_option("--repetitions", k.repetitions, "episodes of every route, seed + repetition as eval's")
@@ -60,6 +66,7 @@ void CheckCollectArgs(const CollectArgs& a) {
     throw InputError("collect: --repetition must be in [0, --repetitions)");
   }
   if (!(k.beta >= 0.0 && k.beta <= 1.0)) throw InputError("collect: --beta must be in [0, 1]");
+  if (a.o.merge && !a.shard.empty()) throw InputError("collect: --merge joins all the shards: give it no --shard");
   if (!k.driver.empty() && a.route.empty()) {
     // refused here, before any worker starts: an unknown agent, a missing model, a privileged agent
     const std::unique_ptr<agents::Agent> probe = agents::MakeAgent(k.driver);
@@ -76,6 +83,7 @@ Verb AddCollect(CLI::App& app) {
   AddCollectOptions(v.command, a.get());
   v.run = [a] {
     CheckCollectArgs(*a);
+    ParseShard(a->shard, &a->o.shard_index, &a->o.shard_count);
     a->o.config.conditions = learn::ParseConditions(a->conditions);
     const io::Suite suite = io::LoadSuite(DataFile(a->o.config.suite_file));
     a->o.config.suite_file = suite.file;

@@ -19,6 +19,8 @@ agents::Track ParseTrack(const std::string& t) {
   throw InputError("--track: unknown track '" + t + "' (sensors or privileged)");
 }
 
+}  // namespace
+
 void ParseShard(const std::string& text, int* index, int* count) {
   if (text.empty()) return;
   int i = -1, n = -1;
@@ -29,8 +31,6 @@ void ParseShard(const std::string& text, int* index, int* count) {
   *index = i;
   *count = n;
 }
-
-}  // namespace
 
 Verb AddEval(CLI::App& app) {
   struct Args {

@@ -19,6 +19,9 @@ struct Verb {
 /// Shipped data (suites) resolves from the working folder, then from the source tree.
 std::string DataFile(const std::string& path);
 
+/// --shard i/N into its index and count (eval_verbs.cc); "" leaves them; InputError otherwise.
+void ParseShard(const std::string& text, int* index, int* count);
+
 Verb AddMaps(CLI::App& app);     // maps.cc
 Verb AddSuites(CLI::App& app);   // maps.cc
 Verb AddDrive(CLI::App& app);    // drive.cc

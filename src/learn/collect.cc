@@ -6,9 +6,11 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -341,15 +343,50 @@ struct Episode {
   size_t route;
   int rep;
   std::string name;  // ROUTE_repK
+  size_t index;      // in the whole collect's plan (its shard: index % N)
 };
 
-// the episodes, route by route and repetitions within, as eval plans its runs
-std::vector<Episode> PlanEpisodes(const io::Suite& suite, int repetitions) {
+// the episodes, route by route and repetitions within, as eval plans its runs; of a shard i/N,
+// those whose index % N == i (eval's split)
+std::vector<Episode> PlanEpisodes(const io::Suite& suite, int repetitions, int shard_index = 0, int shard_count = 1) {
   std::vector<Episode> plan;
   for (size_t i = 0; i < suite.routes.size(); ++i) {
-    for (int k = 0; k < repetitions; ++k) plan.push_back({i, k, EpisodeName(suite.routes[i].id, k)});
+    for (int k = 0; k < repetitions; ++k) {
+      const size_t index = i * static_cast<size_t>(repetitions) + static_cast<size_t>(k);
+      if (index % static_cast<size_t>(shard_count) != static_cast<size_t>(shard_index)) continue;
+      plan.push_back({i, k, EpisodeName(suite.routes[i].id, k), index});
+    }
   }
   return plan;
+}
+
+std::string ShardName(int index, int count) { return std::to_string(index) + "/" + std::to_string(count); }
+
+// who speaks in messages: "collect: ", "collect --shard 1/3: ", "collect --merge: "
+std::string Who(const CollectOptions& o) {
+  if (o.merge) return "collect --merge: ";
+  return o.shard_count > 1 ? "collect --shard " + ShardName(o.shard_index, o.shard_count) + ": " : "collect: ";
+}
+
+// the marker of a collect under way: its config, and for a collect split into shards, their count
+std::string MarkerText(const CollectOptions& o) {
+  return o.config.Json() + "\n" + (o.shard_count > 1 ? "shards " + std::to_string(o.shard_count) + "\n" : "");
+}
+
+// the shard count a marker names (1: not split)
+int ShardsOf(const std::string& marker) {
+  const size_t at = marker.find("\nshards ");
+  return at == std::string::npos ? 1 : std::max(1, std::atoi(marker.c_str() + at + 8));
+}
+
+// a marker's config (its first line)
+std::string FirstLine(const std::string& text) { return text.substr(0, text.find('\n')); }
+
+// the lock a collect (or a shard of one) holds on its folder while it runs
+fs::path LockOf(const std::string& out, int shard_index, int shard_count) {
+  if (shard_count <= 1) return fs::path(out) / "collecting.lock";
+  return fs::path(out) / ("collecting.shard-" + std::to_string(shard_index) + "-of-" + std::to_string(shard_count) +
+                          ".lock");
 }
 
 // a worker's note: the manifest's counts of its episode, written before the episode appears
@@ -377,53 +414,99 @@ std::string ReadText(const fs::path& file) {
   return ss.str();
 }
 
-// What is in the dataset folder: refuses anything but a new or empty folder, or (resume) a
-// stopped collect of the same options. True when the dataset is complete already.
+// a file in a folder without a marker that is not a collect's starting (a marker's temporary, a
+// shard's lock): "" when there is none
+std::string ForeignFile(const fs::path& out) {
+  for (const fs::directory_entry& e : fs::directory_iterator(out)) {
+    const std::string f = e.path().filename().string();
+    const bool starting = f.rfind(std::string(kMarker) + ".tmp.", 0) == 0 ||
+                          (f.rfind("collecting.", 0) == 0 && f.size() > 5 && f.substr(f.size() - 5) == ".lock");
+    if (!starting) return f;
+  }
+  return "";
+}
+
+// the marker, made at once or not at all (a temporary linked into place): false when another
+// collect (a shard starting at the same time) made it first
+bool CreateMarker(const fs::path& marker, const std::string& text) {
+  const std::string tmp = marker.string() + ".tmp." + std::to_string(::getpid());
+  std::ofstream(tmp) << text;
+  const bool made = ::link(tmp.c_str(), marker.c_str()) == 0;
+  const int err = errno;
+  fs::remove(tmp);
+  if (!made && err != EEXIST) throw InputError(marker.string() + ": cannot create it (" + std::strerror(err) + ")");
+  return made;
+}
+
+// a collect under way in the folder (its marker `theirs`): refused unless it is this one (with
+// --resume) or, for a shard, a collect of the same options split into as many shards
+void CheckMarker(const CollectOptions& o, const std::string& theirs) {
+  const fs::path marker = fs::path(o.out) / kMarker;
+  const int n = ShardsOf(theirs);
+  if (n == 1 && o.shard_count == 1 && !o.resume) {
+    throw InputError(Who(o) + o.out + ": holds a collect that did not finish (" + kMarker +
+                     "); pass --resume to finish it, or choose another --out");
+  }
+  if (FirstLine(theirs) != o.config.Json()) {
+    throw InputError(Who(o) + marker.string() + ": that collect had other options (" + FirstLine(theirs).substr(0, 400) +
+                     "); " + (n > 1 ? "every shard needs" : "--resume needs") + " the same ones");
+  }
+  if (n == o.shard_count) return;
+  if (n == 1) {
+    throw InputError(Who(o) + o.out + ": holds a collect that was not split into shards (" + kMarker +
+                     "); finish it with collect --resume and no --shard, or choose another --out");
+  }
+  if (o.shard_count == 1) {
+    throw InputError(Who(o) + o.out + ": holds a collect split into " + std::to_string(n) + " shards (" + kMarker +
+                     "): run each with --shard i/" + std::to_string(n) + ", then collect --merge");
+  }
+  throw InputError(Who(o) + o.out + ": holds a collect split into " + std::to_string(n) + " shards (" + kMarker +
+                   "), not " + std::to_string(o.shard_count) + ": every shard of it needs --shard i/" +
+                   std::to_string(n));
+}
+
+// What is in the dataset folder: refuses anything but a new or empty folder, (resume) a stopped
+// collect of the same options, or (a shard) a collect of the same options and shard count under
+// way. True when the dataset is complete already.
 bool PrepareFolder(const CollectOptions& o) {
   const fs::path out(o.out);
   std::error_code ec;
-  if (fs::exists(out, ec) && !fs::is_directory(out, ec)) throw InputError(o.out + ": is a file, not a folder");
-  const bool empty = !fs::exists(out, ec) || fs::is_empty(out, ec);
-  const std::string config = o.config.Json() + "\n";
-  if (empty) {
-    fs::create_directories(out);
-    std::ofstream(out / kMarker) << config;
-    return false;
-  }
+  if (fs::exists(out, ec) && !fs::is_directory(out, ec)) throw InputError(Who(o) + o.out + ": is a file, not a folder");
+  fs::create_directories(out);
   if (fs::exists(out / "manifest.json")) {
-    if (!o.resume) throw InputError(o.out + ": holds a dataset already; choose another --out");
+    if (!o.resume) throw InputError(Who(o) + o.out + ": holds a dataset already; choose another --out");
     if (ReadText(out / "manifest.json").find("\"config\": " + o.config.Json()) == std::string::npos) {
-      throw InputError((out / "manifest.json").string() + ": that dataset had other options (its config); "
+      throw InputError(Who(o) + (out / "manifest.json").string() + ": that dataset had other options (its config); "
                        "--resume needs the same ones");
     }
     return true;
   }
-  if (fs::exists(out / kMarker)) {
-    if (!o.resume) {
-      throw InputError(o.out + ": holds a collect that did not finish (" + kMarker +
-                       "); pass --resume to finish it, or choose another --out");
+  if (!fs::exists(out / kMarker)) {
+    // a folder of someone else's files: nothing in it is touched
+    const std::string foreign = ForeignFile(out);
+    if (!foreign.empty()) {
+      throw InputError(Who(o) + o.out + ": is not empty and not a collect's dataset (it holds '" + foreign +
+                       "'); collect writes only into a new or empty folder: choose another --out");
     }
-    if (ReadText(out / kMarker) != config) {
-      throw InputError((out / kMarker).string() + ": that collect had other options (" +
-                       ReadText(out / kMarker).substr(0, 400) + "); --resume needs the same ones");
-    }
-    return false;
+    if (CreateMarker(out / kMarker, MarkerText(o))) return false;
   }
-  // a folder of someone else's files: nothing in it is touched
-  throw InputError(o.out + ": is not empty and not a collect's dataset (it holds '" +
-                   fs::directory_iterator(out)->path().filename().string() +
-                   "'); collect writes only into a new or empty folder: choose another --out");
+  CheckMarker(o, ReadText(out / kMarker));
+  return false;
 }
 
-// resume: which episodes are finished (an episode file and its note); what a killed worker
-// left (a temporary, a note without its episode) is removed, so the episode is redone
+// resume: which episodes of `plan` are finished (an episode file and its note); what a killed
+// worker of them left (a temporary, a note without its episode) is removed, so the episode is
+// redone (a shard's plan: the temporaries of other shards' episodes, whose workers may be
+// running, are theirs)
 std::vector<bool> FinishedEpisodes(const std::string& out, const std::vector<Episode>& plan) {
   std::vector<std::string> leftovers;
   for (const fs::directory_entry& e : fs::directory_iterator(out)) {
     const std::string f = e.path().filename().string();
-    if (f.find(".h5.tmp.") != std::string::npos || f.find(".done.tmp.") != std::string::npos || f == "manifest.json.tmp") {
-      leftovers.push_back(e.path().string());
-    }
+    const size_t tmp = f.find(".h5.tmp.") != std::string::npos ? f.find(".h5.tmp.") : f.find(".done.tmp.");
+    const bool planned = tmp != std::string::npos && std::any_of(plan.begin(), plan.end(), [&](const Episode& ep) {
+      return ep.name == f.substr(0, tmp);
+    });
+    if (planned || f == "manifest.json.tmp") leftovers.push_back(e.path().string());
   }
   for (const std::string& f : leftovers) fs::remove(f);
   std::vector<bool> finished;
@@ -541,20 +624,62 @@ EpisodeResult WriteManifest(const io::Suite& suite, const CollectOptions& o, con
 
 }  // namespace
 
+namespace {
+
+// a shard's episodes that are finished already without --resume: refused, nothing touched
+void CheckShardStart(const CollectOptions& o, const std::vector<Episode>& plan) {
+  if (o.shard_count <= 1 || o.resume) return;
+  for (const Episode& e : plan) {
+    if (fs::exists(fs::path(o.out) / (e.name + ".h5"))) {
+      throw InputError(Who(o) + o.out + ": holds this shard's " + e.name +
+                       ".h5 already; pass --resume to finish the shard");
+    }
+  }
+}
+
+void PrintDone(const CollectOptions& o, size_t episodes, const EpisodeResult& sum, double seconds) {
+  std::printf("%s%s: %zu episodes, %lld frames", Who(o).c_str(), o.out.c_str(), episodes,
+              static_cast<long long>(sum.frames));
+  if (o.config.noise > 0) std::printf(", %lld perturbed", static_cast<long long>(sum.noise_frames));
+  if (!o.config.driver.empty()) {
+    std::printf(", %lld driven by %s", static_cast<long long>(sum.student_frames), o.config.driver.c_str());
+  }
+  if (o.merge) {
+    std::printf(" (%d shards joined)\n", o.shard_count);
+    return;
+  }
+  std::printf(" (%.1f s, %d worker%s)\n", seconds, o.jobs, o.jobs == 1 ? "" : "s");
+}
+
+}  // namespace
+
 int RunCollect(const io::Suite& suite, const CollectOptions& o) {
+  if (o.merge) return MergeCollectShards(suite, o);
+  if (o.shard_count < 1 || o.shard_index < 0 || o.shard_index >= o.shard_count) {
+    throw InputError("collect: --shard i/N needs 0 <= i < N");
+  }
   if (PrepareFolder(o)) {
-    std::printf("collect: %s: complete already (manifest.json); nothing to resume\n", o.out.c_str());
+    std::printf("%s%s: complete already (manifest.json); nothing to resume\n", Who(o).c_str(), o.out.c_str());
     return 0;
   }
-  const std::vector<Episode> plan = PlanEpisodes(suite, o.config.repetitions);
+  // one process a collect (a shard of one): a second one would write the same episodes
+  const FileLock lock(LockOf(o.out, o.shard_index, o.shard_count).string());
+  if (!lock.held()) {
+    throw InputError(Who(o) + o.out + ": " + (o.shard_count > 1 ? "this shard" : "this collect") +
+                     " is being collected by another process (" + lock.why_not() + "); one job a shard");
+  }
+  const std::vector<Episode> plan = PlanEpisodes(suite, o.config.repetitions, o.shard_index, o.shard_count);
+  CheckShardStart(o, plan);
   const std::vector<bool> finished = FinishedEpisodes(o.out, plan);
   std::vector<Episode> todo;
   for (size_t i = 0; i < plan.size(); ++i) {
     if (!finished[i]) todo.push_back(plan[i]);
   }
   const int reps = o.config.repetitions;
-  std::fprintf(stderr, "collect: %s: %zu routes x %d repetition%s = %zu episodes%s, %d worker%s\n",
-               suite.name.c_str(), suite.routes.size(), reps, reps == 1 ? "" : "s", plan.size(),
+  std::fprintf(stderr, "%s%s: %zu routes x %d repetition%s = %zu episodes%s%s, %d worker%s\n", Who(o).c_str(),
+               suite.name.c_str(), suite.routes.size(), reps, reps == 1 ? "" : "s",
+               suite.routes.size() * static_cast<size_t>(reps),
+               o.shard_count > 1 ? (", " + std::to_string(plan.size()) + " of them in this shard").c_str() : "",
                todo.size() < plan.size() ? (", " + std::to_string(plan.size() - todo.size()) + " done already").c_str()
                                          : "",
                o.jobs, o.jobs == 1 ? "" : "s");
@@ -564,18 +689,78 @@ int RunCollect(const io::Suite& suite, const CollectOptions& o) {
   if (!failed.empty()) {
     for (const std::string& f : failed) std::fprintf(stderr, "collect: failed: %s\n", f.c_str());
     std::fprintf(stderr,
-                 "collect: %s: %zu of %zu episodes failed; the finished ones are kept (no manifest yet): "
+                 "%s%s: %zu of %zu episodes failed; the finished ones are kept (no manifest yet): "
                  "run the same command with --resume to collect the rest\n",
-                 o.out.c_str(), failed.size(), plan.size());
+                 Who(o).c_str(), o.out.c_str(), failed.size(), plan.size());
     return 1;
   }
-  const EpisodeResult sum = WriteManifest(suite, o, plan);
-  std::printf("collect: %s: %zu episodes, %lld frames", o.out.c_str(), plan.size(), static_cast<long long>(sum.frames));
-  if (o.config.noise > 0) std::printf(", %lld perturbed", static_cast<long long>(sum.noise_frames));
-  if (!o.config.driver.empty()) {
-    std::printf(", %lld driven by %s", static_cast<long long>(sum.student_frames), o.config.driver.c_str());
+  if (o.shard_count > 1) {
+    // the manifest is the merge's, once every shard is done
+    EpisodeResult sum;
+    for (const Episode& e : plan) sum.frames += ReadNote(NoteOf(o.out, e.name)).frames;
+    PrintDone(o, plan.size(), sum, clock.Seconds());
+    std::printf("%sonce all %d shards are done: the same command with --merge instead of --shard\n", Who(o).c_str(),
+                o.shard_count);
+    return 0;
   }
-  std::printf(" (%.1f s, %d worker%s)\n", clock.Seconds(), o.jobs, o.jobs == 1 ? "" : "s");
+  const EpisodeResult sum = WriteManifest(suite, o, plan);
+  PrintDone(o, plan.size(), sum, clock.Seconds());
+  return 0;
+}
+
+int MergeCollectShards(const io::Suite& suite, const CollectOptions& o) {
+  const fs::path out(o.out), marker = out / kMarker;
+  if (!fs::exists(marker)) {
+    if (fs::exists(out / "manifest.json") &&
+        ReadText(out / "manifest.json").find("\"config\": " + o.config.Json()) != std::string::npos) {
+      std::printf("%s%s: complete already (manifest.json); nothing to merge\n", Who(o).c_str(), o.out.c_str());
+      return 0;
+    }
+    throw InputError(Who(o) + o.out + ": no collect split into shards is under way here (no " + kMarker +
+                     "); --merge joins the shards of collect --shard i/N, with their options");
+  }
+  const std::string theirs = ReadText(marker);
+  const int n = ShardsOf(theirs);
+  if (n == 1) {
+    throw InputError(Who(o) + o.out + ": holds a collect that was not split into shards (" + kMarker +
+                     "); finish it with collect --resume");
+  }
+  if (FirstLine(theirs) != o.config.Json()) {
+    throw InputError(Who(o) + marker.string() + ": the shards had other options (" + FirstLine(theirs).substr(0, 400) +
+                     "); --merge needs the same ones");
+  }
+  // no shard may be running: each one's lock, held while the manifest is written
+  std::vector<std::unique_ptr<FileLock>> locks;
+  for (int s = 0; s < n; ++s) {
+    locks.push_back(std::make_unique<FileLock>(LockOf(o.out, s, n).string()));
+    if (!locks.back()->held()) {
+      throw InputError(Who(o) + o.out + ": shard " + ShardName(s, n) + " is still being collected (" +
+                       locks.back()->why_not() + "); merge once every shard has ended");
+    }
+  }
+  const std::vector<Episode> plan = PlanEpisodes(suite, o.config.repetitions);
+  const std::vector<bool> finished = FinishedEpisodes(o.out, plan);
+  std::vector<bool> shard_missing(static_cast<size_t>(n), false);
+  size_t missing = 0;
+  std::string example;
+  for (size_t i = 0; i < plan.size(); ++i) {
+    if (finished[i]) continue;
+    shard_missing[plan[i].index % static_cast<size_t>(n)] = true;
+    if (missing++ == 0) example = plan[i].name + ".h5";
+  }
+  if (missing > 0) {
+    std::string shards;
+    for (int s = 0; s < n; ++s) {
+      if (shard_missing[static_cast<size_t>(s)]) shards += (shards.empty() ? "" : ", ") + ShardName(s, n);
+    }
+    throw InputError(Who(o) + o.out + ": shard" + (shards.find(',') == std::string::npos ? " " : "s ") + shards +
+                     " not finished (" + std::to_string(missing) + " of " + std::to_string(plan.size()) +
+                     " episodes missing, e.g. " + example + "): run them with --resume, then merge; nothing written");
+  }
+  CollectOptions joined = o;
+  joined.shard_count = n;
+  const EpisodeResult sum = WriteManifest(suite, joined, plan);
+  PrintDone(joined, plan.size(), sum, 0.0);
   return 0;
 }
 

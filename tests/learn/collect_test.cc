@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include <string>
 #include <thread>
 
+#include "roadschool/core/process.h"
 #include "roadschool/io/video.h"
 #include "roadschool/learn/dataset.h"
 #include "test_util.h"
@@ -140,6 +142,81 @@ TEST(Collect, ResumeAfterAKillGivesTheUninterruptedDataset) {
   const auto other = RunCli(Collect(killed) + " --resume");
   EXPECT_EQ(other.code, 2) << other.out;
   EXPECT_NE(other.out.find("other options"), std::string::npos) << other.out;
+}
+
+std::vector<std::string> Names(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// issue 28: collect --shard i/N, the shards writing into one folder at once (as an array job's),
+// then --merge: the dataset one collect writes, byte for byte; a wrong N, a shard that another
+// process is collecting, a merge with a shard missing: one line naming the shard, exit 2
+TEST(Collect, ShardsIntoOneFolderMergeIntoTheOneProcessDataset) {
+  const ScratchDir scratch("collect_shards");
+  const fs::path clean = scratch / "clean", data = scratch / "data";
+  const auto collect = [](const fs::path& out) {
+    return "collect --suite " + Source("scenarios/smoke.yaml") + " --max-steps 20 --out " + out.string();
+  };
+  ASSERT_EQ(RunCli(collect(clean)).code, 0);
+  // shards 0 and 2 at once, started together into a folder that does not exist yet
+  const std::string both = "(" + std::string(ROADSCHOOL_BINARY) + " " + collect(data) + " --shard 0/3 & " +
+                           ROADSCHOOL_BINARY + " " + collect(data) + " --shard 2/3; wait) >" +
+                           (scratch / "log").string() + " 2>&1";
+  ASSERT_EQ(std::system(both.c_str()), 0) << Bytes(scratch / "log");
+  ASSERT_TRUE(fs::exists(data / "grid_left_rep0.h5")) << Bytes(scratch / "log");
+  ASSERT_TRUE(fs::exists(data / "highway_merge_rep0.h5")) << Bytes(scratch / "log");
+  EXPECT_FALSE(fs::exists(data / "manifest.json")) << "the manifest waits for the merge";
+  const std::vector<std::string> before = Names(data);
+  // the merge refuses while a shard is missing, and writes nothing
+  const auto early = RunCli(collect(data) + " --merge");
+  EXPECT_EQ(early.code, 2) << early.out;
+  EXPECT_EQ(early.out.find('\n'), early.out.size() - 1) << "one line: " << early.out;
+  EXPECT_NE(early.out.find("shard 1/3 not finished"), std::string::npos) << early.out;
+  EXPECT_EQ(Names(data), before);
+  // another N than the shards under way, an index out of range: refused, nothing touched
+  const auto other_n = RunCli(collect(data) + " --shard 1/4");
+  EXPECT_EQ(other_n.code, 2) << other_n.out;
+  EXPECT_NE(other_n.out.find("collect --shard 1/4: "), std::string::npos) << other_n.out;
+  EXPECT_NE(other_n.out.find("split into 3 shards"), std::string::npos) << other_n.out;
+  const auto out_of_range = RunCli(collect(data) + " --shard 3/3");
+  EXPECT_EQ(out_of_range.code, 2) << out_of_range.out;
+  EXPECT_NE(out_of_range.out.find("'3/3'"), std::string::npos) << out_of_range.out;
+  // a shard that another process is collecting (it holds the shard's lock): refused
+  {
+    const FileLock other((data / "collecting.shard-1-of-3.lock").string());
+    ASSERT_TRUE(other.held());
+    const auto twice = RunCli(collect(data) + " --shard 1/3");
+    EXPECT_EQ(twice.code, 2) << twice.out;
+    EXPECT_EQ(twice.out.find('\n'), twice.out.size() - 1) << "one line: " << twice.out;
+    EXPECT_NE(twice.out.find("collect --shard 1/3: "), std::string::npos) << twice.out;
+    EXPECT_NE(twice.out.find("another process"), std::string::npos) << twice.out;
+    const auto merging = RunCli(collect(data) + " --merge");
+    EXPECT_EQ(merging.code, 2) << merging.out;
+    EXPECT_NE(merging.out.find("shard 1/3 is still being collected"), std::string::npos) << merging.out;
+  }
+  EXPECT_EQ(Names(data), before);
+  // a finished shard again, without --resume: refused; with it, nothing to do
+  const auto again = RunCli(collect(data) + " --shard 0/3");
+  EXPECT_EQ(again.code, 2) << again.out;
+  EXPECT_NE(again.out.find("--resume"), std::string::npos) << again.out;
+  EXPECT_EQ(RunCli(collect(data) + " --shard 0/3 --resume").code, 0);
+  // the last shard, then the merge: the one-process dataset, and nothing else left in the folder
+  ASSERT_EQ(RunCli(collect(data) + " --shard 1/3").code, 0);
+  const auto other_options = RunCli(collect(data) + " --merge --noise 0.5");
+  EXPECT_EQ(other_options.code, 2) << other_options.out;
+  EXPECT_NE(other_options.out.find("other options"), std::string::npos) << other_options.out;
+  const auto merged = RunCli(collect(data) + " --merge");
+  ASSERT_EQ(merged.code, 0) << merged.out;
+  ASSERT_EQ(Names(data), Names(clean));
+  for (const std::string& n : Names(clean)) EXPECT_TRUE(Bytes(data / n) == Bytes(clean / n)) << n << " differs";
+  // a merge run again (a requeued merge job) changes nothing
+  const auto twice = RunCli(collect(data) + " --merge");
+  EXPECT_EQ(twice.code, 0) << twice.out;
+  EXPECT_NE(twice.out.find("complete already"), std::string::npos) << twice.out;
+  EXPECT_EQ(Bytes(data / "manifest.json"), Bytes(clean / "manifest.json"));
 }
 
 // a worker that dies is a failed episode, reported, not a user error; the others run to their end

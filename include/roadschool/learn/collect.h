@@ -183,13 +183,26 @@ struct CollectOptions {
   bool resume = false;     // finish a stopped collect in `out`: skip its finished episodes
   std::string videos_dir;  // a video of every episode here ("": none)
   std::string exe;         // this program (workers run `exe collect ... --route R --repetition K`)
+  /// A shard of a collect split over several jobs (a cluster's array job): the episodes whose
+  /// index (route x repetitions + repetition, eval's) % shard_count == shard_index, written into
+  /// the one folder the other shards write into; the manifest waits for `merge`.
+  int shard_index = 0, shard_count = 1;
+  bool merge = false;  // write the manifest of a collect whose shards are all done
 };
 
-/// Collects every route x repetition of the suite into `options.out`, one worker process an
-/// episode, then writes the manifest. Refuses (InputError) a folder that is not new, empty, or
-/// (with resume) a stopped collect of the same options. Returns the exit code: 0, or 1 when an
-/// episode's worker failed (the others are kept; --resume collects the rest).
+/// Collects every route x repetition of the suite (of a shard: its episodes) into
+/// `options.out`, one worker process an episode, then writes the manifest (of a shard: not, the
+/// merge does). Refuses (InputError) a folder that is not new, empty, (with resume) a stopped
+/// collect of the same options, or (a shard) a collect of the same options split into as many
+/// shards; and a collect or shard that another process is running (a lock in the folder).
+/// Returns the exit code: 0, or 1 when an episode's worker failed (the others are kept; --resume
+/// collects the rest). With options.merge: MergeCollectShards.
 int RunCollect(const io::Suite& suite, const CollectOptions& options);
+
+/// The manifest of a collect split into shards, once every shard has finished: refuses
+/// (InputError, nothing written) other options than the shards', a shard still running, and a
+/// shard with episodes missing (named). A merged dataset is the one a single collect writes.
+int MergeCollectShards(const io::Suite& suite, const CollectOptions& options);
 
 /// A worker's episode: collects it, then writes DIR/EPISODE.done (the manifest's counts) and
 /// moves the episode into place, unless `parent` (> 0) is no longer this process's parent.
