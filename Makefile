@@ -3,10 +3,11 @@
 #   make test   installs what is missing, builds, runs every test
 #   make fuzz   fuzzes the suite loader, run-log reader and results reader (FUZZ_SECONDS each, default 600)
 #   make fuzz-libfuzzer   the same under libFuzzer with sanitizers (clang)
+#   make cluster-test   the Slurm recipes under a single-node Slurm started for it (root; docs/cluster.md)
 BUILD ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: all deps build demo test fuzz fuzz-libfuzzer bench clean
+.PHONY: all deps build demo test cluster-test fuzz fuzz-libfuzzer bench clean
 
 all: build
 
@@ -25,6 +26,10 @@ PINNED_KERNELS = OPENBLAS_CORETYPE=Haswell ONEDNN_MAX_CPU_ISA=AVX2 DNNL_MAX_CPU_
 
 test: build
 	cd $(BUILD) && env $(PINNED_KERNELS) ctest --output-on-failure -j $(JOBS)
+
+# the cluster test alone (make test runs it too), with its progress and figures
+cluster-test: build
+	env $(PINNED_KERNELS) tests/cluster/slurm_test.sh $(BUILD)/roadschool .
 
 # the mutation loop of tests/fuzz/fuzz_test.cc, for FUZZ_SECONDS per target, at the lowest priority;
 # inputs are kept in $(BUILD)/fuzz/<target>/ (the last one read is the one that failed, if any)

@@ -42,3 +42,8 @@ roadschool_test(render_test render/render_test.cc render/geometry_test.cc render
                 LIBS ${WITH_GL} roadschool_render roadschool_media)
 # the worker pool: links the core module alone
 roadschool_test(process_test core/process_test.cc LIBS roadschool_core)
+# the Slurm recipes (scripts/slurm) under a real single-node Slurm that the test starts and stops
+# (docs/cluster.md); skipped, with the reason, where it cannot start one (not root, no packages)
+add_test(NAME cluster_slurm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_test.sh $<TARGET_FILE:roadschool>
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(cluster_slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 420 LABELS cluster)
