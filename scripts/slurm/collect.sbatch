@@ -7,8 +7,8 @@
 #   sbatch --array=0-7 scripts/slurm/collect.sbatch 8 scenarios/train.yaml data/train [collect options]
 #
 # scripts/slurm/submit-collect submits it and the merge (collect --merge) after it.
-# Resources: one CPU a task (one episode at a time; --cpus-per-task=K runs K), a shard's peak
-# memory measured at about 0.5 GB (docs/cluster.md).
+# Resources: one CPU a task (one episode at a time; --cpus-per-task=K runs K workers). Memory: a
+# collect worker peaked at 210 MB on a full smoke episode (docs/cluster.md); 1G leaves room.
 #SBATCH --job-name=roadschool-collect
 #SBATCH --cpus-per-task=1
 #SBATCH --mem=1G

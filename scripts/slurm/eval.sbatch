@@ -6,8 +6,9 @@
 #   sbatch --array=0-15 scripts/slurm/eval.sbatch 16 scenarios/test.yaml idle results/test [eval options]
 #
 # scripts/slurm/submit-eval submits it and the merge after it (docs/cluster.md).
-# Resources: one CPU a task (one route at a time; --cpus-per-task=K runs K), a shard's peak
-# memory measured at about 0.5 GB (docs/cluster.md); time: a route takes 5-60 s on one core.
+# Resources: one CPU a task (one route at a time; --cpus-per-task=K runs K workers). Memory: a
+# shard (eval and its worker) peaked at 290 MB on the smoke suite, a worker at 160 MB
+# (docs/cluster.md); 1G leaves room for bigger towns. Time: set --time to your shard of the suite.
 #SBATCH --job-name=roadschool-eval
 #SBATCH --cpus-per-task=1
 #SBATCH --mem=1G

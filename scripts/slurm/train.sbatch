@@ -4,11 +4,12 @@
 #
 #   sbatch scripts/slurm/train.sbatch --method bc --data data/train --out models/bc.pt
 #
-# Resources: 2 CPUs (libtorch threads), memory: the dataset is read into memory (about 55 kB a
-# frame: 1 GB for 18 000 frames) plus about 1 GB.
+# Resources: 2 CPUs (libtorch threads; --cpus-per-task=K gives K). Memory: training reads the
+# dataset into memory, about 111 KB a frame at full resolution (8.8 GB for 79,333 frames); the
+# shipped students peaked at 11.5-18.5 GB (docs/students.md): scale --mem to your data.
 #SBATCH --job-name=roadschool-train
 #SBATCH --cpus-per-task=2
-#SBATCH --mem=4G
+#SBATCH --mem=20G
 #SBATCH --time=12:00:00
 #SBATCH --open-mode=append
 #SBATCH --output=slurm-%x-%j.out

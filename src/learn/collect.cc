@@ -697,7 +697,10 @@ int RunCollect(const io::Suite& suite, const CollectOptions& o) {
   if (o.shard_count > 1) {
     // the manifest is the merge's, once every shard is done
     EpisodeResult sum;
-    for (const Episode& e : plan) sum.frames += ReadNote(NoteOf(o.out, e.name)).frames;
+    for (const Episode& e : plan) {
+      const EpisodeResult r = ReadNote(NoteOf(o.out, e.name));
+      sum.frames += r.frames, sum.noise_frames += r.noise_frames, sum.student_frames += r.student_frames;
+    }
     PrintDone(o, plan.size(), sum, clock.Seconds());
     std::printf("%sonce all %d shards are done: the same command with --merge instead of --shard\n", Who(o).c_str(),
                 o.shard_count);
@@ -729,24 +732,28 @@ int MergeCollectShards(const io::Suite& suite, const CollectOptions& o) {
     throw InputError(Who(o) + marker.string() + ": the shards had other options (" + FirstLine(theirs).substr(0, 400) +
                      "); --merge needs the same ones");
   }
-  // no shard may be running: each one's lock, held while the manifest is written
-  std::vector<std::unique_ptr<FileLock>> locks;
+  // no shard may be running (its lock is held); one lock at a time (N may pass the open files' limit)
   for (int s = 0; s < n; ++s) {
-    locks.push_back(std::make_unique<FileLock>(LockOf(o.out, s, n).string()));
-    if (!locks.back()->held()) {
+    const FileLock lock(LockOf(o.out, s, n).string());
+    if (!lock.held()) {
       throw InputError(Who(o) + o.out + ": shard " + ShardName(s, n) + " is still being collected (" +
-                       locks.back()->why_not() + "); merge once every shard has ended");
+                       lock.why_not() + "); merge once every shard has ended");
     }
   }
+  // every episode with its note, looked at without touching anything
   const std::vector<Episode> plan = PlanEpisodes(suite, o.config.repetitions);
-  const std::vector<bool> finished = FinishedEpisodes(o.out, plan);
   std::vector<bool> shard_missing(static_cast<size_t>(n), false);
   size_t missing = 0;
   std::string example;
-  for (size_t i = 0; i < plan.size(); ++i) {
-    if (finished[i]) continue;
-    shard_missing[plan[i].index % static_cast<size_t>(n)] = true;
-    if (missing++ == 0) example = plan[i].name + ".h5";
+  for (const Episode& e : plan) {
+    const bool has_file = fs::exists(out / (e.name + ".h5")), has_note = fs::exists(NoteOf(o.out, e.name));
+    if (has_file && !has_note) {
+      throw InputError(Who(o) + (out / (e.name + ".h5")).string() + ": an episode without its note (" + e.name +
+                       ".done), not written by these shards; move it away and run its shard again");
+    }
+    if (has_file) continue;
+    shard_missing[e.index % static_cast<size_t>(n)] = true;
+    if (missing++ == 0) example = e.name + ".h5";
   }
   if (missing > 0) {
     std::string shards;
@@ -757,6 +764,7 @@ int MergeCollectShards(const io::Suite& suite, const CollectOptions& o) {
                      " not finished (" + std::to_string(missing) + " of " + std::to_string(plan.size()) +
                      " episodes missing, e.g. " + example + "): run them with --resume, then merge; nothing written");
   }
+  FinishedEpisodes(o.out, plan);  // what killed workers left goes
   CollectOptions joined = o;
   joined.shard_count = n;
   const EpisodeResult sum = WriteManifest(suite, joined, plan);
