@@ -10,11 +10,12 @@
 # the reason.
 #
 #   tests/cluster/slurm_test.sh ROADSCHOOL_BINARY SOURCE_DIR     (make cluster-test)
-#   SLURM_TEST_CPUS=1 ...: the node's CPUs (default 2)
+#   SLURM_TEST_CPUS=1 ...: the node's CPUs (default 2); SLURM_TEST_DAGGER=1 ...: also submit-dagger
+#   (one tiny round)
 set -euo pipefail
 
 if (($# < 2)); then
-  sed -n '2,14p' "$0" >&2
+  sed -n '2,16p' "$0" >&2
   exit 2
 fi
 bin=$(realpath "$1")
@@ -151,4 +152,22 @@ for f in "$work"/one/data/*; do
   cmp "$f" "$work/data/smoke/$(basename "$f")" >&2 || fail "$(basename "$f") differs from the one-process collect's"
 done
 echo "slurm_test: collect array: 3 episodes (3 shards) merged in $collect_s s on $cpus CPUs: the one-process dataset, byte for byte" >&2
+
+# ---- DAgger (SLURM_TEST_DAGGER=1; about 40 s more): round 0 by BC on that dataset, one round of 2
+# collect shards driven by it, the manifest, the retraining on both datasets ----
+if [[ ${SLURM_TEST_DAGGER:-0} == 1 ]]; then
+  t=$(now)
+  last=$(SBATCH_MEM_PER_NODE=1G "$src/scripts/slurm/submit-dagger" "$work/data/smoke" "$work/models/dagger.pt" 2 1 \
+    --suite "$suite" --max-steps 20 --epochs 1 --batch 16) || fail "submit-dagger"
+  wait_job "$last" "the DAgger round's training"
+  [[ -f $work/models/dagger.pt && -f $work/models/dagger_rounds/round0.pt ]] || fail "no DAgger students"
+  "$python" - "$work/models/dagger_rounds/round1/manifest.json" <<'EOF2' || fail "round 1's data"
+import json, sys
+m = json.load(open(sys.argv[1]))
+assert m["episodes_count"] == 3 and m["student_frames"] > 0, m
+assert m["config"]["driver"].endswith("round0.pt") and m["config"]["beta"] == 0.5, m["config"]
+EOF2
+  grep -q "6 episodes" "$work"/slurm-roadschool-train-"$last".out || fail "the retraining did not see both datasets"
+  echo "slurm_test: DAgger: round 0, 1 round of 2 collect shards, its retraining on 6 episodes in $(elapsed "$t") s" >&2
+fi
 echo "slurm_test: passed in $((SECONDS - start)) s" >&2
