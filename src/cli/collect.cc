@@ -66,7 +66,8 @@ void CheckCollectArgs(const CollectArgs& a) {
     throw InputError("collect: --repetition must be in [0, --repetitions)");
   }
   if (!(k.beta >= 0.0 && k.beta <= 1.0)) throw InputError("collect: --beta must be in [0, 1]");
-  if (a.o.merge && !a.shard.empty()) throw InputError("collect: --merge joins all the shards: give it no --shard");
+  if (a.o.merge && !a.shard.empty())
+    throw InputError("collect: --merge joins all the shards: give it no --shard");
   if (!k.driver.empty() && a.route.empty()) {
     // refused here, before any worker starts: an unknown agent, a missing model, a privileged agent
     const std::unique_ptr<agents::Agent> probe = agents::MakeAgent(k.driver);

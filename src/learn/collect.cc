@@ -348,7 +348,8 @@ struct Episode {
 
 // the episodes, route by route and repetitions within, as eval plans its runs; of a shard i/N,
 // those whose index % N == i (eval's split)
-std::vector<Episode> PlanEpisodes(const io::Suite& suite, int repetitions, int shard_index = 0, int shard_count = 1) {
+std::vector<Episode> PlanEpisodes(const io::Suite& suite, int repetitions, int shard_index = 0,
+                                  int shard_count = 1) {
   std::vector<Episode> plan;
   for (size_t i = 0; i < suite.routes.size(); ++i) {
     for (int k = 0; k < repetitions; ++k) {
@@ -365,7 +366,8 @@ std::string ShardName(int index, int count) { return std::to_string(index) + "/"
 // who speaks in messages: "collect: ", "collect --shard 1/3: ", "collect --merge: "
 std::string Who(const CollectOptions& o) {
   if (o.merge) return "collect --merge: ";
-  return o.shard_count > 1 ? "collect --shard " + ShardName(o.shard_index, o.shard_count) + ": " : "collect: ";
+  return o.shard_count > 1 ? "collect --shard " + ShardName(o.shard_index, o.shard_count) + ": "
+                           : "collect: ";
 }
 
 // the marker of a collect under way: its config, and for a collect split into shards, their count
@@ -385,8 +387,8 @@ std::string FirstLine(const std::string& text) { return text.substr(0, text.find
 // the lock a collect (or a shard of one) holds on its folder while it runs
 fs::path LockOf(const std::string& out, int shard_index, int shard_count) {
   if (shard_count <= 1) return fs::path(out) / "collecting.lock";
-  return fs::path(out) / ("collecting.shard-" + std::to_string(shard_index) + "-of-" + std::to_string(shard_count) +
-                          ".lock");
+  return fs::path(out) /
+         ("collecting.shard-" + std::to_string(shard_index) + "-of-" + std::to_string(shard_count) + ".lock");
 }
 
 // a worker's note: the manifest's counts of its episode, written before the episode appears
@@ -419,8 +421,9 @@ std::string ReadText(const fs::path& file) {
 std::string ForeignFile(const fs::path& out) {
   for (const fs::directory_entry& e : fs::directory_iterator(out)) {
     const std::string f = e.path().filename().string();
-    const bool starting = f.rfind(std::string(kMarker) + ".tmp.", 0) == 0 ||
-                          (f.rfind("collecting.", 0) == 0 && f.size() > 5 && f.substr(f.size() - 5) == ".lock");
+    const bool starting =
+        f.rfind(std::string(kMarker) + ".tmp.", 0) == 0 ||
+        (f.rfind("collecting.", 0) == 0 && f.size() > 5 && f.substr(f.size() - 5) == ".lock");
     if (!starting) return f;
   }
   return "";
@@ -434,7 +437,8 @@ bool CreateMarker(const fs::path& marker, const std::string& text) {
   const bool made = ::link(tmp.c_str(), marker.c_str()) == 0;
   const int err = errno;
   fs::remove(tmp);
-  if (!made && err != EEXIST) throw InputError(marker.string() + ": cannot create it (" + std::strerror(err) + ")");
+  if (!made && err != EEXIST)
+    throw InputError(marker.string() + ": cannot create it (" + std::strerror(err) + ")");
   return made;
 }
 
@@ -448,8 +452,9 @@ void CheckMarker(const CollectOptions& o, const std::string& theirs) {
                      "); pass --resume to finish it, or choose another --out");
   }
   if (FirstLine(theirs) != o.config.Json()) {
-    throw InputError(Who(o) + marker.string() + ": that collect had other options (" + FirstLine(theirs).substr(0, 400) +
-                     "); " + (n > 1 ? "every shard needs" : "--resume needs") + " the same ones");
+    throw InputError(Who(o) + marker.string() + ": that collect had other options (" +
+                     FirstLine(theirs).substr(0, 400) + "); " +
+                     (n > 1 ? "every shard needs" : "--resume needs") + " the same ones");
   }
   if (n == o.shard_count) return;
   if (n == 1) {
@@ -457,12 +462,12 @@ void CheckMarker(const CollectOptions& o, const std::string& theirs) {
                      "); finish it with collect --resume and no --shard, or choose another --out");
   }
   if (o.shard_count == 1) {
-    throw InputError(Who(o) + o.out + ": holds a collect split into " + std::to_string(n) + " shards (" + kMarker +
-                     "): run each with --shard i/" + std::to_string(n) + ", then collect --merge");
+    throw InputError(Who(o) + o.out + ": holds a collect split into " + std::to_string(n) + " shards (" +
+                     kMarker + "): run each with --shard i/" + std::to_string(n) + ", then collect --merge");
   }
-  throw InputError(Who(o) + o.out + ": holds a collect split into " + std::to_string(n) + " shards (" + kMarker +
-                   "), not " + std::to_string(o.shard_count) + ": every shard of it needs --shard i/" +
-                   std::to_string(n));
+  throw InputError(Who(o) + o.out + ": holds a collect split into " + std::to_string(n) + " shards (" +
+                   kMarker + "), not " + std::to_string(o.shard_count) +
+                   ": every shard of it needs --shard i/" + std::to_string(n));
 }
 
 // What is in the dataset folder: refuses anything but a new or empty folder, (resume) a stopped
@@ -471,12 +476,14 @@ void CheckMarker(const CollectOptions& o, const std::string& theirs) {
 bool PrepareFolder(const CollectOptions& o) {
   const fs::path out(o.out);
   std::error_code ec;
-  if (fs::exists(out, ec) && !fs::is_directory(out, ec)) throw InputError(Who(o) + o.out + ": is a file, not a folder");
+  if (fs::exists(out, ec) && !fs::is_directory(out, ec))
+    throw InputError(Who(o) + o.out + ": is a file, not a folder");
   fs::create_directories(out);
   if (fs::exists(out / "manifest.json")) {
     if (!o.resume) throw InputError(Who(o) + o.out + ": holds a dataset already; choose another --out");
     if (ReadText(out / "manifest.json").find("\"config\": " + o.config.Json()) == std::string::npos) {
-      throw InputError(Who(o) + (out / "manifest.json").string() + ": that dataset had other options (its config); "
+      throw InputError(Who(o) + (out / "manifest.json").string() +
+                       ": that dataset had other options (its config); "
                        "--resume needs the same ones");
     }
     return true;
@@ -503,9 +510,9 @@ std::vector<bool> FinishedEpisodes(const std::string& out, const std::vector<Epi
   for (const fs::directory_entry& e : fs::directory_iterator(out)) {
     const std::string f = e.path().filename().string();
     const size_t tmp = f.find(".h5.tmp.") != std::string::npos ? f.find(".h5.tmp.") : f.find(".done.tmp.");
-    const bool planned = tmp != std::string::npos && std::any_of(plan.begin(), plan.end(), [&](const Episode& ep) {
-      return ep.name == f.substr(0, tmp);
-    });
+    const bool planned =
+        tmp != std::string::npos &&
+        std::any_of(plan.begin(), plan.end(), [&](const Episode& ep) { return ep.name == f.substr(0, tmp); });
     if (planned || f == "manifest.json.tmp") leftovers.push_back(e.path().string());
   }
   for (const std::string& f : leftovers) fs::remove(f);
@@ -676,13 +683,14 @@ int RunCollect(const io::Suite& suite, const CollectOptions& o) {
     if (!finished[i]) todo.push_back(plan[i]);
   }
   const int reps = o.config.repetitions;
-  std::fprintf(stderr, "%s%s: %zu routes x %d repetition%s = %zu episodes%s%s, %d worker%s\n", Who(o).c_str(),
-               suite.name.c_str(), suite.routes.size(), reps, reps == 1 ? "" : "s",
-               suite.routes.size() * static_cast<size_t>(reps),
-               o.shard_count > 1 ? (", " + std::to_string(plan.size()) + " of them in this shard").c_str() : "",
-               todo.size() < plan.size() ? (", " + std::to_string(plan.size() - todo.size()) + " done already").c_str()
-                                         : "",
-               o.jobs, o.jobs == 1 ? "" : "s");
+  std::fprintf(
+      stderr, "%s%s: %zu routes x %d repetition%s = %zu episodes%s%s, %d worker%s\n", Who(o).c_str(),
+      suite.name.c_str(), suite.routes.size(), reps, reps == 1 ? "" : "s",
+      suite.routes.size() * static_cast<size_t>(reps),
+      o.shard_count > 1 ? (", " + std::to_string(plan.size()) + " of them in this shard").c_str() : "",
+      todo.size() < plan.size() ? (", " + std::to_string(plan.size() - todo.size()) + " done already").c_str()
+                                : "",
+      o.jobs, o.jobs == 1 ? "" : "s");
   if (!o.videos_dir.empty()) fs::create_directories(o.videos_dir);
   Timer clock;
   const std::vector<std::string> failed = RunWorkers(suite, o, todo, plan.size());
@@ -702,8 +710,8 @@ int RunCollect(const io::Suite& suite, const CollectOptions& o) {
       sum.frames += r.frames, sum.noise_frames += r.noise_frames, sum.student_frames += r.student_frames;
     }
     PrintDone(o, plan.size(), sum, clock.Seconds());
-    std::printf("%sonce all %d shards are done: the same command with --merge instead of --shard\n", Who(o).c_str(),
-                o.shard_count);
+    std::printf("%sonce all %d shards are done: the same command with --merge instead of --shard\n",
+                Who(o).c_str(), o.shard_count);
     return 0;
   }
   const EpisodeResult sum = WriteManifest(suite, o, plan);
@@ -716,7 +724,8 @@ int MergeCollectShards(const io::Suite& suite, const CollectOptions& o) {
   if (!fs::exists(marker)) {
     if (fs::exists(out / "manifest.json") &&
         ReadText(out / "manifest.json").find("\"config\": " + o.config.Json()) != std::string::npos) {
-      std::printf("%s%s: complete already (manifest.json); nothing to merge\n", Who(o).c_str(), o.out.c_str());
+      std::printf("%s%s: complete already (manifest.json); nothing to merge\n", Who(o).c_str(),
+                  o.out.c_str());
       return 0;
     }
     throw InputError(Who(o) + o.out + ": no collect split into shards is under way here (no " + kMarker +
@@ -729,8 +738,8 @@ int MergeCollectShards(const io::Suite& suite, const CollectOptions& o) {
                      "); finish it with collect --resume");
   }
   if (FirstLine(theirs) != o.config.Json()) {
-    throw InputError(Who(o) + marker.string() + ": the shards had other options (" + FirstLine(theirs).substr(0, 400) +
-                     "); --merge needs the same ones");
+    throw InputError(Who(o) + marker.string() + ": the shards had other options (" +
+                     FirstLine(theirs).substr(0, 400) + "); --merge needs the same ones");
   }
   // no shard may be running (its lock is held); one lock at a time (N may pass the open files' limit)
   for (int s = 0; s < n; ++s) {
@@ -748,8 +757,8 @@ int MergeCollectShards(const io::Suite& suite, const CollectOptions& o) {
   for (const Episode& e : plan) {
     const bool has_file = fs::exists(out / (e.name + ".h5")), has_note = fs::exists(NoteOf(o.out, e.name));
     if (has_file && !has_note) {
-      throw InputError(Who(o) + (out / (e.name + ".h5")).string() + ": an episode without its note (" + e.name +
-                       ".done), not written by these shards; move it away and run its shard again");
+      throw InputError(Who(o) + (out / (e.name + ".h5")).string() + ": an episode without its note (" +
+                       e.name + ".done), not written by these shards; move it away and run its shard again");
     }
     if (has_file) continue;
     shard_missing[e.index % static_cast<size_t>(n)] = true;
@@ -760,9 +769,10 @@ int MergeCollectShards(const io::Suite& suite, const CollectOptions& o) {
     for (int s = 0; s < n; ++s) {
       if (shard_missing[static_cast<size_t>(s)]) shards += (shards.empty() ? "" : ", ") + ShardName(s, n);
     }
-    throw InputError(Who(o) + o.out + ": shard" + (shards.find(',') == std::string::npos ? " " : "s ") + shards +
-                     " not finished (" + std::to_string(missing) + " of " + std::to_string(plan.size()) +
-                     " episodes missing, e.g. " + example + "): run them with --resume, then merge; nothing written");
+    throw InputError(Who(o) + o.out + ": shard" + (shards.find(',') == std::string::npos ? " " : "s ") +
+                     shards + " not finished (" + std::to_string(missing) + " of " +
+                     std::to_string(plan.size()) + " episodes missing, e.g. " + example +
+                     "): run them with --resume, then merge; nothing written");
   }
   FinishedEpisodes(o.out, plan);  // what killed workers left goes
   CollectOptions joined = o;

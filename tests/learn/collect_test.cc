@@ -211,7 +211,8 @@ TEST(Collect, ShardsIntoOneFolderMergeIntoTheOneProcessDataset) {
   const auto merged = RunCli(collect(data) + " --merge");
   ASSERT_EQ(merged.code, 0) << merged.out;
   ASSERT_EQ(Names(data), Names(clean));
-  for (const std::string& n : Names(clean)) EXPECT_TRUE(Bytes(data / n) == Bytes(clean / n)) << n << " differs";
+  for (const std::string& n : Names(clean))
+    EXPECT_TRUE(Bytes(data / n) == Bytes(clean / n)) << n << " differs";
   // a merge run again (a requeued merge job) changes nothing
   const auto twice = RunCli(collect(data) + " --merge");
   EXPECT_EQ(twice.code, 0) << twice.out;
