@@ -24,7 +24,7 @@ python=/usr/bin/python3
 
 # outside: a scratch folder and the cluster, then this script again inside it
 if [[ ${ROADSCHOOL_SLURM_TEST_INSIDE:-} != 1 ]]; then
-  scratch=$(mktemp -d "${TMPDIR:-/tmp}/roadschool_slurm_XXXXXX")
+  scratch=$(mktemp -d -t roadschool_slurm_XXXXXX)
   chmod 755 "$scratch"
   trap 'rm -rf "$scratch"' EXIT
   set +e
