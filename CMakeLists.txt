@@ -21,11 +21,33 @@ find_package(yaml-cpp REQUIRED CONFIG)
 find_package(nlohmann_json REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
 
+# python: the `roadschool` Python module and `python:` agents (pybind11 from Debian, Debian's
+# python3 with numpy). Off, or without pybind11, nothing else changes and no code needs Python.
+option(ROADSCHOOL_PYTHON "Build the Python module (Env, agents, datasets) and python: agents" ON)
+if(ROADSCHOOL_PYTHON)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)  # Debian's, with python3-numpy, -h5py, -torch
+  endif()
+  find_package(Python3 3.9 COMPONENTS Interpreter Development NumPy)
+  find_package(pybind11 2.10 CONFIG)
+  if(NOT Python3_FOUND OR NOT pybind11_FOUND)
+    message(WARNING "roadschool: no Python module (needs pybind11-dev, python3-dev, python3-numpy: scripts/install-deps)")
+    set(ROADSCHOOL_PYTHON OFF)
+  else()
+    # the module's shared library links the static module libraries: they are compiled as
+    # position-independent code (-fno-semantic-interposition keeps GCC's inlining as without it)
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  endif()
+endif()
+
 # warnings for our own code only
 add_library(roadschool_warnings INTERFACE)
 target_compile_options(roadschool_warnings INTERFACE -Wall -Wextra -Wpedantic
   # GCC 12 reports false -Wrestrict on std::string concatenation (GCC bug 105329)
   $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+if(ROADSCHOOL_PYTHON AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(roadschool_warnings INTERFACE -fno-semantic-interposition)
+endif()
 if(ROADSCHOOL_WERROR)
   target_compile_options(roadschool_warnings INTERFACE -Werror)
 endif()
@@ -60,7 +82,7 @@ target_compile_definitions(roadschool_io PRIVATE
   ROADSCHOOL_DEFAULT_MAPS_DIR="${ROADSCHOOL_MAPS_DIR}"
   ROADSCHOOL_SUMO_HOME="${ROADSCHOOL_SUMO_HOME}")
 roadschool_module(eval SOURCES src/eval/criteria.cc src/eval/results.cc src/eval/runlog.cc
-                  src/eval/runner.cc src/eval/leaderboard.cc
+                  src/eval/runner.cc src/eval/episode.cc src/eval/leaderboard.cc
                   DEPS roadschool_io roadschool_agents PRIVATE_DEPS nlohmann_json::nlohmann_json)
 target_compile_definitions(roadschool_eval PRIVATE ROADSCHOOL_VERSION="${PROJECT_VERSION}")
 add_executable(roadschool src/cli/main.cc src/cli/maps.cc src/cli/drive.cc src/cli/bench_verb.cc
@@ -127,6 +149,10 @@ foreach(cfg ${ROADSCHOOL_MAP_CONFIGS})
   list(APPEND ROADSCHOOL_NETS ${net})
 endforeach()
 add_custom_target(roadschool_maps ALL DEPENDS ${ROADSCHOOL_NETS})
+
+if(ROADSCHOOL_PYTHON)
+  add_subdirectory(src/python)
+endif()
 
 if(ROADSCHOOL_BUILD_TESTS)
   enable_testing()

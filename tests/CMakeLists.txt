@@ -42,3 +42,7 @@ roadschool_test(render_test render/render_test.cc render/geometry_test.cc render
                 LIBS ${WITH_GL} roadschool_render roadschool_media)
 # the worker pool: links the core module alone
 roadschool_test(process_test core/process_test.cc LIBS roadschool_core)
+# the Python module (src/python): Env, python: agents, datasets
+if(ROADSCHOOL_PYTHON)
+  add_subdirectory(python)
+endif()

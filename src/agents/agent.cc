@@ -196,7 +196,18 @@ AgentDriver::AgentDriver(Agent* agent, const sim::WorldModel& model, const std::
 
 AgentDriver::~AgentDriver() = default;
 
+std::vector<render::Image>* AgentDriver::rendered_cameras() { return views_ ? &views_->cameras : nullptr; }
+
 vehicle::Controls AgentDriver::Act(const sim::WorldModel& model, const sim::WorldState& state) {
+  const Observation& obs = Observe(model, state);
+  try {
+    return agent_->RunStep(obs, state.time_s);
+  } catch (const std::exception& e) {
+    throw AgentError(e.what());
+  }
+}
+
+const Observation& AgentDriver::Observe(const sim::WorldModel& model, const sim::WorldState& state) {
   // the next plan point ahead of the ego, and the command that holds now
   while (next_ + 1 < plan_.size() && plan_[next_].s_m < state.route_s_m + kPassedPoint_m) ++next_;
   Command command = plan_[next_].command;
@@ -218,11 +229,7 @@ vehicle::Controls AgentDriver::Act(const sim::WorldModel& model, const sim::Worl
   if (views_) {
     for (size_t i = 0; i < views_->cameras.size(); ++i) views_->renderer.RenderCamera(state, i, &views_->cameras[i]);
   }
-  try {
-    return agent_->RunStep(obs_, state.time_s);
-  } catch (const std::exception& e) {
-    throw AgentError(e.what());
-  }
+  return obs_;
 }
 
 }  // namespace roadschool::agents

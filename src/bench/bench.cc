@@ -13,6 +13,9 @@
 #include "roadschool/agents/builtin.h"
 #include "learn_bench.h"
 #include "render_bench.h"
+#ifdef ROADSCHOOL_PYTHON_BENCH
+#include "python_bench.h"
+#endif
 #include "roadschool/core/process.h"
 #include "roadschool/core/timer.h"
 
@@ -136,6 +139,9 @@ std::string RunBench(const BenchOptions& options, std::ostream& log) {
   out["eval"] = MeasureEval(options.exe, log);   // eval.*
   out["render"] = MeasureRender(suite, *grid, log);  // render.* (src/cli/render_bench.cc)
   out["learn"] = MeasureLearn(suite, log);            // learn.* (src/cli/learn_bench.cc)
+#ifdef ROADSCHOOL_PYTHON_BENCH
+  out["python"] = MeasurePython(options.suite_file, log);  // python.* (src/bench/python_bench.cc)
+#endif
   return out.dump(2);
 }
 

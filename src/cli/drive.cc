@@ -26,12 +26,7 @@ struct DriveOptions {
 
 int Drive(const DriveOptions& o) {
   const io::Suite suite = io::LoadSuite(DataFile(o.suite_file));
-  const sim::RouteSpec* route = suite.FindRoute(o.route_id);
-  if (!route) {
-    std::string ids;
-    for (const auto& r : suite.routes) ids += (ids.empty() ? "" : ", ") + r.id;
-    throw InputError(suite.file + ": no route '" + o.route_id + "' (routes: " + ids + ")");
-  }
+  const sim::RouteSpec* route = &suite.Route(o.route_id);
   auto agent = agents::MakeAgent(o.agent);
   const sim::WorldModel model = sim::BuildWorldModel(*route, suite.NetworkOf(*route));
   agents::AgentDriver driver(agent.get(), model);

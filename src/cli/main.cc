@@ -7,6 +7,9 @@
 #include "roadschool/core/types.h"
 #include "roadschool/learn/student.h"
 #include "verbs.h"
+#ifdef ROADSCHOOL_WITH_PYTHON
+#include "roadschool/python/agents.h"
+#endif
 
 int main(int argc, char** argv) {
   using namespace roadschool;
@@ -15,6 +18,9 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("roadschool ") + ROADSCHOOL_VERSION + ", math kernels " + KernelsDescription());
   app.require_subcommand(1);
   learn::RegisterStudentAgents();  // student:MODEL.pt, student-aeb:MODEL.pt, torchscript:MODEL.pt
+#ifdef ROADSCHOOL_WITH_PYTHON
+  python::RegisterPythonAgents();  // python:package.module:ClassName (src/python/agent.cc)
+#endif
   const std::vector<cli::Verb> verbs = {cli::AddMaps(app),       cli::AddSuites(app),
                                         cli::AddDrive(app),      cli::AddEval(app),
                                         cli::AddMerge(app),      cli::AddLeaderboard(app),

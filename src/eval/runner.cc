@@ -1,7 +1,5 @@
 #include "roadschool/eval/runner.h"
 
-#include "roadschool/planner/style.h"
-
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
@@ -20,6 +18,7 @@
 #include "roadschool/core/process.h"
 #include "roadschool/core/timer.h"
 #include "roadschool/core/types.h"
+#include "roadschool/eval/episode.h"
 #include "roadschool/eval/runlog.h"
 
 namespace roadschool::eval {
@@ -29,112 +28,29 @@ std::string RouteId(int route_index, int repetition) {
   return "RouteScenario_" + std::to_string(route_index) + "_rep" + std::to_string(repetition);
 }
 
-namespace {
-
-// the run log as a step observer: the state and the step's events (typed, from the criteria)
-class RunLogRecorder : public agents::StepObserver {
- public:
-  RunLogRecorder(const std::string& path, const RunLogHeader& header, const Criteria& criteria)
-      : log_(path, header), criteria_(criteria) {}
-  void OnStep(const agents::StepContext& step) override {
-    const std::vector<Event>& ev = criteria_.events();
-    log_.Write(step.state, ev.data() + criteria_.new_events_begin(), ev.size() - criteria_.new_events_begin());
-  }
-  void OnEnd(const agents::EpisodeEnd&) override { log_.Close(); }
-
- private:
-  RunLogWriter log_;
-  const Criteria& criteria_;
-};
-
-RunLogHeader LogHeader(const io::Suite& suite, const sim::RouteSpec& spec, const RouteRun& run,
-                       const sim::WorldModel& model) {
-  RunLogHeader h;
-  h.suite_file = suite.file;
-  h.route = spec.id;
-  h.repetition = run.repetition;
-  h.seed = spec.seed;
-  h.agent = run.agent;
-  h.map = spec.map;
-  h.condition = spec.condition;
-  h.dt_s = model.dt_s;
-  h.vehicle_length_m = model.vehicle.length_m;
-  h.vehicle_width_m = model.vehicle.width_m;
-  h.route_length_m = model.path.length_m();
-  return h;
-}
-
-}  // namespace
-
 RouteRecord RunRoute(const io::Suite& suite, const RouteRun& run, const agents::Observers& observers) {
-  Timer wall;
-  const sim::RouteSpec& spec0 = suite.routes.at(run.route_index);
-  sim::RouteSpec spec = spec0;
-  spec.seed = spec0.seed + static_cast<uint64_t>(run.repetition);
-  if (!run.traffic.empty()) {
-    spec.traffic = run.traffic;
-    spec.vehicles = -1;
-  }
-  sim::WorldModel model = sim::BuildWorldModel(spec, suite.NetworkOf(spec0));
-  const RuleSet& rules = run.rules.empty() ? DefaultRules() : Rules(run.rules);
-  ApplyRules(rules, &model);
-
-  RouteRecord r;
-  r.index = run.index;
-  r.route_id = RouteId(run.route_index, run.repetition);
-  r.route_name = spec.id;
-  r.repetition = run.repetition;
-  r.town = spec.map;
-  r.weather = spec.condition;
-  r.route_length_m = model.path.length_m();
-  r.seed = spec.seed;
-  r.run_log = run.run_log;
-  r.video = run.video;
-  r.scenarios = ScenarioRecords(model, {});
-  // the teacher's style this episode (a route's teacher_style), for the modes it drove in
-  if (!spec.teacher_style.empty() && run.agent.rfind("teacher", 0) == 0) {
-    r.teacher_style = planner::StyleName(planner::EpisodeStyle(model));
-  }
-
+  // the loop of an agent run by the runner, a step at a time (eval/episode.h)
+  RouteEpisode episode(suite, run);
   std::unique_ptr<agents::Agent> agent;
   try {
     agent = agents::MakeAgent(run.agent);
     agents::CheckTrack(*agent, run.track, run.agent);
-    agent->Setup({run.agent, spec.id, spec.seed});
+    agent->Setup({run.agent, episode.spec().id, episode.spec().seed});
   } catch (const std::exception& e) {
-    RouteRecord failed = FailedRecord(r.index, r.route_id, r.route_name, r.repetition, r.town, r.weather,
-                                      r.route_length_m, "Agent couldn't be set up", wall.Seconds());
-    failed.seed = r.seed;
-    failed.scenarios = r.scenarios;
-    failed.failure_message = e.what();
-    return failed;
+    return episode.SetupFailed(e.what());
   }
-
+  episode.Start(agent.get(), observers);
   std::string failure, failure_message;
-  sim::Simulation sim(model);
-  agents::AgentDriver driver(agent.get(), model);
-  Criteria criteria(model, rules);
-  std::unique_ptr<RunLogRecorder> log;
-  agents::Observers recorders;  // the run log first, then the caller's
-  if (!run.run_log.empty()) {
-    log = std::make_unique<RunLogRecorder>(run.run_log, LogHeader(suite, spec, run, model), criteria);
-    recorders.push_back(log.get());
-  }
-  recorders.insert(recorders.end(), observers.begin(), observers.end());
-  for (agents::StepObserver* o : recorders) o->OnStart(model);
-  agents::ObservedDriver observed(&driver, recorders);
-  std::vector<std::string> names;  // the step's new events, for the observers
   try {
-    while (!sim.done()) {
-      sim.Step(observed);
-      criteria.Update(sim.state());
-      if (sim.done()) criteria.Finish(sim.state());
-      names.clear();
-      for (size_t i = criteria.new_events_begin(); i < criteria.events().size(); ++i) {
-        names.push_back(EventName(criteria.events()[i].type));
+    while (!episode.done()) {
+      const agents::Observation& obs = episode.Observe();
+      vehicle::Controls controls;
+      try {
+        controls = agent->RunStep(obs, obs.time_s);
+      } catch (const std::exception& e) {
+        throw agents::AgentError(e.what());
       }
-      const agents::StepContext step{model, sim.state(), *agent, driver.last_measurements(), names};
-      for (agents::StepObserver* o : recorders) o->OnStep(step);
+      episode.Act(controls);
     }
   } catch (const agents::AgentError& e) {
     failure = "Agent crashed";
@@ -145,39 +61,7 @@ RouteRecord RunRoute(const io::Suite& suite, const RouteRun& run, const agents::
     failure = "Simulation crashed";
     failure_message = e.what();
   }
-  const agents::EpisodeEnd end{model, sim.state(), failure};
-  for (agents::StepObserver* o : recorders) o->OnEnd(end);
-  agent->Destroy();
-
-  const sim::WorldState& s = sim.state();
-  if (failure.empty() && s.end == sim::EndReason::kEgoLost) {
-    // SUMO dropped the ego: the rest of the run would have traffic blind to it
-    failure = "Simulation crashed";
-    char msg[160];
-    std::snprintf(msg, sizeof msg, "SUMO removed the ego vehicle at t=%.2f s, (x=%.3f, y=%.3f)", s.time_s,
-                  s.ego.pose.x, s.ego.pose.y);
-    failure_message = msg;
-  }
-  // Bench2Drive's metric_info.json beside the run log: NAME.logs/<save_name>/metric_info.json
-  if (!run.run_log.empty()) {
-    const fs::path dir = fs::path(run.run_log).replace_extension("");
-    WriteFileAtomic((dir / "metric_info.json").string(), MetricInfoJson(criteria.motion()));
-  }
-  r.events = criteria.events();
-  r.scenarios = ScenarioRecords(model, s.events);
-  r.scores = ScoreRoute(r.events,
-                        failure.empty() ? criteria.route_completion() : std::min(99.999, criteria.route_completion()),
-                        rules);
-  r.duration_game_s = s.time_s;
-  r.duration_system_s = wall.Seconds();
-  r.distance_m = s.distance_m;
-  r.comfort = criteria.comfort();
-  r.min_ttc_s = std::isfinite(criteria.min_ttc_s()) ? criteria.min_ttc_s() : -1.0;
-  r.end_reason = failure.empty() ? sim::EndReasonName(s.end) : failure;
-  r.steps = s.step;
-  r.failure_message = failure_message;
-  Finalize(&r, failure);
-  return r;
+  return episode.Finish(failure, failure_message);
 }
 
 std::vector<RouteRun> PlanRuns(int routes, int repetitions, int shard_index, int shard_count) {

@@ -359,6 +359,13 @@ const sim::RouteSpec* Suite::FindRoute(const std::string& id) const {
   return nullptr;
 }
 
+const sim::RouteSpec& Suite::Route(const std::string& id) const {
+  if (const sim::RouteSpec* r = FindRoute(id)) return *r;
+  std::string ids;
+  for (const auto& r : routes) ids += (ids.empty() ? "" : ", ") + r.id;
+  throw InputError(file + ": no route '" + id + "' (routes: " + ids + ")");
+}
+
 namespace {
 
 Suite ParseSuite(const std::string& path) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "roadschool/core/timer.h"
 
@@ -220,6 +221,13 @@ void Simulation::PlaceOnRoute() {
 
 void Simulation::Step(Driver& driver) {
   if (done()) return;
+  const WorldState& s = BeginStep();
+  EndStep(driver.Act(model_, s));
+}
+
+const WorldState& Simulation::BeginStep() {
+  if (in_step_) throw std::logic_error("Simulation::BeginStep twice without EndStep");
+  if (done()) throw std::logic_error("Simulation::BeginStep after the episode ended");
   WorldState& s = state_;
   Timer timer;
   const auto lap = [&](Phase phase) {
@@ -244,9 +252,24 @@ void Simulation::Step(Driver& driver) {
   physics_->SetEgoElevation(s.ego_z_m);
   lap(kPhaseMirror);
 
-  // 3-4. observe and act: the driver sees the world after traffic moved
-  s.controls = driver.Act(model_, s);
-  lap(kPhaseAct);
+  // 3-4. observe and act (the caller's, until EndStep): the driver sees the world after traffic moved
+  in_step_ = true;
+  act_timer_.Reset();
+  return s;
+}
+
+void Simulation::EndStep(const vehicle::Controls& controls) {
+  if (!in_step_) throw std::logic_error("Simulation::EndStep without BeginStep");
+  in_step_ = false;
+  WorldState& s = state_;
+  s.phase_s[kPhaseAct] += act_timer_.Seconds();
+  Timer timer;
+  const auto lap = [&](Phase phase) {
+    const double now = timer.Seconds();
+    s.phase_s[phase] += now;
+    timer.Reset();
+  };
+  s.controls = controls;
 
   // 5. dynamics: the ego integrates the controls
   physics_->Step(s.controls, model_.dt_s);

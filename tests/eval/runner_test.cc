@@ -3,6 +3,7 @@
 // crashing and hanging agents are recorded and the run goes on.
 
 #include "roadschool/eval/runner.h"
+#include "roadschool/eval/episode.h"
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -268,6 +269,33 @@ TEST(Eval, RecordsWhyAnAgentCouldNotBeSetUp) {
   EXPECT_EQ(r.seed, suite.routes[0].seed);
   const RouteRecord back = RecordFromJson(RecordToJson(r), "test");
   EXPECT_EQ(back.failure_message, "no weights in broken.pt");
+}
+
+// An episode stepped from outside (eval::RouteEpisode: the Python Env's loop) with an agent's
+// controls gives the record RunRoute gives that agent (but the wall clock).
+TEST(Eval, ARouteEpisodeSteppedFromOutsideGivesRunRoutesRecord) {
+  ScratchDir dir("episode");
+  const io::Suite suite = io::LoadSuite(ShortSuite(dir));
+  RouteRun run;
+  run.route_index = 1;
+  run.repetition = 1;
+  run.agent = kAgent;
+  const RouteRecord expected = RunRoute(suite, run);
+  RouteEpisode episode(suite, run);
+  auto agent = agents::MakeAgent(kAgent);
+  agent->Setup({run.agent, episode.spec().id, episode.spec().seed});
+  episode.Start(agent.get());
+  int steps = 0;
+  while (!episode.done()) {
+    const agents::Observation& obs = episode.Observe();
+    episode.Act(agent->RunStep(obs, obs.time_s));
+    ++steps;
+  }
+  RouteRecord got = episode.Finish();
+  EXPECT_EQ(steps, expected.steps);
+  EXPECT_GT(steps, 100);
+  got.duration_system_s = expected.duration_system_s;
+  EXPECT_EQ(RecordToJson(got), RecordToJson(expected));
 }
 
 // the pids of the processes whose parent is `parent` and whose command line holds `word`

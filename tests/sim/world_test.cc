@@ -49,6 +49,24 @@ TEST(Simulation, SameSeedSameHash) {
   EXPECT_EQ(a, kExpectedHash) << "pinned hash changed: 0x" << std::hex << a;
 }
 
+// The step in two halves (BeginStep, the caller's controls, EndStep: the Python Env's way) is
+// the step: the pinned hash again; out of turn, each half refuses.
+TEST(Simulation, TheStepInTwoHalvesIsTheStep) {
+  const WorldModel model = BuildWorldModel(Busy(7), Net("grid"));
+  Simulation sim(model);
+  auto a = agents::MakeAgent("scripted:0,0.4,0@6;0.2,0.2,0@3");
+  agents::AgentDriver driver(a.get(), model);
+  EXPECT_THROW(sim.EndStep({}), std::logic_error);
+  for (int i = 0; i < 300; ++i) {
+    const WorldState& s = sim.BeginStep();
+    sim.EndStep(driver.Act(model, s));
+  }
+  EXPECT_EQ(sim.StateHash(), kExpectedHash) << "0x" << std::hex << sim.StateHash();
+  sim.BeginStep();
+  EXPECT_THROW(sim.BeginStep(), std::logic_error);
+  EXPECT_GT(sim.state().phase_s[kPhaseAct], 0.0);
+}
+
 TEST(Simulation, ModelHasRouteLimitsAndDensity) {
   const WorldModel m = BuildWorldModel(Busy(1), Net("grid"));
   EXPECT_GT(m.path.length_m(), 100.0);

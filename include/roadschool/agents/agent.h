@@ -148,9 +148,16 @@ class AgentDriver : public sim::Driver {
   AgentDriver(Agent* agent, const sim::WorldModel&& model,
               const std::vector<render::Image>* cameras = nullptr) = delete;
   ~AgentDriver() override;
+  /// The agent's RunStep on Observe's observation (an exception from it becomes an AgentError).
   vehicle::Controls Act(const sim::WorldModel& model, const sim::WorldState& state) override;
+  /// The first half of Act: the observation of `state` (measurements, the cameras the agent asks
+  /// for, privileged pointers), for a caller that runs the agent itself (eval::RouteEpisode).
+  const Observation& Observe(const sim::WorldModel& model, const sim::WorldState& state);
   const std::vector<PlanPoint>& plan() const { return plan_; }
   const Measurements& last_measurements() const { return obs_.measurements; }
+  /// The images Observe rendered (null when it renders none). A caller may take their pixels
+  /// (move Image::rgb out: the Python Env's arrays); the next Observe renders into new buffers.
+  std::vector<render::Image>* rendered_cameras();
 
  private:
   Agent* agent_;

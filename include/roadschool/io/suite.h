@@ -24,6 +24,8 @@ struct Suite {
   std::map<std::string, std::shared_ptr<const map::RoadNetwork>> networks;
 
   const sim::RouteSpec* FindRoute(const std::string& id) const;
+  /// The route of this id; throws InputError "FILE: no route 'ID' (routes: a, b, ...)".
+  const sim::RouteSpec& Route(const std::string& id) const;
   std::shared_ptr<const map::RoadNetwork> NetworkOf(const sim::RouteSpec& route) const {
     return networks.at(route.net_file);
   }

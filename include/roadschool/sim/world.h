@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "roadschool/core/actor.h"
+#include "roadschool/core/timer.h"
 #include "roadschool/map/lane_path.h"
 #include "roadschool/map/network.h"
 #include "roadschool/sim/events.h"
@@ -109,8 +110,16 @@ class Simulation {
   explicit Simulation(const WorldModel&& model) = delete;
   ~Simulation();
 
-  /// One step of dt: SUMO, mirror, act, dynamics, push, criteria.
+  /// One step of dt: SUMO, mirror, act, dynamics, push, criteria. It is BeginStep, then
+  /// driver.Act on the state BeginStep returns, then EndStep with its controls.
   void Step(Driver& driver);
+  /// The step in two halves, for a caller that chooses the controls between them (eval's
+  /// RouteEpisode, the Python Env): BeginStep runs the phases before act (sumo, read, mirror)
+  /// and returns the state to act on; EndStep runs the rest (dynamics, push, criteria) with the
+  /// controls. The act phase is timed from one to the other. Throws std::logic_error out of turn
+  /// (BeginStep twice, EndStep first, BeginStep after the end).
+  const WorldState& BeginStep();
+  void EndStep(const vehicle::Controls& controls);
   /// Steps until the episode ends or `max_steps` (if > 0) pass.
   void Run(Driver& driver, int64_t max_steps = 0);
 
@@ -134,6 +143,8 @@ class Simulation {
   std::unique_ptr<vehicle::PhysicsWorld> physics_;
   std::unique_ptr<EventDirector> events_;
   const std::string* edge_hint_ = nullptr;  // for SUMO's moveToXY: "" on flat networks
+  Timer act_timer_;         // from BeginStep to EndStep: the act phase
+  bool in_step_ = false;    // between BeginStep and EndStep
 };
 
 }  // namespace roadschool::sim
