@@ -47,6 +47,7 @@ def rollout(model, suite, route, beta, rng, max_steps, keep_every, labels=True):
     """One episode: the student drives (the teacher a second at a time with probability beta);
     returns the labelled frames and the episode's record."""
     frames = []
+    torch.set_num_threads(1)  # batch-1 inference: one thread (spinning OpenMP threads only cost)
     with roadschool.Env(suite, route, sensors=["front"]) as env:
         obs, _ = env.reset()
         teacher_drives, done, step = False, False, 0
@@ -86,15 +87,16 @@ def main():
     parser.add_argument("--epochs", type=int, default=4, help="training epochs on the aggregate each round")
     parser.add_argument("--max-steps", type=int, default=600, help="steps a rollout at most (0: to its end)")
     parser.add_argument("--keep-every", type=int, default=2, help="keep every k-th labelled state")
+    parser.add_argument("--every", type=int, default=4, help="of the collected data, every k-th frame (in memory)")
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
     torch.manual_seed(args.seed)
-    torch.set_num_threads(2)
     rng = random.Random(args.seed)
     suite = args.suite if os.path.exists(args.suite) else os.path.join(os.path.dirname(__file__), "..", "..", args.suite)
     routes = suite_routes(suite)
     model = torch.jit.load(args.model)
-    aggregate = [EpisodeDataset(args.data, fields=FIELDS + ("waypoints",))]
+    collected = EpisodeDataset(args.data, fields=FIELDS + ("waypoints",))
+    aggregate = [[collected[i] for i in range(0, len(collected), args.every)]]
     print(f"round 0 (the BC student): DS {evaluate(model, suite, routes)}")
     beta = args.beta
     for r in range(1, args.rounds + 1):
@@ -107,6 +109,7 @@ def main():
         aggregate.append(new)
         data = torch.utils.data.ConcatDataset(aggregate)
         print(f"round {r}: training on {len(data)} frames")
+        torch.set_num_threads(2)
         model = train(model, data, args.epochs, seed=args.seed + r)
         scores = evaluate(model, suite, routes)
         mean = sum(scores.values()) / len(scores)

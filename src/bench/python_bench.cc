@@ -26,9 +26,11 @@ nlohmann::json MeasurePython(const std::string& bench_suite_file, std::ostream& 
   }
   char line[200];
   std::snprintf(line, sizeof line,
-                "python Env step (%s, front camera): %.0f steps/s from Python, %.0f in C++, overhead ratio %.3f\n",
+                "python Env step (%s, front camera): %.0f steps/s from Python, %.0f in C++, overhead ratio %.3f "
+                "(CPU time; wall %.3f)\n",
                 figures.value("route", "").c_str(), figures.value("env_steps_per_s", 0.0),
-                figures.value("cpp_steps_per_s", 0.0), figures.value("overhead_ratio", 0.0));
+                figures.value("cpp_steps_per_s", 0.0), figures.value("overhead_ratio", 0.0),
+                figures.value("overhead_ratio_wall", 0.0));
   log << line << std::flush;
   return figures;
 }

@@ -1,6 +1,6 @@
 # the Python module's tests (unittest, Debian's python3): they import the build tree's roadschool
 # package and run the roadschool program
-foreach(name env agents data)
+foreach(name env agents data examples)
   add_test(NAME python_${name} COMMAND ${Python3_EXECUTABLE} -m unittest -v test_${name}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(python_${name} PROPERTIES TIMEOUT 600 ENVIRONMENT
