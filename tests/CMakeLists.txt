@@ -47,3 +47,7 @@ roadschool_test(process_test core/process_test.cc LIBS roadschool_core)
 add_test(NAME cluster_slurm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_test.sh $<TARGET_FILE:roadschool>
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(cluster_slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 420 LABELS cluster)
+# the Python module (src/python): Env, python: agents, datasets
+if(ROADSCHOOL_PYTHON)
+  add_subdirectory(python)
+endif()

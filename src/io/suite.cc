@@ -374,6 +374,13 @@ const sim::RouteSpec* Suite::FindRoute(const std::string& id) const {
   return nullptr;
 }
 
+const sim::RouteSpec& Suite::Route(const std::string& id) const {
+  if (const sim::RouteSpec* r = FindRoute(id)) return *r;
+  std::string ids;
+  for (const auto& r : routes) ids += (ids.empty() ? "" : ", ") + r.id;
+  throw InputError(file + ": no route '" + id + "' (routes: " + ids + ")");
+}
+
 namespace {
 
 // one route of the suite, checked and built once; throws InputError naming its file and line
