@@ -16,34 +16,39 @@ nlohmann::json MeasureLearn(const io::Suite& suite, std::ostream& log) {
   nlohmann::json out;
   const learn::StudentConfig config;  // the shipped students' architecture
   char line[200];
-  const double train = learn::MeasureTrainImagesPerSecond(config, 64, 20, 2);
-  std::snprintf(line, sizeof line, "student training, batch 64, 2 threads   %.0f images/s\n", train);
-  log << line << std::flush;
-  out["train_images_per_s"] = train;
-
-  // inference and closed loop: the same network (random parameters: speed does not depend on them)
   const auto path = std::filesystem::temp_directory_path() / ("roadschool_bench_student_" + std::to_string(::getpid()) + ".pt");
-  learn::WriteUntrainedStudent(config, 1, path.string());
-  {
+  // each method's training speed and its inference a step (a diffusion student's: a replanning, its
+  // default sampler), the same encoder; random parameters: speed does not depend on them
+  for (const std::string method : {"bc", "gmm", "cvae", "diffusion"}) {
+    learn::StudentConfig c = config;
+    c.method = method;
+    c.head = method == "bc" ? "regression" : method;
+    if (method == "gmm") c.modes = 6;
+    const double train = learn::MeasureTrainImagesPerSecond(c, 64, 20, 2);
+    std::snprintf(line, sizeof line, "%-9s training, batch 64, 2 threads   %.0f images/s\n", method.c_str(), train);
+    log << line << std::flush;
+    learn::WriteUntrainedStudent(c, 1, path.string());
     learn::SetThreads(1);
     const std::unique_ptr<learn::Policy> policy = learn::LoadStudent(path.string());
-    std::vector<uint8_t> frame(static_cast<size_t>(config.width) * config.height * 3);
+    std::vector<uint8_t> frame(static_cast<size_t>(c.width) * c.height * 3);
     for (size_t i = 0; i < frame.size(); ++i) frame[i] = static_cast<uint8_t>((i * 13) % 251);
     learn::StudentInput in;
-    in.frames.assign(static_cast<size_t>(config.frames()), frame.data());
+    in.frames.assign(static_cast<size_t>(c.frames()), frame.data());
     std::vector<double> ms;
-    for (int k = 0; k < 220; ++k) {
+    for (int k = 0; k < (method == "bc" ? 220 : 120); ++k) {
       Timer t;
       policy->Predict(in);
       if (k >= 20) ms.push_back(1e3 * t.Seconds());
     }
     std::sort(ms.begin(), ms.end());
-    out["infer_ms"] = ms[ms.size() / 2];
-    out["infer_ms_p99"] = ms[ms.size() * 99 / 100];
-    std::snprintf(line, sizeof line, "student inference, batch 1, 1 thread     median %.2f ms  p99 %.2f ms\n",
-                  ms[ms.size() / 2], ms[ms.size() * 99 / 100]);
+    const double median = ms[ms.size() / 2], p99 = ms[ms.size() * 99 / 100];
+    out[method] = {{"train_images_per_s", train}, {"infer_ms", median}, {"infer_ms_p99", p99}};
+    if (method == "bc") out["train_images_per_s"] = train, out["infer_ms"] = median, out["infer_ms_p99"] = p99;
+    std::snprintf(line, sizeof line, "%-9s inference, batch 1, 1 thread     median %.2f ms  p99 %.2f ms\n",
+                  method.c_str(), median, p99);
     log << line << std::flush;
   }
+  learn::WriteUntrainedStudent(config, 1, path.string());  // the closed loop drives BC's
   learn::RegisterStudentAgents();
   std::unique_ptr<agents::Agent> agent = agents::MakeAgent("student:" + path.string());
   std::filesystem::remove(path);

@@ -61,7 +61,8 @@ Verb AddDagger(CLI::App& app) {
   v.command->add_option("--jobs", a->jobs, "collection worker processes")->capture_default_str();
   v.command->add_option("--max-steps", a->max_steps, "at most this many steps a route when collecting (0: all)");
   AddTrainOptions(v.command, o.get());
-  v.run = [a, o] {
+  v.run = [a, o, c = v.command] {
+    ResolveMethod(c, o.get());
     if (a->rounds < 1 || a->rounds > 20) throw InputError("dagger: --rounds must be in [1, 20]");
     if (!(a->beta >= 0 && a->beta <= 1)) throw InputError("dagger: --beta must be in [0, 1]");
     if (a->schedule != "exponential" && a->schedule != "constant" && a->schedule != "zero") {

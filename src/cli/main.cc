@@ -21,7 +21,8 @@ int main(int argc, char** argv) {
                                         cli::AddBench(app),      cli::AddEvalWorker(app),
                                         cli::AddSnapshot(app),   cli::AddRender(app),
                                         cli::AddCollect(app),
-                                        cli::AddTrain(app),      cli::AddDagger(app)};
+                                        cli::AddTrain(app),      cli::AddDagger(app),
+                                        cli::AddEvalOpenLoop(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -3,10 +3,13 @@
 
 #include <sys/resource.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <vector>
 
 #include "roadschool/core/timer.h"
 #include "roadschool/io/image.h"
@@ -21,6 +24,15 @@ std::string Replace(const std::string& path, const std::string& suffix) {
 }
 
 void AddTrainOptions(CLI::App* c, learn::TrainOptions* o) {
+  c->add_option_function<std::string>(
+       "--method",
+       [o](const std::string& m) {
+         o->student.method = m;
+         o->student.head = m == "bc" ? "regression" : m;
+       },
+       "bc (waypoint regression), gmm (mixture density), cvae (ACT), diffusion (Diffusion Policy)")
+      ->check(CLI::IsMember({"bc", "gmm", "cvae", "diffusion"}))
+      ->default_str("bc");
   c->add_option("--epochs", o->epochs, "passes over the training frames")->capture_default_str();
   c->add_option("--batch", o->batch, "samples a step")->capture_default_str();
   c->add_option("--lr", o->lr, "AdamW learning rate (cosine schedule)")->capture_default_str();
@@ -38,7 +50,14 @@ void AddTrainOptions(CLI::App* c, learn::TrainOptions* o) {
                 "the network also sees the narrow tele camera, for the traffic lights ahead (1) or not (0)")
       ->capture_default_str();
   c->add_option("--modes", o->student.modes,
-                "trajectories the head proposes, each with a probability (1: a single regression)")
+                "bc: trajectories the head proposes, each with a probability (1: a single regression); "
+                "gmm: the mixture's components (default 6)")
+      ->capture_default_str();
+  c->add_option("--latent", o->student.latent, "cvae: the size of z (ACT's latent_dim)")->capture_default_str();
+  c->add_option("--kl-weight", o->student.kl_weight, "cvae: the KL term's weight (ACT's kl_weight)")
+      ->capture_default_str();
+  c->add_option("--diffusion-steps", o->student.diffusion_steps,
+                "diffusion: noise levels of the DDPM in training (Diffusion Policy's 100)")
       ->capture_default_str();
   c->add_option("--channels", o->student.channels, "width of the first convolution")->capture_default_str();
   c->add_option_function<std::string>(
@@ -54,7 +73,34 @@ void AddTrainOptions(CLI::App* c, learn::TrainOptions* o) {
   c->add_option("--frame-stride", o->frame_stride, "train on every n-th frame")->capture_default_str();
   c->add_option("--val-fraction", o->val_fraction, "episodes held out for validation")->capture_default_str();
   c->add_option("--max-frames", o->max_frames, "at most this many frames (0: all)")->capture_default_str();
+  c->add_option_function<std::string>(
+       "--frames", [o](const std::string& f) { o->compressed_frames = f == "compressed"; },
+       "camera frames in memory: raw (110.6 KB a frame) or compressed as the episode files keep them "
+       "(~10-20 KB, inflated by the loader thread)")
+      ->check(CLI::IsMember({"raw", "compressed"}))
+      ->default_str("raw");
   c->add_option("--threads", o->threads, "torch threads")->capture_default_str();
+}
+
+void ResolveMethod(const CLI::App* c, learn::TrainOptions* o) {
+  // the options that belong to some methods only, and the methods they belong to
+  static const std::vector<std::pair<std::string, std::vector<std::string>>> kOwners = {
+      {"--modes", {"bc", "gmm"}},
+      {"--latent", {"cvae"}},
+      {"--kl-weight", {"cvae"}},
+      {"--diffusion-steps", {"diffusion"}},
+  };
+  const std::string method = o->student.head == "regression" ? "bc" : o->student.head;
+  for (const auto& [option, methods] : kOwners) {
+    if (c->count(option) == 0 || std::find(methods.begin(), methods.end(), method) != methods.end()) continue;
+    std::string list;
+    for (const std::string& m : methods) list += (list.empty() ? "" : ", ") + m;
+    throw InputError(c->get_name() + ": " + option + " does not apply to --method " + method + " (it is an option of " +
+                     list + ")");
+  }
+  // the methods' own defaults where the option was not given (docs/students.md)
+  if (method == "gmm" && c->count("--modes") == 0) o->student.modes = 6;
+  if (method != "bc" && method != "gmm") o->student.modes = 1;
 }
 
 // trains, printing progress with an ETA; writes OUT, OUT.csv and OUT.loss.png
@@ -96,12 +142,14 @@ learn::TrainResult TrainWithReport(const learn::TrainOptions& o) {
   getrusage(RUSAGE_SELF, &u);
   const learn::EpochLog& e = r.epochs.back();
   std::printf("trained %s: %lld episodes, %lld train / %lld validation samples (%.0f MB in memory, loaded in %.1f s)\n"
-              "  %d epochs in %.1f s (%.0f images/s; %.1f%% of it assembling batches), train L1 %.3f m, "
+              "  %d epochs in %.1f s (%.0f images/s; %.1f%% of it waiting for batches; the loader thread %.3f ms a "
+              "sample), train L1 %.3f m, "
               "validation L1 %.3f m, peak memory %.0f MB\n"
               "  log %s, loss curve %s\n",
               o.out.c_str(), static_cast<long long>(r.episodes), static_cast<long long>(r.train_samples),
               static_cast<long long>(r.val_samples), r.dataset_mb, r.load_s, o.epochs, r.train_s,
               r.train_samples * o.epochs / std::max(1e-9, r.train_s), 100.0 * r.batch_s / std::max(1e-9, r.train_s),
+              1e3 * r.loader_s / std::max<double>(1.0, static_cast<double>(r.train_samples) * o.epochs),
               e.train_loss, e.val_loss,
               u.ru_maxrss / 1024.0, csv.c_str(), png.c_str());
   return r;
@@ -109,18 +157,70 @@ learn::TrainResult TrainWithReport(const learn::TrainOptions& o) {
 
 Verb AddTrain(CLI::App& app) {
   auto o = std::make_shared<learn::TrainOptions>();
-  auto method = std::make_shared<std::string>("bc");
   Verb v;
-  v.command = app.add_subcommand("train", "train a student on teacher demonstrations (behaviour cloning)");
-  v.command->add_option("--method", *method, "bc (DAgger: roadschool dagger)")->capture_default_str();
+  v.command = app.add_subcommand("train", "train a student on teacher demonstrations (behaviour cloning, a mixture "
+                                          "density, ACT's CVAE, a diffusion policy; DAgger: roadschool dagger)");
   v.command->add_option("--data", o->data, "dataset folder(s) from roadschool collect, or .h5 episode files")->required();
   v.command->add_option("--out", o->out, "the checkpoint, e.g. models/bc.pt")->required();
   v.command->add_option("--init", o->init, "start from this checkpoint");
   AddTrainOptions(v.command, o.get());
-  v.run = [o, method] {
-    if (*method != "bc") throw InputError("train: --method must be bc (for DAgger run roadschool dagger)");
-    o->student.method = "bc";
+  v.run = [o, c = v.command] {
+    ResolveMethod(c, o.get());
     TrainWithReport(*o);
+    return 0;
+  };
+  return v;
+}
+
+Verb AddEvalOpenLoop(CLI::App& app) {
+  auto o = std::make_shared<learn::OpenLoopOptions>();
+  auto json = std::make_shared<std::string>();
+  Verb v;
+  v.command = app.add_subcommand("eval-open-loop",
+                                 "a student's samples against the teacher's waypoints on held-out episodes: "
+                                 "minADE_k, minFDE_k, and a mixture's negative log-likelihood");
+  v.command->add_option("--model", o->model, "a student checkpoint, with sampler settings: PATH[;key=value...]")
+      ->required();
+  v.command->add_option("--data", o->data, "held-out dataset folder(s) or .h5 episodes")->required();
+  v.command->add_option("--k", o->ks, "samples a frame for minADE_k / minFDE_k")->capture_default_str();
+  v.command->add_option("--frame-stride", o->frame_stride, "every n-th frame of an episode")->capture_default_str();
+  v.command->add_option("--max-frames", o->max_frames, "at most this many frames (0: all)")->capture_default_str();
+  v.command->add_option("--seed", o->seed, "the samplers' draws")->capture_default_str();
+  v.command->add_option("--threads", o->threads, "torch threads")->capture_default_str();
+  v.command->add_option("--json", *json, "also write the figures to this JSON file");
+  v.run = [o, json] {
+    const learn::OpenLoopResult r = learn::EvaluateOpenLoop(*o);
+    std::string line = "open loop: " + o->model + " (" + r.head + ") on " + std::to_string(r.frames) + " frames:";
+    char buf[128];
+    std::string model;  // as a JSON string
+    for (const char ch : o->model) {
+      if (ch == '"' || ch == '\\') model += '\\';
+      model += ch;
+    }
+    std::string js = "{\"model\": \"" + model + "\", \"head\": \"" + r.head + "\", \"frames\": " +
+                     std::to_string(r.frames);
+    for (size_t i = 0; i < r.ks.size(); ++i) {
+      std::snprintf(buf, sizeof buf, "  minADE_%d %.3f m, minFDE_%d %.3f m", r.ks[i], r.min_ade_m[i], r.ks[i],
+                    r.min_fde_m[i]);
+      line += buf;
+      std::snprintf(buf, sizeof buf, ", \"minADE_%d\": %.6g, \"minFDE_%d\": %.6g", r.ks[i], r.min_ade_m[i], r.ks[i],
+                    r.min_fde_m[i]);
+      js += buf;
+    }
+    if (std::isfinite(r.nll)) {
+      std::snprintf(buf, sizeof buf, "  NLL %.2f nats", r.nll);
+      line += buf;
+      std::snprintf(buf, sizeof buf, ", \"nll\": %.6g", r.nll);
+      js += buf;
+    }
+    std::printf("%s  (%.1f s)\n", line.c_str(), r.seconds);
+    if (!json->empty()) {
+      std::ofstream f(*json + ".tmp");
+      f << js << "}\n";
+      if (!f) throw InputError(*json + ": cannot write the open-loop figures");
+      f.close();
+      fs::rename(*json + ".tmp", *json);
+    }
     return 0;
   };
   return v;

@@ -32,10 +32,14 @@ Verb AddRender(CLI::App& app);       // render_log.cc
 Verb AddCollect(CLI::App& app);      // collect.cc
 Verb AddTrain(CLI::App& app);        // train.cc
 Verb AddDagger(CLI::App& app);       // dagger.cc
+Verb AddEvalOpenLoop(CLI::App& app); // train.cc
 
 // train.cc: the training options every training verb shares, and a training
 // run that prints progress with an ETA and writes OUT, its CSV log and loss curve
 void AddTrainOptions(CLI::App* command, learn::TrainOptions* options);
+/// After parsing: refuses an option of another method than --method's (InputError naming it) and
+/// sets the method's defaults of the options not given.
+void ResolveMethod(const CLI::App* command, learn::TrainOptions* options);
 learn::TrainResult TrainWithReport(const learn::TrainOptions& options);
 
 }  // namespace roadschool::cli

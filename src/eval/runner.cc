@@ -493,10 +493,11 @@ std::string LogsDirOf(const std::string& out) {
 
 std::string Fingerprint(const EvalOptions& o, const std::string& suite_file) {
   nlohmann::json models = nlohmann::json::object();
-  // the files an agent reads (student:a.pt,b.pt, torchscript:x.pt): their contents decide its driving
+  // the files an agent reads (student:a.pt,b.pt[;settings], torchscript:x.pt): their contents decide its driving
   const size_t colon = o.agent.find(':');
   if (colon != std::string::npos) {
-    for (const std::string& piece : SplitCommas(std::string_view(o.agent).substr(colon + 1))) {
+    const std::string_view files = std::string_view(o.agent).substr(colon + 1);
+    for (const std::string& piece : SplitCommas(files.substr(0, files.find(';')))) {
       std::error_code ec;
       if (!piece.empty() && fs::is_regular_file(piece, ec)) models[piece] = HashFile(piece);
     }

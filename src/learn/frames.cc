@@ -1,8 +1,10 @@
 #include "frames.h"
 
 #include <hdf5.h>
+#include <zlib.h>
 
 #include <algorithm>
+#include <cstring>
 #include <filesystem>
 
 #include "roadschool/core/types.h"
@@ -67,6 +69,13 @@ struct Episode {
       throw InputError(path + ": " + name + " must be [N" + dims + "]");
     }
   }
+  // [bytes] the dataset's storage in the file (compressed)
+  hsize_t StorageBytes(const char* name) const {
+    const hid_t set = H5Dopen2(file, name, H5P_DEFAULT);
+    const hsize_t bytes = set >= 0 ? H5Dget_storage_size(set) : 0;
+    if (set >= 0) H5Dclose(set);
+    return bytes;
+  }
   // rows [start, start + count) of `name` into out (as `type`)
   void Read(const char* name, hid_t type, hsize_t start, hsize_t count, void* out) const {
     const hid_t set = H5Dopen2(file, name, H5P_DEFAULT);
@@ -84,6 +93,44 @@ struct Episode {
     if (err < 0) throw InputError(path + ": reading '" + name + "' failed (truncated file?)");
   }
 };
+
+// the camera's frames [start, start + n) as their stored chunks, appended to `packed` (a frame a
+// chunk, deflate and the shuffle filter, which does nothing to bytes: as EpisodeWriter writes them)
+void ReadChunks(const Episode& ep, hsize_t start, hsize_t n, std::vector<uint8_t>* packed,
+                std::vector<uint64_t>* at) {
+  const hid_t set = H5Dopen2(ep.file, "camera/front", H5P_DEFAULT);
+  const hid_t dcpl = H5Dget_create_plist(set);
+  hsize_t chunk[4] = {0, 0, 0, 0};
+  bool deflated = H5Pget_layout(dcpl) == H5D_CHUNKED && H5Pget_chunk(dcpl, 4, chunk) == 4 && chunk[0] == 1;
+  for (int f = 0; deflated && f < H5Pget_nfilters(dcpl); ++f) {
+    unsigned flags = 0, config = 0;
+    size_t values = 0;
+    const H5Z_filter_t id = H5Pget_filter2(dcpl, static_cast<unsigned>(f), &flags, &values, nullptr, 0, nullptr, &config);
+    deflated = id == H5Z_FILTER_DEFLATE || id == H5Z_FILTER_SHUFFLE;
+  }
+  H5Pclose(dcpl);
+  if (!deflated) {
+    H5Dclose(set);
+    throw InputError(ep.path + ": camera/front is not stored a deflated frame a chunk (as roadschool collect "
+                     "writes it): train it with --frames raw");
+  }
+  for (hsize_t k = start; k < start + n; ++k) {
+    const hsize_t offset[4] = {k, 0, 0, 0};
+    hsize_t bytes = 0;
+    uint32_t mask = 0;
+    const size_t base = packed->size();
+    if (H5Dget_chunk_storage_size(set, offset, &bytes) >= 0) {
+      packed->resize(base + bytes);
+      if (H5Dread_chunk(set, H5P_DEFAULT, offset, &mask, packed->data() + base) >= 0 && mask == 0) {
+        at->push_back(packed->size());
+        continue;
+      }
+    }
+    H5Dclose(set);
+    throw InputError(ep.path + ": reading camera/front's frame " + std::to_string(k) + " failed (truncated file?)");
+  }
+  H5Dclose(set);
+}
 
 // the decoder's targets of one BEV [13, 192, 192]: the chosen channels, max-pooled 4 x 4, as 0/1
 void PoolBev(const uint8_t* bev, uint8_t* out) {
@@ -106,8 +153,26 @@ void PoolBev(const uint8_t* bev, uint8_t* out) {
 
 }  // namespace
 
+void FrameSet::Image(int64_t i, uint8_t* out, std::vector<uint8_t>* scratch) const {
+  const size_t bytes = static_cast<size_t>(width) * height * 3;
+  if (!compressed) {
+    std::memcpy(out, image(i), bytes);
+    return;
+  }
+  const bool half = width != kCameraWidth;
+  constexpr size_t kFull = static_cast<size_t>(kCameraWidth) * kCameraHeight * 3;
+  if (half) scratch->resize(kFull);
+  uLongf size = kFull;
+  const uint64_t a = packed_at[static_cast<size_t>(i)], b = packed_at[static_cast<size_t>(i) + 1];
+  if (uncompress(half ? scratch->data() : out, &size, packed.data() + a, b - a) != Z_OK || size != kFull) {
+    throw InputError(episode_files.at(static_cast<size_t>(episode[static_cast<size_t>(i)])) +
+                     ": a camera/front frame does not inflate (corrupt file?)");
+  }
+  if (half) Downsample2x(scratch->data(), kCameraWidth, kCameraHeight, out);
+}
+
 FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames, int width, int height,
-                    bool bev, bool radar, bool tele) {
+                    bool bev, bool radar, bool tele, bool compressed) {
   const bool half = width == kCameraWidth / 2 && height == kCameraHeight / 2;
   if (!half && (width != kCameraWidth || height != kCameraHeight)) {
     throw InputError("student frames of " + std::to_string(width) + "x" + std::to_string(height) + ": the camera is " +
@@ -131,7 +196,7 @@ FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames,
   // first the episodes' lengths (checking their shapes), so every array is allocated once: grown
   // an episode at a time, the image array's reallocations doubled the loader's peak memory
   std::vector<std::pair<std::string, hsize_t>> episodes;
-  size_t total = 0;
+  size_t total = 0, packed_bytes = 0;
   for (const std::string& path : files) {
     if (max_frames > 0 && total >= static_cast<size_t>(max_frames)) break;
     const Episode ep(path);
@@ -159,6 +224,7 @@ FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames,
     if (n == 0) continue;
     episodes.emplace_back(path, n);
     total += n;
+    if (compressed) packed_bytes += ep.StorageBytes("camera/front");
   }
   FrameSet set;
   set.width = width, set.height = height;
@@ -171,7 +237,14 @@ FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames,
   set.light.resize(total);
   set.reason.resize(total);
   set.controls.resize(3 * total);
-  set.images.resize(total * frame_bytes);
+  set.compressed = compressed;
+  if (compressed) {
+    set.packed_at.reserve(total + 1);
+    set.packed.reserve(packed_bytes);  // once: grown, its reallocations would double the peak
+    set.packed_at.push_back(0);
+  } else {
+    set.images.resize(total * frame_bytes);
+  }
   if (bev) set.bev.resize(total * kBevTargetBytes);
   if (tele) set.tele.resize(total * kTeleBytes);
   set.episode.reserve(total);
@@ -193,7 +266,8 @@ FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames,
     ep.Read("teacher/controls", H5T_NATIVE_FLOAT, 0, n, set.controls.data() + 3 * base);
     const hsize_t chunk = 64;
     const size_t full = static_cast<size_t>(kCameraHeight) * kCameraWidth * 3;
-    for (hsize_t s = 0; s < n; s += chunk) {
+    if (compressed) ReadChunks(ep, 0, n, &set.packed, &set.packed_at);
+    for (hsize_t s = 0; !compressed && s < n; s += chunk) {
       const hsize_t c = std::min(chunk, n - s);
       uint8_t* out = set.images.data() + (base + s) * frame_bytes;
       if (!half) {  // the camera as it is: straight into place

@@ -20,7 +20,13 @@ inline constexpr size_t kTeleBytes = static_cast<size_t>(kTeleWidth) * kTeleHeig
 
 struct FrameSet {
   int width = 0, height = 0;      // [px] of the stored student frames
-  std::vector<uint8_t> images;    // [N, H, W, 3]
+  std::vector<uint8_t> images;    // [N, H, W, 3] (empty when `compressed`)
+  /// With `compressed`, the camera's frames as the episode files store them: each its HDF5 chunk
+  /// (the full camera, deflated), back to back in `packed`, frame i at [packed_at[i], packed_at[i+1]);
+  /// Image() inflates it (and halves it for a half-resolution student).
+  bool compressed = false;
+  std::vector<uint8_t> packed;
+  std::vector<uint64_t> packed_at;  // [N + 1]
   std::vector<float> speed;       // [N]
   std::vector<int8_t> command;    // [N]
   std::vector<float> target;      // [N, 2]
@@ -36,6 +42,10 @@ struct FrameSet {
   std::vector<std::string> episode_files;
   int64_t size() const { return static_cast<int64_t>(speed.size()); }
   const uint8_t* image(int64_t i) const { return images.data() + i * width * height * 3; }
+  /// Frame i, width x height x 3, into out; `scratch` holds a full frame while a compressed one is halved.
+  void Image(int64_t i, uint8_t* out, std::vector<uint8_t>* scratch) const;
+  /// [bytes] the camera frames' share of memory
+  size_t image_bytes() const { return compressed ? packed.size() + 8 * packed_at.size() : images.size(); }
   const uint8_t* tele_image(int64_t i) const { return tele.data() + i * kTeleBytes; }
   const uint8_t* bev_target(int64_t i) const { return bev.data() + i * kBevTargetBytes; }
 };
@@ -44,9 +54,10 @@ struct FrameSet {
 /// the same on every machine); an entry may also be one .h5 file. At most
 /// max_frames frames when > 0. Frames are stored at width x height: the camera's size
 /// (copied) or half of it (Downsample2x). With `bev`, also the BEV targets of the auxiliary
-/// decoder; with `radar`, the front radar's returns; with `tele`, the tele camera. InputError
-/// naming the folder or file when one is missing or malformed.
+/// decoder; with `radar`, the front radar's returns; with `tele`, the tele camera; with
+/// `compressed`, the camera's frames stay deflated in memory (FrameSet::packed: ~10-20 KB a frame
+/// against 110.6 KB). InputError naming the folder or file when one is missing or malformed.
 FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames, int width, int height,
-                    bool bev = false, bool radar = false, bool tele = false);
+                    bool bev = false, bool radar = false, bool tele = false, bool compressed = false);
 
 }  // namespace roadschool::learn

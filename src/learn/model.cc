@@ -45,6 +45,10 @@ std::map<std::string, std::string> ConfigStrings(const StudentConfig& c) {
   m["radar"] = c.radar ? "1" : "0";
   m["tele"] = c.tele ? "1" : "0";
   m["modes"] = std::to_string(c.modes);
+  m["head"] = c.head;
+  m["latent"] = std::to_string(c.latent);
+  m["kl_weight"] = std::to_string(c.kl_weight);
+  m["diffusion_steps"] = std::to_string(c.diffusion_steps);
   return m;
 }
 
@@ -79,8 +83,13 @@ std::vector<Vec2> ToWaypoints(const torch::Tensor& out, const std::string& who) 
 
 class StudentPolicy : public Policy {
  public:
-  explicit StudentPolicy(const std::string& path) : net_(LoadStudentNet(path, &config_)) { net_->eval(); }
+  StudentPolicy(const std::string& path, const SamplerSettings& settings)
+      : net_(LoadStudentNet(path, &config_)), settings_(settings) {
+    CheckSamplerSettings(settings, config_, path);
+    net_->eval();
+  }
   const StudentConfig& config() const override { return config_; }
+  void Reseed(uint64_t seed) override { net_->generator.set_current_seed(seed); }
   PolicyOutput Predict(const StudentInput& in) override {
     torch::NoGradGuard no_grad;
     float row[3 + kCommands + kRadarValues];
@@ -92,7 +101,17 @@ class StudentPolicy : public Policy {
       tele = torch::from_blob(const_cast<uint8_t*>(in.tele), {1, kTeleHeight, kTeleWidth, 3}, torch::kUInt8)
                  .permute({0, 3, 1, 2});
     }
-    const StudentOutput o = net_->forward(Frames(in, config_.width, config_.height), m, tele);
+    const torch::Tensor images = Frames(in, config_.width, config_.height);
+    StudentOutput o;
+    if (config_.head == "diffusion" || (config_.head == "gmm" && settings_.sample)) {
+      // a draw of the sampler
+      const StudentNetImpl::Features f = net_->Encoded(StudentNetImpl::Normalise(images), m,
+                                                       tele.defined() ? StudentNetImpl::Normalise(tele) : tele);
+      o.waypoints = net_->Samples(f, 1, settings_).select(1, 0);
+      net_->AuxHeads(f.joint, &o);
+    } else {
+      o = net_->forward(images, m, tele);
+    }
     PolicyOutput out;
     out.waypoints = ToWaypoints(o.waypoints, "student");
     if (o.modes.defined()) {
@@ -106,6 +125,7 @@ class StudentPolicy : public Policy {
  private:
   StudentConfig config_;
   StudentNet net_;
+  SamplerSettings settings_;
 };
 
 class TorchScriptPolicy : public Policy {
@@ -201,8 +221,20 @@ StudentNet LoadStudentNet(const std::string& path, StudentConfig* config) {
   if (c.modes < 1 || c.modes > kMaxModes) {
     throw InputError(path + ": the checkpoint's 'modes' is not in 1.." + std::to_string(kMaxModes) + " (corrupt file?)");
   }
+  c.head = m.count("head") ? m["head"] : "regression";
+  if (c.head != "regression" && c.head != "gmm" && c.head != "cvae" && c.head != "diffusion") {
+    throw InputError(path + ": the checkpoint's head '" + c.head + "' is none of regression, gmm, cvae, diffusion "
+                     "(made by a newer roadschool?)");
+  }
+  if (c.head == "cvae") c.latent = IntKey(m, "latent", path);
+  if (c.head == "cvae") c.kl_weight = m.count("kl_weight") ? std::stod(m["kl_weight"]) : 10.0;
+  if (c.head == "diffusion") c.diffusion_steps = IntKey(m, "diffusion_steps", path);
+  if (c.latent < 1 || c.latent > 1024 || c.diffusion_steps < 1 || c.diffusion_steps > 10000) {
+    throw InputError(path + ": the checkpoint's latent or diffusion_steps is out of range (corrupt file?)");
+  }
   for (const char* k : {"format", "method", "history", "history_gap", "width", "height", "channels", "aux",
-                        "speed_input", "bev_aux", "radar", "tele", "modes"}) {
+                        "speed_input", "bev_aux", "radar", "tele", "modes", "head", "latent", "kl_weight",
+                        "diffusion_steps"}) {
     m.erase(k);
   }
   c.info = m;
@@ -220,5 +252,7 @@ StudentNet LoadStudentNet(const std::string& path, StudentConfig* config) {
 
 using namespace roadschool::learn;
 void roadschool_torch_set_threads(int n) { TorchSetThreads(n); }
-Policy* roadschool_torch_load_student(const std::string& path) { return new StudentPolicy(path); }
+Policy* roadschool_torch_load_student(const std::string& path, const SamplerSettings& settings) {
+  return new StudentPolicy(path, settings);
+}
 Policy* roadschool_torch_load_torchscript(const std::string& path) { return new TorchScriptPolicy(path); }

@@ -10,6 +10,7 @@
 #include <torch/torch.h>
 
 #include "frames.h"
+#include "heads.h"
 #include "roadschool/learn/dataset.h"
 #include "roadschool/learn/student.h"
 
@@ -21,8 +22,11 @@ namespace roadschool::learn {
 /// And, in training with the BEV decoder, its logits [B, kBevTargets, kBevSize, kBevSize].
 /// A multimodal head's proposals [B, M, K, 2] and their logits [B, M] (undefined with one mode);
 /// then `waypoints` is the most probable proposal.
+/// In training with the teacher's waypoints given, a generative head's loss (`loss`: gmm's
+/// negative log-likelihood a value, cvae's L1 + KL, diffusion's noise MSE); then a diffusion
+/// student's `waypoints` are undefined (they would need sampling).
 struct StudentOutput {
-  torch::Tensor waypoints, light, reason, stop, bev, modes, mode_logits;
+  torch::Tensor waypoints, light, reason, stop, bev, modes, mode_logits, loss;
 };
 inline constexpr int kReasons = 8;
 
@@ -73,10 +77,22 @@ struct StudentNetImpl : torch::nn::Module {
       tele_fc = register_module("tele_fc", nn::Linear(tele_features, 128));
       joint += 128;
     }
-    // M proposals of K waypoints, and with more than one, a logit each
-    modes = c.modes;
-    const int64_t outputs = modes * 2 * kWaypoints + (modes > 1 ? modes : 0);
-    head = register_module("head", nn::Sequential(nn::Linear(joint, 256), nn::ReLU(), nn::Linear(256, outputs)));
+    head_kind = c.head;
+    if (c.head == "gmm") {
+      gmm = register_module("gmm", GmmHead(joint, c.modes));
+    } else if (c.head == "cvae") {
+      const int64_t map_channels = 4 * w;
+      cvae = register_module("cvae", CvaeHead(joint, map_channels, features / map_channels, joint - 256, c.latent));
+      kl_weight = c.kl_weight;
+    } else if (c.head == "diffusion") {
+      diffusion = register_module("diffusion", DiffusionHead(joint, c.diffusion_steps));
+      sampler_steps = std::min(10, c.diffusion_steps);
+    } else {
+      // M proposals of K waypoints, and with more than one, a logit each
+      modes = c.modes;
+      const int64_t outputs = modes * 2 * kWaypoints + (modes > 1 ? modes : 0);
+      head = register_module("head", nn::Sequential(nn::Linear(joint, 256), nn::ReLU(), nn::Linear(256, outputs)));
+    }
     if (c.aux) aux = register_module("aux", nn::Linear(joint, kLights + kReasons + 1));
     if (c.bev_aux) {
       // joint features -> 32 x 6 x 6 -> three times (2x nearest upsampling, 3x3 conv) -> 48 x 48
@@ -120,16 +136,43 @@ struct StudentNetImpl : torch::nn::Module {
                         const torch::Tensor& tele = {}) {
     return FromNormalised(Normalise(images), measurements, tele.defined() ? Normalise(tele) : tele);
   }
-  StudentOutput FromNormalised(const torch::Tensor& x, const torch::Tensor& measurements,
-                               const torch::Tensor& tele = {}) {
-    const torch::Tensor f = dropout->forward(torch::relu(image_fc->forward(Encode(x))));
-    const torch::Tensor m = torch::relu(measurement_fc->forward(measurements * measurement_scale));
-    torch::Tensor joint = torch::cat({f, m}, 1);
+  /// What the heads see: the joint features [B, J] (image, measurements, tele), the image's last
+  /// feature map [B, C, HW] and the joint features without the image's [B, J - 256].
+  struct Features {
+    torch::Tensor joint, map, extra;
+  };
+  Features Encoded(const torch::Tensor& x, const torch::Tensor& measurements, const torch::Tensor& tele) {
+    Features out;
+    const torch::Tensor e = Encode(x);
+    if (cvae) out.map = e.view({e.size(0), cvae->map_proj->weight.size(1), -1});
+    const torch::Tensor f = dropout->forward(torch::relu(image_fc->forward(e)));
+    out.extra = torch::relu(measurement_fc->forward(measurements * measurement_scale));
     if (tele_encoder) {
       TORCH_CHECK(tele.defined(), "a tele student needs the tele camera");
-      joint = torch::cat({joint, dropout->forward(torch::relu(tele_fc->forward(tele_encoder->forward(tele))))}, 1);
+      out.extra =
+          torch::cat({out.extra, dropout->forward(torch::relu(tele_fc->forward(tele_encoder->forward(tele))))}, 1);
     }
+    out.joint = torch::cat({f, out.extra}, 1);
+    return out;
+  }
+
+  /// `teacher` [B, K, 2] (training): also the generative head's loss into `loss`.
+  StudentOutput FromNormalised(const torch::Tensor& x, const torch::Tensor& measurements,
+                               const torch::Tensor& tele = {}, const torch::Tensor& teacher = {}) {
+    const Features feats = Encoded(x, measurements, tele);
+    const torch::Tensor& joint = feats.joint;
     StudentOutput out;
+    if (head_kind != "regression") {
+      GenerativeHead(feats, teacher, &out);
+    } else {
+      RegressionHead(joint, &out);
+    }
+    AuxHeads(joint, &out);
+    return out;
+  }
+
+  void RegressionHead(const torch::Tensor& joint, StudentOutput* o) {
+    StudentOutput& out = *o;
     const torch::Tensor h = head->forward(joint);
     if (modes == 1) {
       out.waypoints = h.mul(10.0).view({-1, kWaypoints, 2});
@@ -139,6 +182,69 @@ struct StudentNetImpl : torch::nn::Module {
       const torch::Tensor best = out.mode_logits.argmax(1).view({-1, 1, 1, 1}).expand({-1, 1, kWaypoints, 2});
       out.waypoints = out.modes.gather(1, best).squeeze(1);
     }
+  }
+
+  // gmm: the likeliest component's mean drives; cvae: z = 0 (with the teacher's chunk: the
+  // posterior's z, reparametrised, for the loss); diffusion: a sample of the default sampler
+  void GenerativeHead(const Features& f, const torch::Tensor& teacher, StudentOutput* out) {
+    if (gmm) {
+      const auto [mean, log_sigma, logits] = gmm->forward(f.joint);
+      out->modes = mean.mul(kWaypointScale_m);
+      out->mode_logits = logits;
+      const torch::Tensor best = logits.argmax(1).view({-1, 1, 1, 1}).expand({-1, 1, kWaypoints, 2});
+      out->waypoints = out->modes.gather(1, best).squeeze(1);
+      if (teacher.defined()) out->loss = -gmm->LogLikelihood(f.joint, teacher).mean() / kWaypointValues;
+    } else if (cvae) {
+      if (!teacher.defined()) {
+        out->waypoints = cvae->Decode(torch::zeros({f.joint.size(0), cvae->latent}), f.map, f.extra);
+        return;
+      }
+      // ACT's loss: L1 of the chunk (scaled units) + kl_weight x KL(q(z | a, o) || N(0, I)), summed over z
+      const auto [mu, logvar] = cvae->Posterior(f.joint, teacher);
+      const torch::Tensor z = mu + torch::exp(0.5 * logvar) * torch::randn_like(mu);
+      out->waypoints = cvae->Decode(z, f.map, f.extra);
+      const torch::Tensor kl = (-0.5 * (1 + logvar - mu * mu - logvar.exp())).sum(1).mean();
+      out->loss = torch::l1_loss(out->waypoints, teacher) / kWaypointScale_m + kl_weight * kl;
+    } else if (teacher.defined()) {
+      out->loss = diffusion->Loss(teacher, f.joint);
+    } else {
+      out->waypoints = diffusion->Sample(f.joint, "ddim", sampler_steps, generator);
+    }
+  }
+
+  /// k trajectories for each of the batch [B, k, K, 2] in metres: a regression's prediction (or its
+  /// k likeliest proposals), a mixture's k likeliest means (sample: k draws), ACT's decoding of z = 0
+  /// and then of z ~ N(0, I), k samples of the diffusion's sampler. Draws from `generator`.
+  torch::Tensor Samples(const Features& f, int64_t k, const SamplerSettings& s) {
+    const int64_t b = f.joint.size(0);
+    StudentOutput o;
+    if (head_kind == "regression" || (gmm && !s.sample)) {
+      if (head) RegressionHead(f.joint, &o);
+      if (gmm) GenerativeHead(f, {}, &o);
+      if (!o.modes.defined()) return o.waypoints.unsqueeze(1).expand({b, k, kWaypoints, 2});
+      const int64_t m = o.modes.size(1);
+      torch::Tensor order = o.mode_logits.argsort(1, true);  // likeliest first
+      if (k > m) order = torch::cat({order, order.slice(1, m - 1, m).expand({b, k - m})}, 1);
+      return o.modes.gather(1, order.slice(1, 0, k).view({b, k, 1, 1}).expand({b, k, kWaypoints, 2}));
+    }
+    if (gmm) {
+      const auto [mean, log_sigma, logits] = gmm->forward(f.joint);
+      const torch::Tensor pick = torch::multinomial(torch::softmax(logits, 1), k, true, generator);  // [B, k]
+      const auto idx = pick.view({b, k, 1, 1}).expand({b, k, kWaypoints, 2});
+      const torch::Tensor mu = mean.gather(1, idx), sigma = log_sigma.gather(1, idx).exp();
+      return (mu + sigma * torch::randn(mu.sizes(), generator)).mul(kWaypointScale_m);
+    }
+    const auto repeat = [&](const torch::Tensor& t) { return t.repeat_interleave(k, 0); };
+    if (cvae) {
+      torch::Tensor z = torch::randn({b, k, cvae->latent}, generator);
+      z.select(1, 0).zero_();
+      return cvae->Decode(z.view({b * k, -1}), repeat(f.map), repeat(f.extra)).view({b, k, kWaypoints, 2});
+    }
+    return diffusion->Sample(repeat(f.joint), s.sampler, s.steps, generator).view({b, k, kWaypoints, 2});
+  }
+
+  void AuxHeads(const torch::Tensor& joint, StudentOutput* o) {
+    StudentOutput& out = *o;
     if (aux) {
       const torch::Tensor a = aux->forward(joint);
       out.light = a.slice(1, 0, kLights);
@@ -148,10 +254,16 @@ struct StudentNetImpl : torch::nn::Module {
     if (bev_decoder && is_training()) {
       out.bev = bev_decoder->forward(torch::relu(bev_fc->forward(joint)).view({-1, 32, 6, 6}));
     }
-    return out;
   }
 
   torch::nn::Sequential encoder{nullptr}, head{nullptr}, bev_decoder{nullptr}, tele_encoder{nullptr};
+  GmmHead gmm{nullptr};
+  CvaeHead cvae{nullptr};
+  DiffusionHead diffusion{nullptr};
+  std::string head_kind = "regression";
+  double kl_weight = 10.0;
+  int sampler_steps = 10;                                                  // diffusion: DDIM steps in forward()
+  torch::Generator generator = at::detail::createCPUGenerator(1);  // the samplers' draws
   int64_t frames = 1, modes = 1;
   // speed /10, target /20, command one-hot as is (a constant, not a parameter: not in checkpoints)
   torch::Tensor measurement_scale = torch::tensor({0.1f, 0.05f, 0.05f, 1.f, 1.f, 1.f, 1.f, 1.f, 1.f});

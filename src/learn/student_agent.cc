@@ -3,6 +3,7 @@
 
 #include <deque>
 
+#include "generative.h"
 #include "roadschool/agents/agent.h"
 #include "roadschool/learn/dataset.h"
 #include "roadschool/learn/student.h"
@@ -14,7 +15,15 @@ namespace {
 class StudentAgent : public agents::Agent {
  public:
   /// `aeb`: the radar's emergency braking (agents::RadarEmergency) overrides the waypoints' controls.
-  StudentAgent(std::unique_ptr<Policy> policy, bool aeb) : policy_(std::move(policy)), aeb_(aeb) {}
+  /// A cvae student's chunks are ensembled in time (ACT), a diffusion student's plan is driven for
+  /// `execute` steps before the next (receding horizon), as `settings` say.
+  StudentAgent(std::unique_ptr<Policy> policy, bool aeb, const SamplerSettings& settings)
+      : policy_(std::move(policy)),
+        aeb_(aeb),
+        settings_(settings),
+        head_(policy_->config().head),
+        chunks_(head_ == "cvae" && settings.ensemble ? settings.m : 0.0,
+                head_ == "cvae" && settings.ensemble ? kChunkSteps : 1, kWaypointDt_s) {}
   agents::Track track() const override { return agents::Track::kSensors; }
   agents::SensorSpec sensors() const override {
     agents::SensorSpec s;
@@ -23,11 +32,16 @@ class StudentAgent : public agents::Agent {
     s.tele = policy_->config().tele;
     return s;
   }
-  void Setup(const agents::AgentConfig&) override {
+  void Setup(const agents::AgentConfig& config) override {
     SetThreads(1);
+    policy_->Reseed(config.seed);
     history_.clear();
     stopped_s_ = creep_s_ = 0.0;
     last_time_s_ = -1.0;
+    odometry_.Reset();
+    chunks_.Clear();
+    since_plan_ = 0;
+    last_speed_mps_ = last_steer_ = 0.0;
   }
   vehicle::Controls RunStep(const agents::Observation& obs, double) override {
     if (!obs.cameras || obs.cameras->empty() || !obs.vehicle) throw agents::AgentError("student: no camera image");
@@ -69,14 +83,16 @@ class StudentAgent : public agents::Agent {
     }
     static_assert(kRadarValues == 2 * agents::kRadarSectors);
     agents::RadarValues(m.radar, in.radar);
-    const PolicyOutput out = policy_->Predict(in);
-    waypoints_ = out.waypoints;
+    const double dt = last_time_s_ < 0.0 ? 0.0 : obs.time_s - last_time_s_;
+    last_time_s_ = obs.time_s;
+    // where the car is now in the frame of the episode's start, from its speed and steer since
+    odometry_.Step(0.5 * (last_speed_mps_ + m.speed_mps), last_steer_, dt, *obs.vehicle);
+    Plan(in, obs.time_s);
     // the way out of a wait with no end (a student's "inertia": stopped, it predicts staying
     // stopped), as TransFuser's agents: stopped for kStuck_s, it creeps for kCreep_s; but not
     // while its own light head sees the light ahead red or amber (reds outlast 30 s), up to
     // kStuckAtRed_s
-    const double dt = last_time_s_ < 0.0 ? 0.0 : obs.time_s - last_time_s_;
-    last_time_s_ = obs.time_s;
+    const PolicyOutput& out = last_;
     stopped_s_ = m.speed_mps < 0.1 ? stopped_s_ + dt : 0.0;
     const bool sees_red = out.light.size() == kLights && out.light[kRedLight] + out.light[kAmberLight] > 0.5;
     if (stopped_s_ > (sees_red ? kStuckAtRed_s : kStuck_s)) creep_s_ = kCreep_s, stopped_s_ = 0.0;
@@ -94,11 +110,28 @@ class StudentAgent : public agents::Agent {
     // none known), as the teacher (a student that takes a wide arterial for a motorway would be)
     vehicle::Controls u = follower_.Follow(*path, kWaypointDt_s, m.speed_mps, *obs.vehicle, m.speed_limit_mps);
     if (aeb_ && agents::RadarEmergency(m.radar, *path, *obs.vehicle)) u.throttle = 0.0, u.brake = 1.0;
+    last_speed_mps_ = m.speed_mps, last_steer_ = u.steer;
     return u;
   }
   const std::vector<Vec2>& waypoints() const { return waypoints_; }
 
  private:
+  // the waypoints to drive now: the policy's (every step), ACT's ensemble of its chunks (cvae), or
+  // the last plan carried along until `execute` steps have passed (diffusion)
+  void Plan(const StudentInput& in, double time_s) {
+    const bool replan = head_ != "diffusion" || chunks_.size() == 0 || ++since_plan_ >= settings_.execute;
+    if (replan) {
+      last_ = policy_->Predict(in);
+      since_plan_ = 0;
+      if (head_ != "cvae" && head_ != "diffusion") {
+        waypoints_ = last_.waypoints;
+        return;
+      }
+      chunks_.Add(time_s, odometry_.pose(), last_.waypoints);
+    }
+    waypoints_ = chunks_.Current(time_s, odometry_.pose());
+  }
+
   std::unique_ptr<Policy> policy_;
   bool aeb_;
   std::deque<std::vector<uint8_t>> history_;
@@ -106,12 +139,23 @@ class StudentAgent : public agents::Agent {
   std::vector<Vec2> waypoints_, creep_;  // the network's; scaled to the creep's speed while creeping
   static constexpr double kStuck_s = 30.0, kStuckAtRed_s = 60.0, kCreep_s = 1.5, kCreep_mps = 2.0;
   double stopped_s_ = 0.0, creep_s_ = 0.0, last_time_s_ = -1.0;  // [s] stopped so far; creeping still due
+  static constexpr int kChunkSteps = 80;  // a chunk's 4 s at 20 Hz: the chunks that overlap now
+  SamplerSettings settings_;
+  std::string head_;
+  Odometry odometry_;
+  ChunkEnsemble chunks_;
+  PolicyOutput last_;
+  int since_plan_ = 0;
+  double last_speed_mps_ = 0.0, last_steer_ = 0.0;
 };
 
 class Ensemble : public Policy {
  public:
   explicit Ensemble(std::vector<std::unique_ptr<Policy>> members) : members_(std::move(members)) {}
   const StudentConfig& config() const override { return members_.front()->config(); }
+  void Reseed(uint64_t seed) override {
+    for (size_t i = 0; i < members_.size(); ++i) members_[i]->Reseed(seed + i);
+  }
   PolicyOutput Predict(const StudentInput& input) override {
     PolicyOutput mean;
     mean.waypoints.assign(kWaypoints, Vec2{0.0, 0.0});
@@ -140,37 +184,48 @@ std::unique_ptr<Policy> MakeEnsemble(std::vector<std::unique_ptr<Policy>> member
   for (size_t i = 1; i < members.size(); ++i) {
     const StudentConfig& b = members[i]->config();
     if (b.width != a.width || b.height != a.height || b.history != a.history || b.history_gap != a.history_gap ||
-        b.tele != a.tele) {
-      throw InputError(names.at(i) + ": its input (camera size, history, tele) is not that of " + names.front() +
-                       ": an ensemble's members must see the same input");
+        b.tele != a.tele || b.head != a.head) {
+      throw InputError(names.at(i) + ": its input (camera size, history, tele) or head is not that of " +
+                       names.front() + ": an ensemble's members must see the same input and be of one kind");
     }
   }
   if (members.size() == 1) return std::move(members.front());
   return std::make_unique<Ensemble>(std::move(members));
 }
 
-std::unique_ptr<Policy> LoadStudents(const std::string& paths) {
+std::unique_ptr<Policy> LoadStudents(const std::string& paths, const SamplerSettings& settings) {
   std::vector<std::unique_ptr<Policy>> members;
   std::vector<std::string> names;
   for (const std::string& path : SplitCommas(paths)) {
     if (path.empty()) throw InputError("student: '" + paths + "' has an empty model path (MODEL.pt[,MODEL2.pt...])");
     names.push_back(path);
-    members.push_back(LoadStudent(path));
+    members.push_back(LoadStudent(path, settings));
   }
   return MakeEnsemble(std::move(members), names);
 }
 
-std::unique_ptr<agents::Agent> MakeStudentAgent(std::unique_ptr<Policy> policy, bool aeb) {
-  return std::make_unique<StudentAgent>(std::move(policy), aeb);
+std::unique_ptr<agents::Agent> MakeStudentAgent(std::unique_ptr<Policy> policy, bool aeb,
+                                                const SamplerSettings& settings) {
+  return std::make_unique<StudentAgent>(std::move(policy), aeb, settings);
 }
+
+namespace {
+
+std::unique_ptr<agents::Agent> FromSpec(const std::string& spec, bool aeb) {
+  std::string paths;
+  const SamplerSettings settings = ParseStudentSpec(spec, &paths);
+  return MakeStudentAgent(LoadStudents(paths, settings), aeb, settings);
+}
+
+}  // namespace
 
 void RegisterStudentAgents() {
   agents::RegisterAgentKind(
-      "student", [](const std::string& paths) { return MakeStudentAgent(LoadStudents(paths), false); },
-      "student:MODEL.pt[,MODEL2.pt...]");
+      "student", [](const std::string& spec) { return FromSpec(spec, false); },
+      "student:MODEL.pt[,MODEL2.pt...][;key=value...]");
   agents::RegisterAgentKind(
-      "student-aeb", [](const std::string& paths) { return MakeStudentAgent(LoadStudents(paths), true); },
-      "student-aeb:MODEL.pt[,MODEL2.pt...]");
+      "student-aeb", [](const std::string& spec) { return FromSpec(spec, true); },
+      "student-aeb:MODEL.pt[,MODEL2.pt...][;key=value...]");
   agents::RegisterAgentKind(
       "torchscript", [](const std::string& path) { return MakeStudentAgent(LoadTorchScript(path), false); },
       "torchscript:MODEL.pt");

@@ -15,6 +15,7 @@ struct Plugin {
   decltype(&roadschool_torch_train) train;
   decltype(&roadschool_torch_measure_train) measure_train;
   decltype(&roadschool_torch_write_untrained) write_untrained;
+  decltype(&roadschool_torch_open_loop) open_loop;
 };
 
 template <typename F>
@@ -37,6 +38,7 @@ const Plugin& Torch() {
     Bind(h, "roadschool_torch_train", &p.train);
     Bind(h, "roadschool_torch_measure_train", &p.measure_train);
     Bind(h, "roadschool_torch_write_untrained", &p.write_untrained);
+    Bind(h, "roadschool_torch_open_loop", &p.open_loop);
     return p;  // never closed: policies made by it live as long as the process
   }();
   return plugin;
@@ -45,8 +47,8 @@ const Plugin& Torch() {
 }  // namespace
 
 void SetThreads(int n) { Torch().set_threads(n); }
-std::unique_ptr<Policy> LoadStudent(const std::string& path) {
-  return std::unique_ptr<Policy>(Torch().load_student(path));
+std::unique_ptr<Policy> LoadStudent(const std::string& path, const SamplerSettings& settings) {
+  return std::unique_ptr<Policy>(Torch().load_student(path, settings));
 }
 std::unique_ptr<Policy> LoadTorchScript(const std::string& path) {
   return std::unique_ptr<Policy>(Torch().load_torchscript(path));
@@ -58,6 +60,11 @@ TrainResult Train(const TrainOptions& options, const TrainProgress& progress) {
 }
 double MeasureTrainImagesPerSecond(const StudentConfig& config, int batch, int steps, int threads) {
   return Torch().measure_train(config, batch, steps, threads);
+}
+OpenLoopResult EvaluateOpenLoop(const OpenLoopOptions& options) {
+  OpenLoopResult r;
+  Torch().open_loop(options, &r);
+  return r;
 }
 void WriteUntrainedStudent(const StudentConfig& config, uint64_t seed, const std::string& path) {
   Torch().write_untrained(config, seed, path);

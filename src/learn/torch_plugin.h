@@ -10,12 +10,15 @@
 
 extern "C" {
 void roadschool_torch_set_threads(int n);
-roadschool::learn::Policy* roadschool_torch_load_student(const std::string& path);
+roadschool::learn::Policy* roadschool_torch_load_student(const std::string& path,
+                                                         const roadschool::learn::SamplerSettings& settings);
 roadschool::learn::Policy* roadschool_torch_load_torchscript(const std::string& path);
 void roadschool_torch_train(const roadschool::learn::TrainOptions& options,
                             const roadschool::learn::TrainProgress& progress, roadschool::learn::TrainResult* out);
 double roadschool_torch_measure_train(const roadschool::learn::StudentConfig& config, int batch, int steps,
                                       int threads);
+void roadschool_torch_open_loop(const roadschool::learn::OpenLoopOptions& options,
+                                roadschool::learn::OpenLoopResult* out);
 void roadschool_torch_write_untrained(const roadschool::learn::StudentConfig& config, uint64_t seed,
                                       const std::string& path);
 }

@@ -1,6 +1,7 @@
 // roadschool train: behaviour cloning of the teacher's waypoints (torch).
 
 #include <chrono>
+#include <future>
 #include <cmath>
 #include <numeric>
 #include <random>
@@ -32,6 +33,7 @@ Batch MakeBatch(const FrameSet& d, const StudentConfig& c, const std::vector<int
                 size_t end) {
   const int64_t b = static_cast<int64_t>(end - begin), f = c.frames();
   const size_t bytes = static_cast<size_t>(d.width) * d.height * 3;
+  std::vector<uint8_t> scratch;  // a compressed frame's full size, before halving
   Batch out;
   torch::Tensor raw = torch::empty({b, f, d.height, d.width, 3}, torch::kUInt8);
   const int row = MeasurementSize(c);
@@ -48,7 +50,7 @@ Batch MakeBatch(const FrameSet& d, const StudentConfig& c, const std::vector<int
     // frames oldest first: t - H*gap, ..., t (clamped to the episode's first frame)
     for (int64_t j = 0; j < f; ++j) {
       const int64_t src = std::max(d.first[i], i - (f - 1 - j) * c.history_gap);
-      std::memcpy(img + (k * f + j) * bytes, d.image(src), bytes);
+      d.Image(src, img + (k * f + j) * bytes, &scratch);
     }
     MeasurementRow(d.speed[i], &d.target[2 * i], d.command[i], c.radar ? &d.radar[kRadarValues * i] : nullptr,
                    m + k * row);
@@ -91,7 +93,9 @@ torch::Tensor MultimodalLoss(const StudentOutput& y, const Batch& x) {
 // L1 of the waypoints [m] (or the multimodal head's loss), plus the auxiliary heads'
 // cross-entropies when the net has them
 torch::Tensor Loss(const StudentOutput& y, const Batch& x) {
-  torch::Tensor loss = y.modes.defined() ? MultimodalLoss(y, x) : torch::l1_loss(y.waypoints, x.waypoints);
+  torch::Tensor loss = y.loss.defined()      ? y.loss
+                       : y.modes.defined() ? MultimodalLoss(y, x)
+                                           : torch::l1_loss(y.waypoints, x.waypoints);
   if (y.stop.defined()) {
     loss = loss + 0.2 * torch::cross_entropy_loss(y.light, x.light) +
            0.2 * torch::cross_entropy_loss(y.reason, x.reason) +
@@ -114,6 +118,13 @@ void CheckOptions(const TrainOptions& o) {
       o.student.modes > kMaxModes) {
     throw InputError("train: --epochs, --batch, --frame-stride, --history-gap must be >= 1, --lr > 0, "
                      "--history >= 0, --val-fraction in [0, 1), --modes in 1.." + std::to_string(kMaxModes));
+  }
+  const StudentConfig& s = o.student;
+  if (s.head != "regression" && s.head != "gmm" && s.head != "cvae" && s.head != "diffusion") {
+    throw InputError("train: unknown head '" + s.head + "' (regression, gmm, cvae, diffusion)");
+  }
+  if (s.latent < 1 || s.latent > 1024 || !(s.kl_weight >= 0) || s.diffusion_steps < 2 || s.diffusion_steps > 1000) {
+    throw InputError("train: --latent must be in 1..1024, --kl-weight >= 0, --diffusion-steps in 2..1000");
   }
 }
 
@@ -138,15 +149,40 @@ StudentNet MakeNet(const TrainOptions& o, const StudentConfig& config) {
   if (!o.init.empty()) {
     StudentConfig init;
     net = LoadStudentNet(o.init, &init);
+    if (init.head != config.head) {
+      const auto name = [](const std::string& h) { return h == "regression" ? std::string("bc") : h; };
+      throw InputError(o.init + ": --init checkpoint is a " + name(init.head) + " student; this training needs a " +
+                       name(config.head) + " one (or no --init)");
+    }
     if (init.width != config.width || init.height != config.height || init.history != config.history ||
         init.history_gap != config.history_gap || init.channels != config.channels ||
         init.speed_input != config.speed_input || init.bev_aux != config.bev_aux ||
-        init.radar != config.radar || init.tele != config.tele || init.modes != config.modes) {
+        init.radar != config.radar || init.tele != config.tele || init.modes != config.modes ||
+        init.latent != config.latent || init.diffusion_steps != config.diffusion_steps) {
       throw InputError(o.init + ": --init checkpoint has another architecture (resolution/history/channels/"
                        "speed input/BEV decoder/radar/tele/modes) than asked");
     }
   }
   return net;
+}
+
+// Diffusion Policy's normaliser: the training waypoints' range a coordinate (x, y) maps to [-1, 1]
+void SetWaypointRange(const FrameSet& d, const std::vector<int64_t>& train, DiffusionHeadImpl* head) {
+  float low[2] = {1e30f, 1e30f}, high[2] = {-1e30f, -1e30f};
+  for (const int64_t i : train) {
+    for (int k = 0; k < kWaypoints; ++k) {
+      for (int c = 0; c < 2; ++c) {
+        const float v = d.waypoints[static_cast<size_t>(2 * kWaypoints * i + 2 * k + c)];
+        low[c] = std::min(low[c], v), high[c] = std::max(high[c], v);
+      }
+    }
+  }
+  for (int c = 0; c < 2; ++c) {
+    if (high[c] - low[c] < 1e-3f) low[c] -= 1.0f, high[c] += 1.0f;  // a constant coordinate
+  }
+  torch::NoGradGuard no_grad;
+  head->low.copy_(torch::tensor({low[0], low[1]}));
+  head->high.copy_(torch::tensor({high[0], high[1]}));
 }
 
 // what the epochs of one training run share
@@ -157,7 +193,14 @@ struct Trainer {
   StudentNetImpl* net;  // the net being trained
   torch::optim::AdamW* opt;
   std::mt19937_64* rng;  // the shuffles
-  double* batch_s;       // [s] accumulates the time assembling batches
+  double* batch_s;       // [s] accumulates the time waiting for the loader thread
+  double* loader_s;      // [s] accumulates the loader thread's time assembling batches
+};
+
+// a step's loss was not finite (thrown by Step, reported by TorchTrain with the epoch and step)
+struct Diverged {
+  int epoch = 0;
+  int64_t step = 0;
 };
 
 // one optimiser step on batch x, its images photometrically augmented; returns the waypoints' L1 [m]
@@ -174,11 +217,15 @@ double Step(const Trainer& t, const Batch& x) {
   // the tele sees the same light and air as the front camera
   const torch::Tensor tele =
       t.config->tele ? StudentNetImpl::Normalise(x.tele).mul(gain).add(bias.slice(1, 0, 3)) : torch::Tensor();
-  const StudentOutput y = t.net->FromNormalised(input, x.measurements, tele);
+  const bool generative = t.config->head != "regression";
+  const StudentOutput y = t.net->FromNormalised(input, x.measurements, tele, generative ? x.waypoints : torch::Tensor());
   const torch::Tensor loss = Loss(y, x);
+  const double value = loss.item<double>();
+  if (!std::isfinite(value)) throw Diverged{};
   loss.backward();
   t.opt->step();
-  return torch::l1_loss(y.waypoints, x.waypoints).item<double>();
+  // the waypoints' L1 [m] where the step predicts them (a diffusion student's: its loss)
+  return y.waypoints.defined() ? torch::l1_loss(y.waypoints, x.waypoints).item<double>() : y.loss.item<double>();
 }
 
 // epoch e (of o.epochs) over the shuffled training frames at its cosine-scheduled learning rate;
@@ -194,13 +241,34 @@ EpochLog TrainEpoch(const Trainer& t, int e, std::vector<int64_t>* train, const 
   double sum = 0;
   int64_t seen = 0;
   const double te = Now();
+  // the loader thread assembles (and with compressed frames, inflates) the next batch while this
+  // one trains
+  const auto range = [&](int64_t s) {
+    const size_t b = static_cast<size_t>(s * o.batch);
+    return std::pair<size_t, size_t>(b, std::min(train->size(), b + o.batch));
+  };
+  const auto load = [&](int64_t s) {
+    return std::async(std::launch::async, [&t, train, r = range(s)] {
+      const double t0 = Now();
+      Batch x = MakeBatch(*t.d, *t.config, *train, r.first, r.second);
+      *t.loader_s += Now() - t0;  // one loader at a time: the next starts after this one is taken
+      return x;
+    });
+  };
+  std::future<Batch> next = load(0);
   for (int64_t s = 0; s < steps_per_epoch; ++s) {
-    const size_t b = static_cast<size_t>(s * o.batch), end = std::min(train->size(), b + o.batch);
+    const auto [b, end] = range(s);
     if (end - b < 2) break;  // batch norm needs two samples
     const double tb = Now();
-    const Batch x = MakeBatch(*t.d, *t.config, *train, b, end);
-    *t.batch_s += Now() - tb;
-    sum += Step(t, x) * static_cast<double>(end - b);
+    const Batch x = next.get();
+    *t.batch_s += Now() - tb;  // the wait for the loader
+    if (s + 1 < steps_per_epoch) next = load(s + 1);
+    try {
+      sum += Step(t, x) * static_cast<double>(end - b);
+    } catch (Diverged& d) {
+      d.epoch = e, d.step = s + 1;
+      throw;
+    }
     seen += static_cast<int64_t>(end - b);
     if (progress) progress(e, s + 1, steps_per_epoch, sum / seen);
   }
@@ -214,6 +282,7 @@ EpochLog TrainEpoch(const Trainer& t, int e, std::vector<int64_t>* train, const 
 // the validation frames' mean waypoint L1 and stop accuracy into log (NaN without frames or stop head)
 void Validate(const Trainer& t, const std::vector<int64_t>& val, EpochLog* log) {
   t.net->eval();
+  t.net->generator.set_current_seed(t.o->seed);  // a diffusion student's samples: the same every run
   if (val.empty()) {
     log->val_loss = std::nan("");
     return;
@@ -262,13 +331,12 @@ TrainResult TorchTrain(const TrainOptions& o, const TrainProgress& progress) {
   torch::manual_seed(o.seed);
   TrainResult r;
   const double t0 = Now();
-  const FrameSet d =
-      LoadFrames(o.data, o.max_frames, o.student.width, o.student.height, o.student.bev_aux, o.student.radar,
-                 o.student.tele);
+  const FrameSet d = LoadFrames(o.data, o.max_frames, o.student.width, o.student.height, o.student.bev_aux,
+                                o.student.radar, o.student.tele, o.compressed_frames);
   r.load_s = Now() - t0;
   r.episodes = static_cast<int64_t>(d.episode_files.size());
   r.dataset_mb =
-      (d.images.size() + d.tele.size() + d.bev.size() + 4.0 * (d.speed.size() * 3 + d.waypoints.size())) / 1e6;
+      (d.image_bytes() + d.tele.size() + d.bev.size() + 4.0 * (d.speed.size() * 3 + d.waypoints.size())) / 1e6;
 
   std::vector<int64_t> train, val;
   SplitFrames(d, o, r.episodes, &train, &val);
@@ -278,20 +346,29 @@ TrainResult TorchTrain(const TrainOptions& o, const TrainProgress& progress) {
 
   StudentConfig config = o.student;
   StudentNet net = MakeNet(o, config);
+  if (net->diffusion && o.init.empty()) SetWaypointRange(d, train, net->diffusion.get());
   torch::optim::AdamW opt(net->parameters(), torch::optim::AdamWOptions(o.lr).weight_decay(1e-4));
   std::mt19937_64 rng(o.seed);
-  const Trainer t{&o, &d, &config, net.get(), &opt, &rng, &r.batch_s};
+  const Trainer t{&o, &d, &config, net.get(), &opt, &rng, &r.batch_s, &r.loader_s};
   const double t1 = Now();
   for (int e = 1; e <= o.epochs; ++e) {
-    EpochLog log = TrainEpoch(t, e, &train, progress);
+    EpochLog log;
+    try {
+      log = TrainEpoch(t, e, &train, progress);
+    } catch (const Diverged& dv) {
+      throw InputError("train: the loss is not finite at epoch " + std::to_string(dv.epoch) + ", step " +
+                       std::to_string(dv.step) + " (the run diverged: try a lower --lr); " +
+                       (e > 1 ? o.out + " keeps epoch " + std::to_string(e - 1) + "'s model" : o.out + " was not written"));
+    }
     Validate(t, val, &log);
     log.elapsed_s = Now() - t1;
     r.epochs.push_back(log);
+    r.train_s = Now() - t1;
+    // the last good model after every epoch (temp + rename), so that a run that diverges keeps it
+    StudentConfig saved = config;
+    RecordInfo(o, r, d.size(), &saved);
+    SaveStudent(net, saved, o.out);
   }
-  r.train_s = Now() - t1;
-
-  RecordInfo(o, r, d.size(), &config);
-  SaveStudent(net, config, o.out);
   return r;
 }
 
@@ -313,10 +390,78 @@ double TorchMeasureTrain(const StudentConfig& c, int batch, int steps, int threa
   for (int s = -2; s < steps; ++s) {  // two warm-up steps
     if (s == 0) t0 = Now();
     opt.zero_grad();
-    torch::l1_loss(net->forward(images, m, tele).waypoints, w).backward();
+    const bool generative = c.head != "regression";
+    const StudentOutput y = net->FromNormalised(StudentNetImpl::Normalise(images), m,
+                                                tele.defined() ? StudentNetImpl::Normalise(tele) : tele,
+                                                generative ? w : torch::Tensor());
+    (generative ? y.loss : torch::l1_loss(y.waypoints, w)).backward();
     opt.step();
   }
   return static_cast<double>(batch) * steps / (Now() - t0);
+}
+
+namespace {
+
+// the open-loop metrics' sums over a batch: samples [B, n, K, 2] against the teacher's [B, K, 2]
+void AddOpenLoop(const torch::Tensor& samples, const torch::Tensor& teacher, OpenLoopResult* r) {
+  const torch::Tensor d = (samples - teacher.unsqueeze(1)).norm(2, 3);  // [B, n, K] metres
+  const torch::Tensor ade = d.mean(2), fde = d.select(2, kWaypoints - 1);
+  for (size_t i = 0; i < r->ks.size(); ++i) {
+    const int64_t k = r->ks[i];
+    r->min_ade_m[i] += std::get<0>(ade.slice(1, 0, k).min(1)).sum().item<double>();
+    r->min_fde_m[i] += std::get<0>(fde.slice(1, 0, k).min(1)).sum().item<double>();
+  }
+}
+
+}  // namespace
+
+OpenLoopResult TorchOpenLoop(const OpenLoopOptions& o) {
+  if (o.data.empty()) throw InputError("eval-open-loop: give at least one --data folder");
+  if (o.ks.empty() || o.frame_stride < 1 || o.batch < 1) {
+    throw InputError("eval-open-loop: --k needs at least one value, --frame-stride and --batch must be >= 1");
+  }
+  for (int k : o.ks) {
+    if (k < 1 || k > 64) throw InputError("eval-open-loop: --k values must be in 1..64");
+  }
+  TorchSetThreads(o.threads);
+  const double t0 = Now();
+  std::string path;
+  const SamplerSettings settings = ParseStudentSpec(o.model, &path);
+  StudentConfig config;
+  StudentNet net = LoadStudentNet(path, &config);
+  CheckSamplerSettings(settings, config, path);
+  net->eval();
+  net->generator.set_current_seed(o.seed);
+  const FrameSet d = LoadFrames(o.data, o.max_frames, config.width, config.height, false, config.radar, config.tele);
+  std::vector<int64_t> frames;
+  for (int64_t i = 0; i < d.size(); ++i) {
+    if ((i - d.first[i]) % o.frame_stride == 0) frames.push_back(i);
+  }
+  if (frames.empty()) throw InputError("eval-open-loop: no frames in " + o.data.front());
+  OpenLoopResult r;
+  r.head = config.head;
+  r.ks = o.ks;
+  r.min_ade_m.assign(o.ks.size(), 0.0), r.min_fde_m.assign(o.ks.size(), 0.0);
+  r.nll = config.head == "gmm" ? 0.0 : std::nan("");
+  const int64_t kmax = *std::max_element(o.ks.begin(), o.ks.end());
+  torch::NoGradGuard no_grad;
+  for (size_t b = 0; b < frames.size(); b += static_cast<size_t>(o.batch)) {
+    const Batch x = MakeBatch(d, config, frames, b, std::min(frames.size(), b + o.batch));
+    const StudentNetImpl::Features f = net->Encoded(StudentNetImpl::Normalise(x.images), x.measurements,
+                                                    config.tele ? StudentNetImpl::Normalise(x.tele) : x.tele);
+    AddOpenLoop(net->Samples(f, kmax, settings), x.waypoints, &r);
+    if (net->gmm) {
+      // the density of the scaled coordinates, in metres: log p_m(x) = log p(x / s) - 16 log s
+      r.nll -= (net->gmm->LogLikelihood(f.joint, x.waypoints) - kWaypointValues * std::log(kWaypointScale_m))
+                   .sum()
+                   .item<double>();
+    }
+  }
+  r.frames = static_cast<int64_t>(frames.size());
+  for (size_t i = 0; i < o.ks.size(); ++i) r.min_ade_m[i] /= r.frames, r.min_fde_m[i] /= r.frames;
+  r.nll /= static_cast<double>(r.frames);
+  r.seconds = Now() - t0;
+  return r;
 }
 
 void TorchWriteUntrained(const StudentConfig& c, uint64_t seed, const std::string& path) {
@@ -336,6 +481,7 @@ void roadschool_torch_train(const TrainOptions& options, const TrainProgress& pr
 double roadschool_torch_measure_train(const StudentConfig& config, int batch, int steps, int threads) {
   return TorchMeasureTrain(config, batch, steps, threads);
 }
+void roadschool_torch_open_loop(const OpenLoopOptions& options, OpenLoopResult* out) { *out = TorchOpenLoop(options); }
 void roadschool_torch_write_untrained(const StudentConfig& config, uint64_t seed, const std::string& path) {
   TorchWriteUntrained(config, seed, path);
 }

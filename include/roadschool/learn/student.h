@@ -38,7 +38,15 @@ void Downsample2x(const uint8_t* rgb, int width, int height, uint8_t* out);
 
 /// What a student is: stored whole in its checkpoint.
 struct StudentConfig {
-  std::string method = "bc";  // bc | dagger
+  std::string method = "bc";  // how it was trained: bc | gmm | cvae | diffusion | dagger
+  /// What its head is (docs/students.md): "regression" (BC's waypoints, or --modes proposals),
+  /// "gmm" (a mixture of `modes` Gaussians over the trajectory), "cvae" (ACT: a conditional VAE
+  /// over the chunk of waypoints, `latent` values of z), "diffusion" (Diffusion Policy: a denoiser
+  /// over the waypoints, `diffusion_steps` noise levels). Checkpoints without the key: regression.
+  std::string head = "regression";
+  int latent = 32;             // cvae: z's size (ACT's latent_dim)
+  double kl_weight = 10.0;     // cvae: the KL term's weight in training (ACT's kl_weight)
+  int diffusion_steps = 100;   // diffusion: the DDPM's noise levels in training (Diffusion Policy's)
   int history = 0;            // past frames besides the current one (p(a_t | o_{t-K..t}))
   int history_gap = 5;        // [steps] between those frames (0.25 s)
   int width = kCameraWidth, height = kCameraHeight;  // the camera's size, or half of it
@@ -104,11 +112,37 @@ class Policy {
   /// model, which resizes itself; a `--resolution full` student) or averaged 2 x 2.
   virtual const StudentConfig& config() const = 0;
   virtual PolicyOutput Predict(const StudentInput& input) = 0;
+  /// Restarts its random draws (a sampling student's: gmm with sample=1, diffusion) from seed, so
+  /// that a run is the same every time; others draw nothing.
+  virtual void Reseed(uint64_t seed) { (void)seed; }
 };
 
-/// A student trained here (roadschool train / dagger). InputError naming the
-/// file if it cannot be read or is not a roadschool student.
-std::unique_ptr<Policy> LoadStudent(const std::string& path);
+/// A student agent's run-time settings, from `student:PATH[,PATH...][;key=value...]`
+/// (docs/students.md): `sample` (gmm: 1 draws a component and a trajectory instead of the likeliest
+/// component's mean), `ensemble` and `m` (cvae: ACT's temporal ensemble of chunks, weights exp(-m i);
+/// ensemble=0 drives each new chunk alone), `sampler` (diffusion: ddim | ddpm), `steps` (diffusion:
+/// DDIM steps, 1..its noise levels), `execute` (diffusion: steps a plan is driven before the next,
+/// 1..40). Unset values are the defaults below.
+struct SamplerSettings {
+  bool sample = false;
+  bool ensemble = true;
+  double m = 0.01;               // ACT's k = 0.01
+  std::string sampler = "ddim";
+  int steps = 10;                // DDIM inference steps (Diffusion Policy's real-world setting)
+  int execute = 10;              // [steps] 0.5 s: one waypoint's time
+  std::map<std::string, std::string> given;  // the keys as written
+};
+
+/// Splits "PATHS;k=v;..." into the paths and the settings; InputError naming an unknown key or a
+/// value out of range.
+SamplerSettings ParseStudentSpec(const std::string& spec, std::string* paths);
+/// The settings checked against a student's head (StudentConfig::head) and noise levels:
+/// InputError naming the key that does not apply to it, or is out of its range; `who` names it.
+void CheckSamplerSettings(const SamplerSettings& s, const StudentConfig& student, const std::string& who);
+
+/// A student trained here (roadschool train / dagger), sampling with `settings` (checked against
+/// it). InputError naming the file if it cannot be read or is not a roadschool student.
+std::unique_ptr<Policy> LoadStudent(const std::string& path, const SamplerSettings& settings = {});
 /// A TorchScript module exported from Python (contract: docs/students.md).
 std::unique_ptr<Policy> LoadTorchScript(const std::string& path);
 
@@ -118,8 +152,9 @@ std::unique_ptr<Policy> LoadTorchScript(const std::string& path);
 /// naming the first that differs otherwise. `names` (the members' files) go into the errors.
 std::unique_ptr<Policy> MakeEnsemble(std::vector<std::unique_ptr<Policy>> members,
                                      const std::vector<std::string>& names);
-/// `student:` agents' models: one checkpoint, or several joined by commas (an ensemble).
-std::unique_ptr<Policy> LoadStudents(const std::string& paths);
+/// `student:` agents' models: one checkpoint, or several joined by commas (an ensemble), with
+/// `settings` for each.
+std::unique_ptr<Policy> LoadStudents(const std::string& paths, const SamplerSettings& settings = {});
 
 /// Threads of torch's intra-op pool and of OpenBLAS (1 BLAS thread under
 /// torch's threads: two of each oversubscribe two cores).
@@ -139,6 +174,9 @@ struct TrainOptions {
   int threads = 2;
   int64_t max_frames = 0;         // 0: all frames
   std::string init;               // start from this checkpoint (DAgger rounds)
+  /// The camera's frames stay compressed in memory as the episode files store them (~10-20 KB a
+  /// frame against 110.6 KB raw), inflated a batch at a time by the loader thread.
+  bool compressed_frames = false;
 };
 
 /// One epoch of the training log.
@@ -154,7 +192,8 @@ struct TrainResult {
   std::vector<EpochLog> epochs;
   int64_t train_samples = 0, val_samples = 0, episodes = 0;
   double load_s = 0, train_s = 0;
-  double batch_s = 0;                 // of train_s: assembling batches from memory (the loader's share)
+  double batch_s = 0;                 // of train_s: waiting for the loader thread's next batch
+  double loader_s = 0;                // the loader thread's time assembling batches (inflating frames)
   double dataset_mb = 0;              // in memory
 };
 
@@ -168,6 +207,32 @@ TrainResult Train(const TrainOptions& options, const TrainProgress& progress = {
 
 namespace roadschool::learn {
 
+/// roadschool eval-open-loop: a student's predictions against the teacher's on held-out episodes.
+struct OpenLoopOptions {
+  std::vector<std::string> data;  // dataset folders or .h5 episodes (held out from training)
+  std::string model;              // a checkpoint, with sampler settings: PATH[;key=value...]
+  std::vector<int> ks = {1, 6};   // minADE_k / minFDE_k over k samples
+  int frame_stride = 2;           // every n-th frame of an episode
+  int64_t max_frames = 0;         // 0: all
+  int batch = 32;
+  int threads = 1;
+  uint64_t seed = 1;              // the samplers' draws
+};
+struct OpenLoopResult {
+  std::string head;
+  int64_t frames = 0;
+  std::vector<int> ks;
+  /// [m] over the frames, the mean of the smallest of k samples' mean (ADE) and final (FDE) L2
+  /// distances to the teacher's waypoints
+  std::vector<double> min_ade_m, min_fde_m;
+  /// gmm: the mean negative log-likelihood of the teacher's trajectory [nats, coordinates in
+  /// metres]; NaN for students without a likelihood
+  double nll = 0;
+  double seconds = 0;
+};
+/// InputError for a bad option, model or data.
+OpenLoopResult EvaluateOpenLoop(const OpenLoopOptions& options);
+
 /// For benchmarks: training images per second of the student network on
 /// random frames (forward, backward and an optimiser step) with `threads`.
 double MeasureTrainImagesPerSecond(const StudentConfig& config, int batch, int steps, int threads);
@@ -179,7 +244,11 @@ void WriteUntrainedStudent(const StudentConfig& config, uint64_t seed, const std
 /// lane's speed limit, the way out of an endless wait (stopped 30 s, it creeps 1.5 s at 2 m/s;
 /// up to 60 s while its own light head sees a red or amber ahead), and with `aeb` the radar's
 /// emergency braking. What the agent kinds below make of a loaded policy.
-std::unique_ptr<agents::Agent> MakeStudentAgent(std::unique_ptr<Policy> policy, bool aeb);
+/// A cvae policy drives ACT's temporal ensemble of its chunks, a diffusion policy each plan for
+/// `settings.execute` steps (receding horizon), both carried along by dead reckoning from the speed
+/// and the commanded steer.
+std::unique_ptr<agents::Agent> MakeStudentAgent(std::unique_ptr<Policy> policy, bool aeb,
+                                                const SamplerSettings& settings = {});
 
 /// Adds the agents "student:PATH.pt" (LoadStudent), "student-aeb:PATH.pt" (the same with the
 /// radar's emergency braking over its controls, agents::RadarEmergency) and "torchscript:PATH.pt"
