@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <string>
 
@@ -193,8 +194,15 @@ class Generative : public ::testing::Test {
       }
       w.Close();
     }
+    // each method trained once for the tests below: 6 epochs of 96 frames
+    for (const std::string method : {"gmm", "cvae", "diffusion"}) {
+      TrainOptions o = Toy(method, method + ".pt");
+      o.student.modes = method == "gmm" ? 3 : 1;
+      results_[method] = Train(o);
+    }
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
+  static std::string Model(const std::string& method) { return (dir_ / (method + ".pt")).string(); }
 
   static TrainOptions Toy(const std::string& method, const std::string& out) {
     TrainOptions o;
@@ -224,18 +232,18 @@ class Generative : public ::testing::Test {
 
   static constexpr int kFrames = 48;
   static fs::path dir_;
+  static std::map<std::string, TrainResult> results_;
 };
 fs::path Generative::dir_;
+std::map<std::string, TrainResult> Generative::results_;
 
 TEST_F(Generative, EachMethodsLossFallsAndItsSamplesAreFiniteAndOfTheRightShape) {
   for (const std::string method : {"gmm", "cvae", "diffusion"}) {
-    TrainOptions o = Toy(method, method + ".pt");
-    o.student.modes = method == "gmm" ? 3 : 1;
-    const TrainResult r = Train(o);
+    const TrainResult& r = results_.at(method);
     ASSERT_EQ(r.epochs.size(), 6u);
     EXPECT_LT(r.epochs.back().train_loss, 0.8 * r.epochs.front().train_loss)
         << method << ": " << r.epochs.front().train_loss << " -> " << r.epochs.back().train_loss;
-    const std::unique_ptr<Policy> p = LoadStudent(o.out);
+    const std::unique_ptr<Policy> p = LoadStudent(Model(method));
     EXPECT_EQ(p->config().method, method);
     EXPECT_EQ(p->config().head, method);
     const PolicyOutput out = Probe(*p);
@@ -244,8 +252,8 @@ TEST_F(Generative, EachMethodsLossFallsAndItsSamplesAreFiniteAndOfTheRightShape)
     EXPECT_EQ(out.light.size(), static_cast<size_t>(kLights));
     // the open-loop metrics over k = 1, 6 samples: finite, and more samples never farther
     OpenLoopOptions ol;
-    ol.data = o.data;
-    ol.model = o.out;
+    ol.data = {(dir_ / "data").string()};
+    ol.model = Model(method);
     ol.frame_stride = 4;
     const OpenLoopResult m = EvaluateOpenLoop(ol);
     EXPECT_EQ(m.frames, 2 * kFrames / 4);
@@ -293,12 +301,9 @@ TEST_F(Generative, AMixtureOnATwoModeSetPutsComponentsOnBothModes) {
 // a diffusion student's draws: the same seed gives the same plan, another seed another; DDPM and
 // DDIM with any step count give finite plans
 TEST_F(Generative, DiffusionSamplesAreSeededAndEverySamplerWorks) {
-  TrainOptions o = Toy("diffusion", "seeded.pt");
-  o.epochs = 1;
-  Train(o);
   const auto plan = [&](const std::string& spec, uint64_t seed) {
     std::string path;
-    const std::unique_ptr<Policy> p = LoadStudent(o.out, ParseStudentSpec(o.out + spec, &path));
+    const std::unique_ptr<Policy> p = LoadStudent(Model("diffusion"), ParseStudentSpec(Model("diffusion") + spec, &path));
     p->Reseed(seed);
     return Probe(*p).waypoints;
   };
@@ -315,12 +320,14 @@ TEST_F(Generative, DiffusionSamplesAreSeededAndEverySamplerWorks) {
 
 TEST_F(Generative, EachMethodDrivesInClosedLoopAndEvaluatesOpenLoop) {
   const std::string data = (dir_ / "data").string();
+  // the verb, with gmm's default of 6 components
+  const std::string cli = (dir_ / "cli_gmm.pt").string();
+  const auto t = RunCli("train --method gmm --data " + data + " --out " + cli +
+                        " --epochs 1 --batch 16 --channels 8 --frame-stride 2 --resolution half --threads 1");
+  ASSERT_EQ(t.code, 0) << t.out;
+  EXPECT_EQ(LoadStudent(cli)->config().modes, 6);
   for (const std::string method : {"gmm", "cvae", "diffusion"}) {
-    const std::string model = (dir_ / ("cli_" + method + ".pt")).string();
-    const auto t = RunCli("train --method " + method + " --data " + data + " --out " + model +
-                          " --epochs 1 --batch 16 --channels 8 --frame-stride 2 --resolution half --threads 1");
-    ASSERT_EQ(t.code, 0) << t.out;
-    EXPECT_EQ(LoadStudent(model)->config().modes, method == "gmm" ? 6 : 1);  // gmm's default: 6 components
+    const std::string model = Model(method);
     const auto d = RunCli("drive --suite " + Source("scenarios/smoke.yaml") + " --route grid_left --agent 'student:" +
                           model + (method == "diffusion" ? ";steps=4;execute=5" : "") + "' --max-steps 40");
     EXPECT_EQ(d.code, 0) << method << ": " << d.out;
@@ -381,8 +388,10 @@ TEST_F(Generative, BadOptionsCheckpointsAndSettingsAreOneLineErrors) {
   expect("train --method cvae --latent 0" + data + " --out " + out, "--latent must be in 1..1024");
   expect("train --method diffusion --diffusion-steps 1" + data + " --out " + out, "--diffusion-steps in 2..1000");
   // a checkpoint of one method where another is expected
-  const std::string bc = (dir_ / "bc_init.pt").string();
-  ASSERT_EQ(RunCli("train --epochs 1 --channels 8 --resolution half" + data + " --out " + bc).code, 0);
+  TrainOptions bc_options = Toy("bc", "bc_init.pt");
+  bc_options.epochs = 1;
+  Train(bc_options);
+  const std::string bc = bc_options.out;
   expect("train --method gmm --epochs 1 --channels 8 --resolution half --init " + bc + data + " --out " + out,
          "bc_init.pt: --init checkpoint is a bc student; this training needs a gmm one");
   expect("drive --suite " + Source("scenarios/smoke.yaml") + " --route grid_left --agent 'student:" + bc +
@@ -390,11 +399,11 @@ TEST_F(Generative, BadOptionsCheckpointsAndSettingsAreOneLineErrors) {
          "is a bc student; 'steps' is a setting of diffusion students");
   expect("eval-open-loop --model '" + bc + ";m=0.1'" + data, "is a bc student; 'm' is a setting of cvae students");
   // sampler settings out of range
-  const std::string diffusion = (dir_ / "d_range.pt").string();
-  ASSERT_EQ(RunCli("train --method diffusion --diffusion-steps 20 --epochs 1 --channels 8 --resolution half" + data +
-                   " --out " + diffusion)
-                .code,
-            0);
+  TrainOptions d_options = Toy("diffusion", "d_range.pt");
+  d_options.epochs = 1;
+  d_options.student.diffusion_steps = 20;
+  Train(d_options);
+  const std::string diffusion = d_options.out;
   expect("eval-open-loop --model '" + diffusion + ";steps=50'" + data, "steps=50 is more than its 20 noise levels");
   expect("drive --suite " + Source("scenarios/smoke.yaml") + " --route grid_left --agent 'student:" + diffusion +
              ";execute=0'",
@@ -414,7 +423,9 @@ TEST_F(Generative, BadOptionsCheckpointsAndSettingsAreOneLineErrors) {
 TEST_F(Generative, ADivergingRunStopsAndKeepsTheLastGoodCheckpoint) {
   const std::string data = " --data " + (dir_ / "data").string(), out = (dir_ / "nan.pt").string();
   const std::string args = " --method gmm --modes 2 --channels 8 --resolution half --batch 16";
-  ASSERT_EQ(RunCli("train --epochs 1" + args + data + " --out " + out).code, 0);
+  TrainOptions good = Toy("gmm", "nan.pt");
+  good.student.modes = 2, good.epochs = 1;
+  Train(good);
   const auto before = fs::last_write_time(out);
   const std::string bytes = [&] {
     std::ifstream f(out, std::ios::binary);
