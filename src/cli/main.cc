@@ -28,7 +28,9 @@ int main(int argc, char** argv) {
                                         cli::AddSnapshot(app),   cli::AddRender(app),
                                         cli::AddCollect(app),
                                         cli::AddTrain(app),      cli::AddDagger(app),
-                                        cli::AddImportCarlaRoutes(app)};
+                                        cli::AddImportCarlaRoutes(app),
+
+                                        cli::AddEvalOpenLoop(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
