@@ -89,6 +89,29 @@ nlohmann::json MeasureEval(const std::string& exe, std::ostream& log) {
     out[suite]["scaling"] = out[suite]["jobs2"]["routes_per_min"].get<double>() /
                             out[suite]["jobs1"]["routes_per_min"].get<double>();
   }
+  // the held-out test as a user runs it: the shipped student on both cores (issue 23's bar: < 10 min)
+  const std::string student = std::string(ROADSCHOOL_SOURCE_DIR) + "/models/student.pt";
+  if (std::filesystem::exists(student)) {
+    std::filesystem::remove_all(dir);
+    eval::EvalOptions o;
+    o.suite_file = std::string(ROADSCHOOL_SOURCE_DIR) + "/scenarios/heldout.yaml";
+    o.agent = "student:" + student;
+    o.out = (dir / "r.json").string();
+    o.jobs = 2;
+    o.exe = exe;
+    o.quiet = true;
+    std::ostringstream quiet;
+    Timer t;
+    eval::RunEval(o, quiet);
+    const double wall = t.Seconds();
+    const eval::Results r = eval::ReadResults(o.out);
+    char line[200];
+    std::snprintf(line, sizeof line, "eval heldout, shipped student, --jobs 2: %zu routes in %5.1f s (%.1f min)\n",
+                  r.records.size(), wall, wall / 60.0);
+    log << line << std::flush;
+    out["heldout_student"]["jobs2"] = {{"routes", r.records.size()}, {"wall_s", wall},
+                                       {"routes_per_min", 60.0 * r.records.size() / wall}};
+  }
   std::filesystem::remove_all(dir);
   return out;
 }

@@ -29,7 +29,6 @@ int main(int argc, char** argv) {
                                         cli::AddCollect(app),
                                         cli::AddTrain(app),      cli::AddDagger(app),
                                         cli::AddImportCarlaRoutes(app),
-
                                         cli::AddEvalOpenLoop(app)};
   try {
     app.parse(argc, argv);
