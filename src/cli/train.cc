@@ -186,10 +186,12 @@ Verb AddEvalOpenLoop(CLI::App& app) {
   v.command->add_option("--frame-stride", o->frame_stride, "every n-th frame of an episode")->capture_default_str();
   v.command->add_option("--max-frames", o->max_frames, "at most this many frames (0: all)")->capture_default_str();
   v.command->add_option("--seed", o->seed, "the samplers' draws")->capture_default_str();
+  v.command->add_option("--batch", o->batch, "frames a forward pass (1: as an agent runs it)")->capture_default_str();
   v.command->add_option("--threads", o->threads, "torch threads")->capture_default_str();
   v.command->add_option("--json", *json, "also write the figures to this JSON file");
   v.run = [o, json] {
-    const learn::OpenLoopResult r = learn::EvaluateOpenLoop(*o);
+    learn::OpenLoopResult r = learn::EvaluateOpenLoop(*o);
+    if (r.head == "regression") r.head = "bc";
     std::string line = "open loop: " + o->model + " (" + r.head + ") on " + std::to_string(r.frames) + " frames:";
     char buf[128];
     std::string model;  // as a JSON string

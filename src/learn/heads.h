@@ -110,20 +110,22 @@ struct CvaeHeadImpl : torch::nn::Module {
 TORCH_MODULE(CvaeHead);
 
 /// Diffusion Policy's ConditionalResidualBlock1D: two (conv k, GroupNorm 8, Mish) blocks, the first's
-/// output modulated by FiLM from the condition (a scale and a bias a channel).
+/// output modulated by FiLM from the condition (a scale and a bias a channel). The FiLM layers of all
+/// blocks are one linear layer of the head (the same maths, one matrix product a pass: at batch 1
+/// the U-Net's cost is its number of small ops).
 struct FilmBlockImpl : torch::nn::Module {
-  FilmBlockImpl(int64_t in, int64_t out, int64_t cond) : out(out) {
+  FilmBlockImpl(int64_t in, int64_t out) : out(out) {
     namespace nn = torch::nn;
     conv1 = register_module("conv1", nn::Conv1d(nn::Conv1dOptions(in, out, 5).padding(2)));
     norm1 = register_module("norm1", nn::GroupNorm(nn::GroupNormOptions(8, out)));
     conv2 = register_module("conv2", nn::Conv1d(nn::Conv1dOptions(out, out, 5).padding(2)));
     norm2 = register_module("norm2", nn::GroupNorm(nn::GroupNormOptions(8, out)));
-    film = register_module("film", nn::Linear(cond, 2 * out));
     if (in != out) residual = register_module("residual", nn::Conv1d(nn::Conv1dOptions(in, out, 1)));
   }
-  torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& cond) {
+  /// film: this block's scales and biases [B, 2C]
+  torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& film) {
     torch::Tensor h = torch::mish(norm1->forward(conv1->forward(x)));
-    const torch::Tensor f = film->forward(torch::mish(cond)).unsqueeze(2);  // [B, 2C, 1]
+    const torch::Tensor f = film.unsqueeze(2);  // [B, 2C, 1]
     h = f.slice(1, 0, out) * h + f.slice(1, out);
     h = torch::mish(norm2->forward(conv2->forward(h)));
     return h + (residual ? residual->forward(x) : x);
@@ -131,7 +133,6 @@ struct FilmBlockImpl : torch::nn::Module {
   int64_t out;
   torch::nn::Conv1d conv1{nullptr}, conv2{nullptr}, residual{nullptr};
   torch::nn::GroupNorm norm1{nullptr}, norm2{nullptr};
-  torch::nn::Linear film{nullptr};
 };
 TORCH_MODULE(FilmBlock);
 
@@ -139,25 +140,31 @@ TORCH_MODULE(FilmBlock);
 /// (theirs: 256/512/1024 and more; here a fourth, for one CPU core), the noise level's sinusoidal
 /// embedding (kStepDim) and the observation's features as the global condition.
 struct DiffusionHeadImpl : torch::nn::Module {
-  static constexpr int64_t kStepDim = 64, kDims[3] = {64, 128, 256};
+  static constexpr int64_t kStepDim = 64, kDims[3] = {32, 64, 128};
   DiffusionHeadImpl(int64_t cond_in, int train_steps) : schedule(SquaredCosineSchedule(train_steps)) {
     namespace nn = torch::nn;
     step_mlp = register_module("step_mlp", nn::Sequential(nn::Linear(kStepDim, 4 * kStepDim), nn::Mish(),
                                                           nn::Linear(4 * kStepDim, kStepDim)));
     const int64_t cond = kStepDim + cond_in;
     const int64_t dims[4] = {2, kDims[0], kDims[1], kDims[2]};
+    const auto block = [&](nn::ModuleList& list, int64_t in, int64_t out) {
+      list->push_back(FilmBlock(in, out));
+      film_at.push_back(film_at.back() + 2 * out);  // its scales and biases in film_all's output
+    };
+    film_at.push_back(0);
     for (int i = 0; i < 3; ++i) {
-      down->push_back(FilmBlock(dims[i], dims[i + 1], cond));
-      down->push_back(FilmBlock(dims[i + 1], dims[i + 1], cond));
+      block(down, dims[i], dims[i + 1]);
+      block(down, dims[i + 1], dims[i + 1]);
       if (i < 2) downsample->push_back(nn::Conv1d(nn::Conv1dOptions(dims[i + 1], dims[i + 1], 3).stride(2).padding(1)));
     }
-    mid->push_back(FilmBlock(kDims[2], kDims[2], cond));
-    mid->push_back(FilmBlock(kDims[2], kDims[2], cond));
+    block(mid, kDims[2], kDims[2]);
+    block(mid, kDims[2], kDims[2]);
     for (int i = 2; i >= 1; --i) {  // (dim_in, dim_out) = (dims[i], dims[i+1]) for i = 2, 1
-      up->push_back(FilmBlock(2 * dims[i + 1], dims[i], cond));
-      up->push_back(FilmBlock(dims[i], dims[i], cond));
+      block(up, 2 * dims[i + 1], dims[i]);
+      block(up, dims[i], dims[i]);
       upsample->push_back(nn::ConvTranspose1d(nn::ConvTranspose1dOptions(dims[i], dims[i], 4).stride(2).padding(1)));
     }
+    film_all = register_module("film_all", nn::Linear(cond, film_at.back()));
     register_module("down", down), register_module("downsample", downsample), register_module("mid", mid);
     register_module("up", up), register_module("upsample", upsample);
     final_block = register_module("final_block", nn::Sequential(nn::Conv1d(nn::Conv1dOptions(kDims[0], kDims[0], 5).padding(2)),
@@ -173,19 +180,26 @@ struct DiffusionHeadImpl : torch::nn::Module {
     const torch::Tensor freq = torch::exp(torch::arange(half, torch::kFloat32) * (-std::log(10000.0) / (half - 1)));
     const torch::Tensor arg = t.to(torch::kFloat32).unsqueeze(1) * freq.unsqueeze(0);
     const torch::Tensor cond = torch::cat({step_mlp->forward(torch::cat({arg.sin(), arg.cos()}, 1)), global}, 1);
+    const torch::Tensor films = film_all->forward(torch::mish(cond));
+    size_t n = 0;  // the blocks in order: down, mid, up
+    const auto film = [&] {
+      const torch::Tensor f = films.slice(1, film_at[n], film_at[n + 1]);
+      ++n;
+      return f;
+    };
     torch::Tensor h = x;
     std::vector<torch::Tensor> skips;
     for (int i = 0; i < 3; ++i) {
-      h = down[2 * i]->as<FilmBlock>()->forward(h, cond);
-      h = down[2 * i + 1]->as<FilmBlock>()->forward(h, cond);
+      h = down[2 * i]->as<FilmBlock>()->forward(h, film());
+      h = down[2 * i + 1]->as<FilmBlock>()->forward(h, film());
       skips.push_back(h);
       if (i < 2) h = downsample[i]->as<torch::nn::Conv1d>()->forward(h);
     }
-    for (int i = 0; i < 2; ++i) h = mid[i]->as<FilmBlock>()->forward(h, cond);
+    for (int i = 0; i < 2; ++i) h = mid[i]->as<FilmBlock>()->forward(h, film());
     for (int i = 0; i < 2; ++i) {
       h = torch::cat({h, skips[2 - i]}, 1);
-      h = up[2 * i]->as<FilmBlock>()->forward(h, cond);
-      h = up[2 * i + 1]->as<FilmBlock>()->forward(h, cond);
+      h = up[2 * i]->as<FilmBlock>()->forward(h, film());
+      h = up[2 * i + 1]->as<FilmBlock>()->forward(h, film());
       h = upsample[i]->as<torch::nn::ConvTranspose1d>()->forward(h);
     }
     return final_block->forward(h);
@@ -230,6 +244,8 @@ struct DiffusionHeadImpl : torch::nn::Module {
   }
   NoiseSchedule schedule;
   torch::nn::Sequential step_mlp{nullptr}, final_block{nullptr};
+  torch::nn::Linear film_all{nullptr};
+  std::vector<int64_t> film_at;  // block i's FiLM values are film_all's [film_at[i], film_at[i + 1])
   torch::nn::ModuleList down, downsample, mid, up, upsample;
   torch::Tensor low, high;
 };

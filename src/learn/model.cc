@@ -91,7 +91,7 @@ class StudentPolicy : public Policy {
   const StudentConfig& config() const override { return config_; }
   void Reseed(uint64_t seed) override { net_->generator.set_current_seed(seed); }
   PolicyOutput Predict(const StudentInput& in) override {
-    torch::NoGradGuard no_grad;
+    c10::InferenceMode inference;  // no autograd bookkeeping: less overhead a small op (the U-Net has many)
     float row[3 + kCommands + kRadarValues];
     MeasurementRow(in.speed_mps, in.target_point, in.command, config_.radar ? in.radar : nullptr, row);
     const torch::Tensor m = torch::from_blob(row, {1, MeasurementSize(config_)}, torch::kFloat32);

@@ -86,7 +86,7 @@ struct StudentNetImpl : torch::nn::Module {
       kl_weight = c.kl_weight;
     } else if (c.head == "diffusion") {
       diffusion = register_module("diffusion", DiffusionHead(joint, c.diffusion_steps));
-      sampler_steps = std::min(10, c.diffusion_steps);
+      sampler_steps = std::min(SamplerSettings{}.steps, c.diffusion_steps);
     } else {
       // M proposals of K waypoints, and with more than one, a logit each
       modes = c.modes;
@@ -262,7 +262,7 @@ struct StudentNetImpl : torch::nn::Module {
   DiffusionHead diffusion{nullptr};
   std::string head_kind = "regression";
   double kl_weight = 10.0;
-  int sampler_steps = 10;                                                  // diffusion: DDIM steps in forward()
+  int sampler_steps = 4;                                                   // diffusion: DDIM steps in forward()
   torch::Generator generator = at::detail::createCPUGenerator(1);  // the samplers' draws
   int64_t frames = 1, modes = 1;
   // speed /10, target /20, command one-hot as is (a constant, not a parameter: not in checkpoints)

@@ -136,7 +136,7 @@ TEST(SamplerSettings, ParsedAndCheckedAgainstTheMethod) {
   EXPECT_EQ(paths, "a.pt,b.pt");
   EXPECT_EQ(s.steps, 5);
   EXPECT_EQ(s.execute, 20);
-  EXPECT_EQ(ParseStudentSpec("a.pt", &paths).steps, 10);  // the default: DDIM, 10 steps
+  EXPECT_EQ(ParseStudentSpec("a.pt", &paths).steps, 4);  // the default: DDIM, 4 steps
   StudentConfig diffusion, gmm, bc;
   diffusion.head = "diffusion", gmm.head = "gmm";
   EXPECT_NO_THROW(CheckSamplerSettings(s, diffusion, "d.pt"));

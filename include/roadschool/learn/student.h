@@ -128,7 +128,7 @@ struct SamplerSettings {
   bool ensemble = true;
   double m = 0.01;               // ACT's k = 0.01
   std::string sampler = "ddim";
-  int steps = 10;                // DDIM inference steps (Diffusion Policy's real-world setting)
+  int steps = 4;                 // DDIM inference steps (theirs 10 on a GPU: here 10 cost ~20 ms a plan on one core)
   int execute = 10;              // [steps] 0.5 s: one waypoint's time
   std::map<std::string, std::string> given;  // the keys as written
 };
