@@ -55,35 +55,50 @@ nlohmann::json MeasureTeacher(const io::Suite& suite, std::ostream& log) {
   return out;
 }
 
+namespace {
+
+// one timed eval into `dir`: its records and wall time
+struct TimedEval {
+  eval::Results results;
+  double wall_s = 0.0;
+};
+TimedEval RunTimed(const std::string& suite_file, const std::string& agent, agents::Track track, int jobs,
+                   const std::string& exe, const std::filesystem::path& dir) {
+  std::filesystem::remove_all(dir);
+  eval::EvalOptions o;
+  o.suite_file = suite_file;
+  o.agent = agent;
+  o.track = track;
+  o.out = (dir / "r.json").string();
+  o.jobs = jobs;
+  o.exe = exe;
+  o.quiet = true;
+  std::ostringstream quiet;
+  Timer t;
+  eval::RunEval(o, quiet);
+  const double wall = t.Seconds();
+  return {eval::ReadResults(o.out), wall};
+}
+
+}  // namespace
+
 nlohmann::json MeasureEval(const std::string& exe, std::ostream& log) {
   nlohmann::json out;
   const auto dir = std::filesystem::temp_directory_path() / ("roadschool_bench_eval_" + std::to_string(::getpid()));
   for (const char* suite : {"smoke", "test"}) {
     const std::string file = std::string(ROADSCHOOL_SOURCE_DIR) + "/scenarios/" + suite + ".yaml";
     for (int jobs : {1, 2}) {
-      std::filesystem::remove_all(dir);
-      eval::EvalOptions o;
-      o.suite_file = file;
-      o.agent = "teacher";
-      o.track = agents::Track::kPrivileged;
-      o.out = (dir / "r.json").string();
-      o.jobs = jobs;
-      o.exe = exe;
-      o.quiet = true;
-      std::ostringstream quiet;
-      Timer t;
-      eval::RunEval(o, quiet);
-      const double wall = t.Seconds();
-      const eval::Results r = eval::ReadResults(o.out);
+      const TimedEval e = RunTimed(file, "teacher", agents::Track::kPrivileged, jobs, exe, dir);
+      const double wall = e.wall_s;
       double sim_s = 0;
-      for (const auto& rec : r.records) sim_s += rec.duration_game_s;
-      const double routes_per_min = 60.0 * r.records.size() / wall;
+      for (const auto& rec : e.results.records) sim_s += rec.duration_game_s;
+      const double routes_per_min = 60.0 * e.results.records.size() / wall;
       char line[200];
       std::snprintf(line, sizeof line, "eval %-5s --jobs %d: %zu routes in %5.1f s  %5.1f routes/min  %6.1f sim s per wall s\n",
-                    suite, jobs, r.records.size(), wall, routes_per_min, sim_s / wall);
+                    suite, jobs, e.results.records.size(), wall, routes_per_min, sim_s / wall);
       log << line << std::flush;
       out[suite]["jobs" + std::to_string(jobs)] = {
-          {"routes", r.records.size()}, {"wall_s", wall}, {"routes_per_min", routes_per_min},
+          {"routes", e.results.records.size()}, {"wall_s", wall}, {"routes_per_min", routes_per_min},
           {"sim_s_per_wall_s", sim_s / wall}};
     }
     out[suite]["scaling"] = out[suite]["jobs2"]["routes_per_min"].get<double>() /
@@ -92,25 +107,14 @@ nlohmann::json MeasureEval(const std::string& exe, std::ostream& log) {
   // the held-out test as a user runs it: the shipped student on both cores (issue 23's bar: < 10 min)
   const std::string student = std::string(ROADSCHOOL_SOURCE_DIR) + "/models/student.pt";
   if (std::filesystem::exists(student)) {
-    std::filesystem::remove_all(dir);
-    eval::EvalOptions o;
-    o.suite_file = std::string(ROADSCHOOL_SOURCE_DIR) + "/scenarios/heldout.yaml";
-    o.agent = "student:" + student;
-    o.out = (dir / "r.json").string();
-    o.jobs = 2;
-    o.exe = exe;
-    o.quiet = true;
-    std::ostringstream quiet;
-    Timer t;
-    eval::RunEval(o, quiet);
-    const double wall = t.Seconds();
-    const eval::Results r = eval::ReadResults(o.out);
+    const TimedEval e = RunTimed(std::string(ROADSCHOOL_SOURCE_DIR) + "/scenarios/heldout.yaml", "student:" + student,
+                                 agents::Track::kSensors, 2, exe, dir);
     char line[200];
     std::snprintf(line, sizeof line, "eval heldout, shipped student, --jobs 2: %zu routes in %5.1f s (%.1f min)\n",
-                  r.records.size(), wall, wall / 60.0);
+                  e.results.records.size(), e.wall_s, e.wall_s / 60.0);
     log << line << std::flush;
-    out["heldout_student"]["jobs2"] = {{"routes", r.records.size()}, {"wall_s", wall},
-                                       {"routes_per_min", 60.0 * r.records.size() / wall}};
+    out["heldout_student"]["jobs2"] = {{"routes", e.results.records.size()}, {"wall_s", e.wall_s},
+                                       {"routes_per_min", 60.0 * e.results.records.size() / e.wall_s}};
   }
   std::filesystem::remove_all(dir);
   return out;
