@@ -318,6 +318,24 @@ void CheckBuiltRoute(const Ctx& ctx, const YAML::Node& rn, const sim::RouteSpec&
   }
 }
 
+// a route through a junction's turnaround (SUMO's router takes one where it is fastest): a car
+// cannot turn on the spot within its lanes, so every driver is scored for leaving them there
+void WarnTurnaround(const Ctx& ctx, const YAML::Node& rn, const sim::RouteSpec& r, const sim::WorldModel& m,
+                    Suite* suite) {
+  const auto& edges = m.net->edges();
+  const std::vector<int>& path = m.path.edges();
+  for (size_t i = 0; i + 1 < path.size(); ++i) {
+    const map::Edge& a = edges[path[i]];
+    const map::Edge& b = edges[path[i + 1]];
+    if (a.to_junction == b.from_junction && a.from_junction == b.to_junction) {
+      suite->warnings.push_back(ctx.At(rn) + ": route " + r.id + " turns around at junction '" + a.to_junction +
+                                "' (edge '" + a.id + "' to '" + b.id + "'); a car leaves its lanes there and is "
+                                "scored outside_route_lanes; give the route a waypoint or another end");
+      return;
+    }
+  }
+}
+
 // signals whose programs never switch, named with their phase (the fix: signals: default_timing)
 void WarnFrozen(const Ctx& ctx, const YAML::Node& map_node, const std::string& map_name, const map::RoadNetwork& net,
                 Suite* suite) {
@@ -433,7 +451,9 @@ sim::RouteSpec ParseRoute(const Ctx& ctx, const YAML::Node& root, const YAML::No
     }
   }
   // validates edges, positions and reachability
-  CheckBuiltRoute(ctx, rn, r, sim::BuildWorldModel(r, net));
+  const sim::WorldModel model = sim::BuildWorldModel(r, net);
+  CheckBuiltRoute(ctx, rn, r, model);
+  WarnTurnaround(ctx, rn, r, model, &suite);
   return r;
 }
 

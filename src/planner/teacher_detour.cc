@@ -109,18 +109,20 @@ void Teacher::UpdateDetour(Frame& f) {
   if (f.ego_s < d.release_s_m) return;
   if (d.lane != d.back_lane && !GapOnLane(d.back_lane, f.s)) return;  // held beside until there is room
   // not back across a junction (one no other traffic enters, where lanes are only added, is
-  // none): on a lane our way, after it; from the oncoming lane, before it, more sharply if need be
+  // none): back before it, more sharply if need be (the lane beside may turn another way there);
+  // on a lane our way with no room for the sharpest blend before it, after it
   const double half_len = 0.5 * car.length_m, out_s0 = std::max(f.ego_s, d.in_s1_m);
   double blend = BlendLength(f.v, d.offset_m, LatAccel(d.oncoming), config_.detour_radius_min_m);
   const auto& junctions = model_.path.junctions();
   for (size_t i = 0; i < junctions.size(); ++i) {
     const map::JunctionEntry& j = junctions[i];
     if (j.exit_s_m + half_len <= out_s0 || j.s_m - half_len >= out_s0 + blend || foe_lanes_[i].empty()) continue;
-    if (!d.oncoming) {
+    const double room = j.s_m - half_len - out_s0;
+    if (!d.oncoming && room < BlendMin(d.offset_m, config_.detour_radius_min_m)) {
       d.release_s_m = j.exit_s_m + half_len;
       return;
     }
-    blend = std::max(BlendMin(d.offset_m, config_.detour_radius_min_m), j.s_m - half_len - out_s0);
+    blend = std::max(BlendMin(d.offset_m, config_.detour_radius_min_m), room);
     break;
   }
   d.returning = true;

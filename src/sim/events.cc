@@ -54,6 +54,7 @@ bool IsRunner(const std::string& t) { return t.rfind("OppositeVehicle", 0) == 0;
 
 // defaults, each stated in docs/suites.md
 constexpr double kObstacleLead_m = 40.0;       // obstacles stand from the start; their event starts this far before
+constexpr double kObstacleRoom_m = 25.0;       // ... with the lane to go round by beside the route this far before
 constexpr double kHardBrakeDecel_mps2 = 6.0;   // HardBreakRoute's deceleration
 constexpr double kLeaderAhead_m = 25.0;        // ... its leader's start ahead of the ego's front
 constexpr double kLeaderSpeedFactor = 0.85;    // ... of the limit, so that the ego closes up behind it
@@ -82,6 +83,9 @@ constexpr double kEndMargin_m = 10.0;          // the event is over this far pas
 constexpr double kObstacleEnd_m = 50.0;        // ... an obstacle's this far past it (route_obstacles.py _end_distance)
 constexpr double kPassedBeside_m = 1.5;        // an obstacle passed this far off the route's line: passed beside
 constexpr double kPlaceRetry_s = 3.0;          // an actor SUMO has not inserted by then is not placed
+constexpr double kQueueCleared_m = 60.0;       // background cars standing this far before an obstacle...
+constexpr double kQueueSpeed_mps = 1.0;        // ... at most this fast, in the ego's lane, are taken out
+constexpr double kQueueLateral_m = 1.5;        // ... (within this of the route's line)
 
 // the obstacle's vehicles, nearest first, with the gaps between them
 struct ObstaclePart {
@@ -156,6 +160,27 @@ struct Planner {
   }
   bool Left() const { return spec.side != "right"; }  // "" and "either": left first
 
+  // the way round (side: 0 the oncoming lane, 1 the lane on the left, -1 on the right, 2 both)
+  // runs beside the route for kObstacleRoom_m before the obstacle at least (junctions let be),
+  // so that there is room to go out round it
+  void RoomToGoRound(const PlannedEvent& e, int side) const {
+    constexpr double kStep_m = 1.0;
+    for (double s = e.at_m; s >= e.at_m - kObstacleRoom_m; s -= kStep_m) {
+      if (s < 0.0) Fail(Fmt("the obstacle stands %.1f m after the route's start", e.at_m) +
+                        Fmt(" (at least %.0f m: room to go round it); move `at` on", kObstacleRoom_m));
+      const int lane = path.SegmentAt(s).lane;
+      if (net.edges()[net.lanes()[lane].edge].function != map::EdgeFunction::kNormal) continue;
+      const bool room = side == 0   ? net.OncomingCarLane(lane) >= 0
+                        : side == 2 ? net.CarLaneBeside(lane, true) >= 0 && net.CarLaneBeside(lane, false) >= 0
+                                    : net.CarLaneBeside(lane, side > 0) >= 0;
+      if (!room) {
+        Fail(Fmt("the lane to go round by begins %.1f m before the obstacle", e.at_m - s) + " (on '" +
+             net.edges()[net.lanes()[lane].edge].id + Fmt("' there is none; at least %.0f m needed); move `at` on",
+                                                          kObstacleRoom_m));
+      }
+    }
+  }
+
   void Obstacle(PlannedEvent* e) const {
     const double len = ObstacleLength(spec.type);
     e->lane = RoadLaneAt(e->at_m, "the obstacle");
@@ -191,6 +216,7 @@ struct Planner {
              ") to go round by; use " + spec.type + "TwoWays on a two-way road, or move `at`");
       }
     }
+    RoomToGoRound(*e, e->two_ways ? 0 : e->choice ? 2 : net.lanes()[e->side_lane].index > l.index ? 1 : -1);
     e->trigger_m = std::max(0.0, e->at_m - kObstacleLead_m);
     e->end_m = e->at_m + len + kObstacleEnd_m;  // the way round rejoins by here (clamped to the route)
   }
@@ -508,6 +534,7 @@ void EventDirector::Update(const WorldState& s, std::vector<EventStatus>* status
         std::all_of(r.actors.begin(), r.actors.end(), [&](ActorHandle h) { return traffic_.is_present(h); })) {
       st.placed = true;
     }
+        if (IsObstacle(e.spec.type) && st.placed && front_s < e.at_m) ClearQueue(e, s, front_s);
     if (r.phase == Running::Phase::kWaiting) {
       const bool due = e.trigger_time_s >= 0.0 ? now >= e.trigger_time_s : front_s >= e.trigger_m;
       if (!due) continue;
@@ -540,6 +567,29 @@ void EventDirector::Update(const WorldState& s, std::vector<EventStatus>* status
       st.outcome = "scenario timeout";
     }
   }
+}
+
+// SUMO's cars do not pass an obstacle by the oncoming lane (nor, in a jam, by the lane beside):
+// they would queue behind it for good, and the ego, behind them, never reach it. Those standing in
+// the ego's lane just before the obstacle, ahead of the ego, are taken out, as the Leaderboard's
+// obstacle scenarios empty the obstacle's lane of background traffic (RemoveRoadLane).
+void EventDirector::ClearQueue(const PlannedEvent& e, const WorldState& s, double front_s) {
+  const map::LanePath& path = model_.path;
+  const Vec2 at = path.PointAt(e.at_m);
+  std::vector<ActorHandle> queued;
+  for (const Actor& a : s.actors) {
+    if (a.role != ActorRole::kTraffic || a.kind != ActorKind::kVehicle || std::abs(a.speed_mps) > kQueueSpeed_mps ||
+        Norm(a.pose.Position() - at) > kQueueCleared_m + 5.0) {
+      continue;
+    }
+    double lateral = 0.0;
+    const double a_s = path.Project(a.pose.Position(), e.at_m, &lateral, kQueueCleared_m + 5.0, 5.0);
+    if (a_s >= e.at_m - kQueueCleared_m && a_s <= e.at_m && a_s > front_s + 0.5 * a.length_m &&
+        std::abs(lateral) < kQueueLateral_m) {
+      queued.push_back(a.handle);
+    }
+  }
+  if (!queued.empty()) traffic_.RemoveBackgroundVehicles(queued);
 }
 
 // what the ego did at the event: hit one of its actors; took a way round an obstacle

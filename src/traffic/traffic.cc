@@ -447,6 +447,20 @@ void TrafficSim::RemoveEventActor(ActorHandle h) {
   e.gone = true;
 }
 
+void TrafficSim::RemoveBackgroundVehicles(const std::vector<ActorHandle>& handles) {
+  Impl& m = *impl_;
+  for (ActorHandle h : handles) {
+    for (const auto& [id, k] : m.known) {
+      if (k.handle != h || k.role != ActorRole::kTraffic || id == kEgoId) continue;
+      try {
+        libsumo::Vehicle::remove(id);
+      } catch (const libsumo::TraCIException&) {  // a person's id, or gone already
+      }
+      break;
+    }
+  }
+}
+
 void TrafficSim::ForceSignal(const std::string& tl, const std::string& letters) {
   EventCommand("set a light", [&] {
     Impl& m = *impl_;

@@ -307,5 +307,19 @@ TEST(LoadSuite, TestTownIsNotInTrain) {
   }
 }
 
+TEST(LoadSuite, WarnsOfARouteThatTurnsAround) {
+  // SUMO's router turns around at the end of 142575704#14 on DRT's network, where it is fastest
+  const std::string head =
+      "suite: u\nroutes:\n"
+      "  - {id: u, map: \"sumo:tools/game/DRT/osm.net.xml\", start: {edge: \"143308552#1\"}, end: {edge: ";
+  const Suite turns = LoadSuite(Write("turns.yaml", head + "\"-142575704#14\"}}\n"));
+  ASSERT_EQ(turns.warnings.size(), 1u);
+  const std::string& w = turns.warnings[0];
+  EXPECT_NE(w.find("turns.yaml:3: route u turns around at junction '1560223464' (edge '142575704#14' to "
+                   "'-142575704#14')"), std::string::npos) << w;
+  EXPECT_NE(w.find("give the route a waypoint or another end"), std::string::npos) << w;
+  EXPECT_TRUE(LoadSuite(Write("ahead.yaml", head + "\"142575704#14\"}}\n")).warnings.empty());
+}
+
 }  // namespace
 }  // namespace roadschool::io

@@ -9,6 +9,8 @@
 
 #include <cmath>
 #include <functional>
+#include <map>
+#include <set>
 
 #include "roadschool/agents/builtin.h"
 #include "roadschool/sim/world.h"
@@ -111,6 +113,36 @@ TEST(Events, ObstaclesStandOnTheRoutesLaneWhereTheSuiteSays) {
     EXPECT_GT(stood, 350) << c.type << ": in place from the start";
     EXPECT_TRUE(t.status[0].placed) << c.type;
   }
+}
+
+TEST(Events, BackgroundCarsDoNotQueueForGoodBehindAnObstacle) {
+  // on SUMO's DRT town (held-out test drt_09), SUMO's cars cannot pass the accident by the
+  // oncoming lane: without a remedy they queue before it for good, and the ego behind them never
+  // reaches it. Those standing before it in its lane are taken out; the ego here stands (idle).
+  RouteSpec r = With(Route("grid", "W1A1", "D1E1"), Event("AccidentTwoWays", 169.0));
+  r.map = "sumo:tools/game/DRT/osm.net.xml";
+  r.net_file = roadschool::testing::SumoFile("tools/game/DRT/osm.net.xml");
+  r.start.edge = "-38915290#1";
+  r.end.edge = "-142575710#0";
+  r.traffic = "dense";
+  r.seed = 2309;
+  const WorldModel m = BuildWorldModel(r, std::make_shared<const map::RoadNetwork>(map::RoadNetwork::Load(r.net_file)));
+  const PlannedEvent& e = m.events[0];
+  std::map<ActorHandle, int> standing_steps;  // background cars' steps standing before it
+  std::set<ActorHandle> came;                 // background cars that came within 60 m before it
+  const Trace t = Drive(m, 1200, [&](const WorldState& s) {
+    for (const Actor& a : s.actors) {
+      if (a.role != ActorRole::kTraffic || a.kind != ActorKind::kVehicle) continue;
+      double lat;
+      const double along = AlongRoute(m, a, &lat);
+      if (along < e.at_m - 60.0 || along > e.at_m || std::abs(lat) > 1.0) continue;
+      came.insert(a.handle);
+      if (a.speed_mps < 0.5) ++standing_steps[a.handle];
+    }
+  }, "idle");
+  EXPECT_EQ(t.steps, 1200);
+  EXPECT_GE(came.size(), 3u) << "traffic comes to the obstacle";
+  for (const auto& [h, n] : standing_steps) EXPECT_LE(n, 2) << "car " << h << " stood before the obstacle";
 }
 
 TEST(Events, TheLeaderBrakesHardWhenTheEgoPassesAt) {
@@ -344,6 +376,22 @@ TEST(Events, BadPlacesAreOneLineErrorsNamingTheEvent) {
   // the runner needs a signalled junction after `at`; Taking Priority an unsignalled one
   fails(With(Route("suburb", "K2K3", "K3J3"), Event("OppositeVehicleRunningRedLight", 200.0)), "");
   fails(With(grid, Event("OppositeVehicleTakingPriority", 100.0)), "");
+  // an obstacle needs room to go round it: the lane to go round by beside the route before it
+  fails(With(grid, Event("ParkedObstacle", 10.0)), "stands 10.0 m after the route's start");
+  RouteSpec acosta = Route("grid", "W1A1", "D1E1");  // Bologna's Acosta: one lane on 21b, two after it
+  acosta.map = "sumo:tools/sumolib/scenario/scenarios/RealWorld/acosta/acosta_buslanes.net.xml";
+  acosta.net_file = roadschool::testing::SumoFile(acosta.map.substr(5));
+  acosta.start.edge = "21b";
+  acosta.end.edge = "49";
+  const auto acosta_net = std::make_shared<const map::RoadNetwork>(map::RoadNetwork::Load(acosta.net_file));
+  try {
+    BuildWorldModel(With(acosta, Event("ParkedObstacle", 134.0)), acosta_net);
+    ADD_FAILURE() << "accepted an obstacle with no room to go round it";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the lane to go round by begins 16.0 m before the obstacle (on '21b' there "
+                                         "is none; at least 25 m needed); move `at` on"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(BuildWorldModel(With(acosta, Event("ParkedObstacle", 150.0)), acosta_net).events.size(), 1u);
   ScenarioEvent late = Event("StaticCutIn", 130.0);
   late.trigger_route_m = 4000.0;
   fails(With(grid, late), "past the route's end");

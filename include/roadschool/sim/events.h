@@ -80,6 +80,7 @@ class EventDirector {
   struct Running;
   void Place(size_t i);
   void Observe(const PlannedEvent& e, const WorldState& s, EventStatus* st) const;
+  void ClearQueue(const PlannedEvent& e, const WorldState& s, double front_s);
   void Start(size_t i, const WorldState& s, EventStatus* st);
   void Act(size_t i, const WorldState& s, EventStatus* st);
   void StartRunner(size_t i, const WorldState& s, EventStatus* st);

@@ -115,6 +115,9 @@ class TrafficSim {
   void PlaceEventActor(ActorHandle h, const Pose2& centre, double speed_mps);
   /// Takes an event actor out of the simulation.
   void RemoveEventActor(ActorHandle h);
+  /// Takes background vehicles out of the simulation, in the order given (the queue SUMO's cars
+  /// form behind an obstacle they cannot pass, as the Leaderboard's RemoveRoadLane clears its lane).
+  void RemoveBackgroundVehicles(const std::vector<ActorHandle>& handles);
   /// Shows `letters` (SUMO's, one per link) on a light until RestoreSignal.
   void ForceSignal(const std::string& tl, const std::string& letters);
   /// Gives a forced light back to its own program, at the phase it would be in.
