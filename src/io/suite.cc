@@ -336,6 +336,25 @@ void WarnTurnaround(const Ctx& ctx, const YAML::Node& rn, const sim::RouteSpec& 
   }
 }
 
+// a route over an edge shorter than the ego moves in a step: SUMO 1.15's moveToXY then puts the
+// ego from one junction's lane straight onto the next one's, and SUMO aborts on an assertion
+// (MSVehicle::getBackPositionOnLane) when it next asks where the ego's back is (docs/sumo.md)
+void WarnTinyEdge(const Ctx& ctx, const YAML::Node& rn, const sim::RouteSpec& r, const sim::WorldModel& m,
+                  Suite* suite) {
+  constexpr double kTiny_m = 1.0;
+  for (int e : m.path.edges()) {
+    const map::Edge& edge = m.net->edges()[e];
+    if (edge.length_m < kTiny_m) {
+      char len[32];
+      std::snprintf(len, sizeof len, "%.2f", edge.length_m);
+      suite->warnings.push_back(ctx.At(rn) + ": route " + r.id + " crosses edge '" + edge.id + "' of " + len +
+                                " m, shorter than the ego moves in a step; SUMO may abort there "
+                                "(MSVehicle::getBackPositionOnLane); give the route a waypoint or another end");
+      return;
+    }
+  }
+}
+
 // signals whose programs never switch, named with their phase (the fix: signals: default_timing)
 void WarnFrozen(const Ctx& ctx, const YAML::Node& map_node, const std::string& map_name, const map::RoadNetwork& net,
                 Suite* suite) {
@@ -454,6 +473,7 @@ sim::RouteSpec ParseRoute(const Ctx& ctx, const YAML::Node& root, const YAML::No
   const sim::WorldModel model = sim::BuildWorldModel(r, net);
   CheckBuiltRoute(ctx, rn, r, model);
   WarnTurnaround(ctx, rn, r, model, &suite);
+  WarnTinyEdge(ctx, rn, r, model, &suite);
   return r;
 }
 

@@ -321,5 +321,16 @@ TEST(LoadSuite, WarnsOfARouteThatTurnsAround) {
   EXPECT_TRUE(LoadSuite(Write("ahead.yaml", head + "\"142575704#14\"}}\n")).warnings.empty());
 }
 
+TEST(LoadSuite, WarnsOfARouteOverAnEdgeShorterThanAStep) {
+  // DRT's Rudower Chaussee has a 0.20 m edge between two junctions (SUMO aborted a run there)
+  const Suite s = LoadSuite(Write("tiny.yaml",
+                                  "suite: t\nroutes:\n"
+                                  "  - {id: t, map: \"sumo:tools/game/DRT/osm.net.xml\", start: {edge: \"-142575688#0\"}, "
+                                  "end: {edge: \"143308552#1\"}}\n"));
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_NE(s.warnings[0].find("tiny.yaml:3: route t crosses edge '143308542#13' of 0.20 m"), std::string::npos)
+      << s.warnings[0];
+}
+
 }  // namespace
 }  // namespace roadschool::io
