@@ -5,12 +5,66 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 
 #include "roadschool/agents/agent.h"
 #include "roadschool/core/timer.h"
 #include "roadschool/learn/student.h"
 
 namespace roadschool::bench {
+
+namespace {
+
+// the median and 99th percentile [ms] of `predict` over 100 calls after 20 of warm-up
+std::pair<double, double> TimeInference(const std::function<void()>& predict) {
+  std::vector<double> ms;
+  for (int k = 0; k < 120; ++k) {
+    Timer t;
+    predict();
+    if (k >= 20) ms.push_back(1e3 * t.Seconds());
+  }
+  std::sort(ms.begin(), ms.end());
+  return {ms[ms.size() / 2], ms[ms.size() * 99 / 100]};
+}
+
+// learn.{bev_teacher, lbc, latent, perception}.infer_ms: the BEV teacher's step (the BEV packed,
+// the network) and its camera students' (the shipped students' encoder), random parameters
+void MeasureTaught(const std::string& path, nlohmann::json* out, std::ostream& log) {
+  char line[200];
+  for (const std::string method : {"bev-teacher", "lbc", "latent", "perception"}) {
+    learn::StudentConfig c;
+    c.method = method;
+    c.head = method == "lbc" ? "branched" : method;
+    c.bev_layout = "13x192x192/max2";  // the renderer's BEV, pooled 2 x 2 (the default)
+    if (method == "bev-teacher") c.aux = false;
+    if (method == "latent" || method == "perception") c.teacher_channels = c.channels;
+    learn::WriteUntrainedStudent(c, 1, path);
+    learn::SetThreads(1);
+    std::pair<double, double> t;
+    if (method == "bev-teacher") {
+      const std::unique_ptr<learn::BevPolicy> policy = learn::LoadBevTeacher(path);
+      std::vector<uint16_t> cells(96 * 96);
+      for (size_t i = 0; i < cells.size(); ++i) cells[i] = static_cast<uint16_t>((i * 2654435761u) >> 19);
+      learn::BevTeacherInput in;
+      in.cells = cells.data();
+      t = TimeInference([&] { policy->Predict(in); });
+    } else {
+      const std::unique_ptr<learn::Policy> policy = learn::LoadStudent(path);
+      std::vector<uint8_t> frame(static_cast<size_t>(c.width) * c.height * 3);
+      for (size_t i = 0; i < frame.size(); ++i) frame[i] = static_cast<uint8_t>((i * 13) % 251);
+      learn::StudentInput in;
+      in.frames = {frame.data()};
+      t = TimeInference([&] { policy->Predict(in); });
+    }
+    const std::string key = method == "bev-teacher" ? "bev_teacher" : method;
+    (*out)[key] = {{"infer_ms", t.first}, {"infer_ms_p99", t.second}};
+    std::snprintf(line, sizeof line, "%-11s inference, batch 1, 1 thread   median %.2f ms  p99 %.2f ms\n",
+                  method.c_str(), t.first, t.second);
+    log << line << std::flush;
+  }
+}
+
+}  // namespace
 
 nlohmann::json MeasureLearn(const io::Suite& suite, std::ostream& log) {
   nlohmann::json out;
@@ -48,6 +102,7 @@ nlohmann::json MeasureLearn(const io::Suite& suite, std::ostream& log) {
                   method.c_str(), median, p99);
     log << line << std::flush;
   }
+  MeasureTaught(path.string(), &out, log);
   learn::WriteUntrainedStudent(config, 1, path.string());  // the closed loop drives BC's
   learn::RegisterStudentAgents();
   std::unique_ptr<agents::Agent> agent = agents::MakeAgent("student:" + path.string());

@@ -70,8 +70,10 @@ void CheckCollectArgs(const CollectArgs& a) {
     throw InputError("collect: --merge joins all the shards: give it no --shard");
   if (!k.driver.empty() && a.route.empty()) {
     // refused here, before any worker starts: an unknown agent, a missing model, a privileged agent
+    // (but the learned BEV teacher, whose DAgger the planner labels)
     const std::unique_ptr<agents::Agent> probe = agents::MakeAgent(k.driver);
-    agents::CheckTrack(*probe, agents::Track::kSensors, k.driver);
+    const bool bev_teacher = k.driver.rfind("bev-teacher:", 0) == 0;
+    agents::CheckTrack(*probe, bev_teacher ? agents::Track::kPrivileged : agents::Track::kSensors, k.driver);
   }
 }
 

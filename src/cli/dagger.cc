@@ -75,7 +75,9 @@ Verb AddDagger(CLI::App& app) {
     const std::string exe = fs::canonical("/proc/self/exe").string();
     const Timer clock;
     learn::TrainOptions t = *o;
-    t.student.method = "dagger";
+    // bc's DAgger is "dagger"; lbc's ("lbc-dagger": every round relabelled by the BEV teacher on
+    // the frames' BEV) and the others' keep their name
+    t.student.method = o->student.method == "bc" ? "dagger" : o->student.method + "-dagger";
     std::string student = o->init;
     if (student.empty()) {
       t.out = (fs::path(work) / "round0.pt").string();
@@ -94,7 +96,7 @@ Verb AddDagger(CLI::App& app) {
       char beta_s[32];
       std::snprintf(beta_s, sizeof beta_s, "%.6g", beta);
       const int rc = Run({exe, "collect", "--suite", a->suite, "--out", data, "--jobs", std::to_string(a->jobs),
-                          "--driver", "student:" + student, "--beta", beta_s, "--beta-seed", std::to_string(r), "--max-steps", std::to_string(a->max_steps)});
+                          "--driver", (o->student.method == "bev-teacher" ? "bev-teacher:" : "student:") + student, "--beta", beta_s, "--beta-seed", std::to_string(r), "--max-steps", std::to_string(a->max_steps)});
       if (rc != 0) throw InputError("dagger: round " + std::to_string(r) + "'s collection failed (exit " +
                                     std::to_string(rc) + ")");
       t.data.push_back(data);

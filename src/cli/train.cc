@@ -28,10 +28,11 @@ void AddTrainOptions(CLI::App* c, learn::TrainOptions* o) {
        "--method",
        [o](const std::string& m) {
          o->student.method = m;
-         o->student.head = m == "bc" ? "regression" : m;
+         o->student.head = m == "bc" ? "regression" : m == "lbc" ? "branched" : m;
        },
-       "bc (waypoint regression), gmm (mixture density), cvae (ACT), diffusion (Diffusion Policy)")
-      ->check(CLI::IsMember({"bc", "gmm", "cvae", "diffusion"}))
+       "bc (waypoint regression), gmm (mixture density), cvae (ACT), diffusion (Diffusion Policy); bev-teacher "
+       "(privileged: from the BEV); lbc, latent, perception (camera students of a bev-teacher, --teacher)")
+      ->check(CLI::IsMember({"bc", "gmm", "cvae", "diffusion", "bev-teacher", "lbc", "latent", "perception"}))
       ->default_str("bc");
   c->add_option("--epochs", o->epochs, "passes over the training frames")->capture_default_str();
   c->add_option("--batch", o->batch, "samples a step")->capture_default_str();
@@ -58,6 +59,13 @@ void AddTrainOptions(CLI::App* c, learn::TrainOptions* o) {
       ->capture_default_str();
   c->add_option("--diffusion-steps", o->student.diffusion_steps,
                 "diffusion: noise levels of the DDPM in training (Diffusion Policy's 100)")
+      ->capture_default_str();
+  c->add_option("--teacher", o->teacher,
+                "lbc, latent, perception: the BEV teacher's checkpoint (roadschool train --method bev-teacher)");
+  c->add_option("--finetune-head", o->student.finetune_head,
+                "latent: train the teacher's head on with the student (1) or keep it frozen (0)")
+      ->capture_default_str();
+  c->add_option("--bev-pool", o->bev_pool, "bev-teacher: the BEV max-pooled n x n (1, 2 or 4) as its input")
       ->capture_default_str();
   c->add_option("--channels", o->student.channels, "width of the first convolution")->capture_default_str();
   c->add_option_function<std::string>(
@@ -89,8 +97,11 @@ void ResolveMethod(const CLI::App* c, learn::TrainOptions* o) {
       {"--latent", {"cvae"}},
       {"--kl-weight", {"cvae"}},
       {"--diffusion-steps", {"diffusion"}},
+      {"--teacher", {"lbc", "latent", "perception"}},
+      {"--finetune-head", {"latent"}},
+      {"--bev-pool", {"bev-teacher"}},
   };
-  const std::string method = o->student.head == "regression" ? "bc" : o->student.head;
+  const std::string method = o->student.method;
   for (const auto& [option, methods] : kOwners) {
     if (c->count(option) == 0 || std::find(methods.begin(), methods.end(), method) != methods.end()) continue;
     std::string list;
@@ -101,6 +112,28 @@ void ResolveMethod(const CLI::App* c, learn::TrainOptions* o) {
   // the methods' own defaults where the option was not given (docs/students.md)
   if (method == "gmm" && c->count("--modes") == 0) o->student.modes = 6;
   if (method != "bc" && method != "gmm") o->student.modes = 1;
+  if (method == "bev-teacher") o->student.aux = false;  // no light, reason or stop heads: the BEV shows them
+}
+
+// a stage-2 student's distillation on the validation frames, before and after; a perception
+// student's IoU a BEV channel
+void PrintDistillation(const learn::TrainResult& r) {
+  const learn::EpochLog& e = r.epochs.back();
+  if (!std::isfinite(e.val_match) && !std::isfinite(e.train_match)) return;
+  std::printf("  distillation term: train %.4f, validation %.4f (%.4f before training)\n", e.train_match, e.val_match,
+              r.before.val_match);
+  if (e.val_iou.empty()) return;
+  static const char* const kNames[] = {"road", "sidewalk", "crossing", "lane_solid", "lane_dashed", "stop_line",
+                                       "route", "light_red", "light_amber", "light_green", "vehicle", "pedestrian",
+                                       "ego"};  // render/bev.h's order
+  std::string line = "  validation IoU a BEV channel (before training):";
+  char buf[96];
+  for (size_t c = 0; c < e.val_iou.size(); ++c) {
+    const double b = c < r.before.val_iou.size() ? r.before.val_iou[c] : std::nan("");
+    std::snprintf(buf, sizeof buf, " %s %.3f (%.3f)", c < 13 ? kNames[c] : std::to_string(c).c_str(), e.val_iou[c], b);
+    line += buf;
+  }
+  std::printf("%s\n", line.c_str());
 }
 
 // trains, printing progress with an ETA; writes OUT, OUT.csv and OUT.loss.png
@@ -124,10 +157,15 @@ learn::TrainResult TrainWithReport(const learn::TrainOptions& o) {
   const std::string csv = Replace(o.out, ".csv"), png = Replace(o.out, ".loss.png");
   {
     std::ofstream f(csv + ".tmp");
-    f << "epoch,train_l1_m,val_l1_m,val_stop_accuracy,images_per_s,elapsed_s\n";
+    // a stage-2 student's distillation term too (the BEV teacher's students)
+    const bool match = std::isfinite(r.epochs.back().train_match);
+    f << "epoch,train_l1_m,val_l1_m,val_stop_accuracy,images_per_s,elapsed_s" << (match ? ",train_match,val_match" : "")
+      << '\n';
     for (const learn::EpochLog& e : r.epochs) {
       f << e.epoch << ',' << e.train_loss << ',' << e.val_loss << ',' << e.val_stop_accuracy << ','
-        << e.images_per_s << ',' << e.elapsed_s << '\n';
+        << e.images_per_s << ',' << e.elapsed_s;
+      if (match) f << ',' << e.train_match << ',' << e.val_match;
+      f << '\n';
     }
     if (!f) throw InputError(csv + ": cannot write the training log");
   }
@@ -152,6 +190,7 @@ learn::TrainResult TrainWithReport(const learn::TrainOptions& o) {
               1e3 * r.loader_s / std::max<double>(1.0, static_cast<double>(r.train_samples) * o.epochs),
               e.train_loss, e.val_loss,
               u.ru_maxrss / 1024.0, csv.c_str(), png.c_str());
+  PrintDistillation(r);
   return r;
 }
 

@@ -316,7 +316,9 @@ EpisodeResult CollectEpisode(const io::Suite& suite, size_t route_index, int rep
   Hasher mix;
   if (!config.driver.empty()) {
     student = agents::MakeAgent(config.driver);
-    agents::CheckTrack(*student, agents::Track::kSensors, config.driver);
+    // a sensors-track student; or the learned privileged teacher (its DAgger, the planner labelling)
+    const bool bev_teacher = config.driver.rfind("bev-teacher:", 0) == 0;
+    agents::CheckTrack(*student, bev_teacher ? agents::Track::kPrivileged : agents::Track::kSensors, config.driver);
     agents::AgentConfig ac;
     ac.name = config.driver, ac.route_id = route.id, ac.seed = route.seed;
     student->Setup(ac);

@@ -4,6 +4,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 
@@ -12,6 +13,41 @@
 
 namespace roadschool::learn {
 namespace fs = std::filesystem;
+
+std::string BevLayout::Text() const {
+  return std::to_string(channels) + "x" + std::to_string(height) + "x" + std::to_string(width) + "/max" +
+         std::to_string(pool);
+}
+
+bool ParseBevLayout(const std::string& text, BevLayout* out) {
+  BevLayout l;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%dx%dx%d/max%d%c", &l.channels, &l.height, &l.width, &l.pool, &tail) != 4) {
+    return false;
+  }
+  if (l.channels < 1 || l.channels > 16 || (l.pool != 1 && l.pool != 2 && l.pool != 4) || l.height < l.pool ||
+      l.width < l.pool || l.height % l.pool || l.width % l.pool || l.height > 1024 || l.width > 1024) {
+    return false;
+  }
+  *out = l;
+  return true;
+}
+
+void PackBev(const uint8_t* bev, const BevLayout& layout, uint16_t* out) {
+  const int p = layout.pool, rows = layout.rows(), cols = layout.cols();
+  std::fill(out, out + layout.cells(), uint16_t{0});
+  for (int ch = 0; ch < layout.channels; ++ch) {
+    const uint8_t* plane = bev + static_cast<size_t>(ch) * layout.height * layout.width;
+    const uint16_t bit = static_cast<uint16_t>(1u << ch);
+    for (int r = 0; r < rows * p; ++r) {
+      const uint8_t* row = plane + static_cast<size_t>(r) * layout.width;
+      uint16_t* o = out + static_cast<size_t>(r / p) * cols;
+      for (int c = 0; c < cols * p; ++c) {
+        if (row[c]) o[c / p] |= bit;
+      }
+    }
+  }
+}
 
 void Downsample2x(const uint8_t* rgb, int width, int height, uint8_t* out) {
   const int w2 = width / 2, h2 = height / 2;
@@ -151,6 +187,27 @@ void PoolBev(const uint8_t* bev, uint8_t* out) {
   }
 }
 
+// the episode's whole BEV, checked against the teacher's layout, packed (PackBev) into out
+void ReadBevBits(const Episode& ep, hsize_t frames, hsize_t n, const BevLayout& layout, uint16_t* out) {
+  const std::vector<hsize_t> b = ep.Shape("bev");
+  if (b.size() != 4 || b[0] != frames || b[1] != static_cast<hsize_t>(layout.channels) ||
+      b[2] != static_cast<hsize_t>(layout.height) || b[3] != static_cast<hsize_t>(layout.width)) {
+    std::string dims;
+    for (size_t k = 1; k < b.size(); ++k) dims += (k > 1 ? "x" : "") + std::to_string(b[k]);
+    throw InputError(ep.path + ": its bev is " + dims + "; the BEV teacher's layout is " + layout.Text() +
+                     " (collect the data with this roadschool, or train the teacher on it)");
+  }
+  const size_t one = static_cast<size_t>(b[1] * b[2] * b[3]);
+  std::vector<uint8_t> block;
+  const hsize_t chunk = 32;
+  for (hsize_t s = 0; s < n; s += chunk) {
+    const hsize_t c = std::min(chunk, n - s);
+    block.resize(c * one);
+    ep.Read("bev", H5T_NATIVE_UINT8, s, c, block.data());
+    for (hsize_t k = 0; k < c; ++k) PackBev(block.data() + k * one, layout, out + (s + k) * layout.cells());
+  }
+}
+
 }  // namespace
 
 void FrameSet::Image(int64_t i, uint8_t* out, std::vector<uint8_t>* scratch) const {
@@ -171,13 +228,7 @@ void FrameSet::Image(int64_t i, uint8_t* out, std::vector<uint8_t>* scratch) con
   if (half) Downsample2x(scratch->data(), kCameraWidth, kCameraHeight, out);
 }
 
-FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames, int width, int height,
-                    bool bev, bool radar, bool tele, bool compressed) {
-  const bool half = width == kCameraWidth / 2 && height == kCameraHeight / 2;
-  if (!half && (width != kCameraWidth || height != kCameraHeight)) {
-    throw InputError("student frames of " + std::to_string(width) + "x" + std::to_string(height) + ": the camera is " +
-                     std::to_string(kCameraWidth) + "x" + std::to_string(kCameraHeight) + " (full) or half of it");
-  }
+std::vector<std::string> EpisodeFiles(const std::vector<std::string>& folders) {
   std::vector<std::string> files;
   for (const std::string& f : folders) {
     if (fs::is_regular_file(f) && fs::path(f).extension() == ".h5") {  // one episode file
@@ -193,6 +244,34 @@ FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames,
     std::sort(here.begin(), here.end());
     files.insert(files.end(), here.begin(), here.end());
   }
+  return files;
+}
+
+BevLayout DataBevLayout(const std::vector<std::string>& folders, int pool) {
+  const std::vector<std::string> files = EpisodeFiles(folders);
+  if (files.empty()) throw InputError("give at least one --data folder");
+  const Episode ep(files.front());
+  const std::vector<hsize_t> b = ep.Shape("bev");
+  BevLayout l;
+  if (b.size() == 4) l.channels = static_cast<int>(b[1]), l.height = static_cast<int>(b[2]), l.width = static_cast<int>(b[3]);
+  l.pool = pool;
+  if (b.size() != 4 || !ParseBevLayout(l.Text(), &l)) {
+    throw InputError(files.front() + ": its bev is not [N, C, H, W] of at most 16 channels and a size the pool (" +
+                     std::to_string(pool) + ") divides: no BEV teacher reads it");
+  }
+  return l;
+}
+
+FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames, int width, int height,
+                    bool bev, bool radar, bool tele, bool compressed, const BevLayout* teacher_bev,
+                    bool camera) {
+  compressed = compressed && camera;
+  const bool half = width == kCameraWidth / 2 && height == kCameraHeight / 2;
+  if (!half && (width != kCameraWidth || height != kCameraHeight)) {
+    throw InputError("student frames of " + std::to_string(width) + "x" + std::to_string(height) + ": the camera is " +
+                     std::to_string(kCameraWidth) + "x" + std::to_string(kCameraHeight) + " (full) or half of it");
+  }
+  const std::vector<std::string> files = EpisodeFiles(folders);
   // first the episodes' lengths (checking their shapes), so every array is allocated once: grown
   // an episode at a time, the image array's reallocations doubled the loader's peak memory
   std::vector<std::pair<std::string, hsize_t>> episodes;
@@ -242,9 +321,10 @@ FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames,
     set.packed_at.reserve(total + 1);
     set.packed.reserve(packed_bytes);  // once: grown, its reallocations would double the peak
     set.packed_at.push_back(0);
-  } else {
+  } else if (camera) {
     set.images.resize(total * frame_bytes);
   }
+  if (teacher_bev) set.teacher_bev = *teacher_bev, set.bev_bits.resize(total * teacher_bev->cells());
   if (bev) set.bev.resize(total * kBevTargetBytes);
   if (tele) set.tele.resize(total * kTeleBytes);
   set.episode.reserve(total);
@@ -267,7 +347,10 @@ FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames,
     const hsize_t chunk = 64;
     const size_t full = static_cast<size_t>(kCameraHeight) * kCameraWidth * 3;
     if (compressed) ReadChunks(ep, 0, n, &set.packed, &set.packed_at);
-    for (hsize_t s = 0; !compressed && s < n; s += chunk) {
+    if (teacher_bev) {
+      ReadBevBits(ep, ep.Shape("camera/front")[0], n, *teacher_bev, set.bev_bits.data() + base * teacher_bev->cells());
+    }
+    for (hsize_t s = 0; camera && !compressed && s < n; s += chunk) {
       const hsize_t c = std::min(chunk, n - s);
       uint8_t* out = set.images.data() + (base + s) * frame_bytes;
       if (!half) {  // the camera as it is: straight into place

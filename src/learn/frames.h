@@ -18,6 +18,27 @@ inline constexpr size_t kBevTargetBytes = static_cast<size_t>(kBevTargets) * kBe
 inline constexpr int kBevChannels[kBevTargets] = {0, 5, 6, 7, 9, 10, 11};
 inline constexpr size_t kTeleBytes = static_cast<size_t>(kTeleWidth) * kTeleHeight * 3;  // a tele frame's
 
+/// The BEV teacher's input layout (docs/students.md): every channel of the renderer's BEV
+/// (channels x height x width as the datasets' `bev` store it: 13 x 192 x 192 at 5 px/m),
+/// max-pooled pool x pool, kept as one bit a channel in a uint16 a cell. Checkpoints of the BEV
+/// teacher and of the students that learn from it record it as text, "13x192x192/max2".
+struct BevLayout {
+  int channels = 13, height = 192, width = 192, pool = 2;
+  int rows() const { return height / pool; }
+  int cols() const { return width / pool; }
+  size_t cells() const { return static_cast<size_t>(rows()) * cols(); }
+  std::string Text() const;
+  bool operator==(const BevLayout& o) const {
+    return channels == o.channels && height == o.height && width == o.width && pool == o.pool;
+  }
+};
+/// "13x192x192/max2" back to a layout; false when the text is not one this build reads (channels
+/// 1..16, the size divisible by the pool, pool 1, 2 or 4).
+bool ParseBevLayout(const std::string& text, BevLayout* out);
+/// One BEV [channels, height, width] (0 / non-zero) max-pooled into layout.cells() cells, bit c of
+/// a cell set when channel c is set anywhere in it.
+void PackBev(const uint8_t* bev, const BevLayout& layout, uint16_t* out);
+
 struct FrameSet {
   int width = 0, height = 0;      // [px] of the stored student frames
   std::vector<uint8_t> images;    // [N, H, W, 3] (empty when `compressed`)
@@ -37,6 +58,9 @@ struct FrameSet {
   std::vector<int8_t> reason;     // [N] teacher/reason
   std::vector<float> controls;    // [N, 3] teacher/controls
   std::vector<uint8_t> bev;       // [N, kBevTargets, kBevSize, kBevSize] 0/1 (only when asked for)
+  /// The whole BEV in `teacher_bev`'s layout (PackBev): [N, rows, cols] (only when asked for).
+  BevLayout teacher_bev;
+  std::vector<uint16_t> bev_bits;
   std::vector<int32_t> episode;   // [N] index into episode_files
   std::vector<int64_t> first;     // [N] the first frame of its episode
   std::vector<std::string> episode_files;
@@ -48,7 +72,15 @@ struct FrameSet {
   size_t image_bytes() const { return compressed ? packed.size() + 8 * packed_at.size() : images.size(); }
   const uint8_t* tele_image(int64_t i) const { return tele.data() + i * kTeleBytes; }
   const uint8_t* bev_target(int64_t i) const { return bev.data() + i * kBevTargetBytes; }
+  const uint16_t* bev_cells(int64_t i) const { return bev_bits.data() + i * teacher_bev.cells(); }
 };
+
+/// The *.h5 episodes of the folders (each sorted by name), or the .h5 files given; InputError naming
+/// a folder that is missing or has none.
+std::vector<std::string> EpisodeFiles(const std::vector<std::string>& folders);
+/// The layout of the first episode's `bev` (channels x height x width) pooled `pool` x `pool`: a BEV
+/// teacher's input; InputError naming the file when no layout fits it.
+BevLayout DataBevLayout(const std::vector<std::string>& folders, int pool);
 
 /// Reads every *.h5 episode of the folders (sorted by name, so the order is
 /// the same on every machine); an entry may also be one .h5 file. At most
@@ -56,8 +88,12 @@ struct FrameSet {
 /// (copied) or half of it (Downsample2x). With `bev`, also the BEV targets of the auxiliary
 /// decoder; with `radar`, the front radar's returns; with `tele`, the tele camera; with
 /// `compressed`, the camera's frames stay deflated in memory (FrameSet::packed: ~10-20 KB a frame
-/// against 110.6 KB). InputError naming the folder or file when one is missing or malformed.
+/// against 110.6 KB). With `teacher_bev`, also the whole BEV in that layout (FrameSet::bev_bits; the
+/// episodes' `bev` must be [N, channels, height, width] as it says); with `camera` false, no camera
+/// frames (the BEV teacher's training). InputError naming the folder or file when one is missing or
+/// malformed.
 FrameSet LoadFrames(const std::vector<std::string>& folders, int64_t max_frames, int width, int height,
-                    bool bev = false, bool radar = false, bool tele = false, bool compressed = false);
+                    bool bev = false, bool radar = false, bool tele = false, bool compressed = false,
+                    const BevLayout* teacher_bev = nullptr, bool camera = true);
 
 }  // namespace roadschool::learn

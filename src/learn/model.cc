@@ -6,6 +6,7 @@
 
 #include <filesystem>
 
+#include "frames.h"
 #include "net.h"
 #include "torch_plugin.h"
 
@@ -49,6 +50,9 @@ std::map<std::string, std::string> ConfigStrings(const StudentConfig& c) {
   m["latent"] = std::to_string(c.latent);
   m["kl_weight"] = std::to_string(c.kl_weight);
   m["diffusion_steps"] = std::to_string(c.diffusion_steps);
+  if (!c.bev_layout.empty()) m["bev_layout"] = c.bev_layout;
+  if (c.teacher_channels > 0) m["teacher_channels"] = std::to_string(c.teacher_channels);
+  if (c.finetune_head) m["finetune_head"] = "1";
   return m;
 }
 
@@ -56,6 +60,25 @@ int IntKey(const std::map<std::string, std::string>& m, const std::string& key, 
   const auto it = m.find(key);
   if (it == m.end()) throw InputError(path + ": the checkpoint has no '" + key + "' (not a roadschool student?)");
   return std::stoi(it->second);
+}
+
+// the BEV teacher's keys: its layout (bev-teacher, and the students of one), the embedded teacher's width
+void ReadTeacherKeys(const std::map<std::string, std::string>& m, const std::string& path, StudentConfig* c) {
+  const bool taught = c->head == "bev-teacher" || c->head == "branched" || c->head == "latent" || c->head == "perception";
+  if (!taught) return;
+  c->bev_layout = m.count("bev_layout") ? m.at("bev_layout") : "";
+  BevLayout layout;
+  if (!ParseBevLayout(c->bev_layout, &layout)) {
+    throw InputError(path + ": the checkpoint's BEV layout '" + c->bev_layout + "' is not one this roadschool reads "
+                     "(made by a newer roadschool?)");
+  }
+  if (c->head == "latent" || c->head == "perception") {
+    c->teacher_channels = IntKey(m, "teacher_channels", path);
+    if (c->teacher_channels < 1 || c->teacher_channels > 512) {
+      throw InputError(path + ": the checkpoint's teacher_channels is out of range (corrupt file?)");
+    }
+  }
+  c->finetune_head = m.count("finetune_head") && m.at("finetune_head") == "1";
 }
 
 torch::Tensor Frames(const StudentInput& in, int width, int height) {
@@ -85,6 +108,10 @@ class StudentPolicy : public Policy {
  public:
   StudentPolicy(const std::string& path, const SamplerSettings& settings)
       : net_(LoadStudentNet(path, &config_)), settings_(settings) {
+    if (config_.head == "bev-teacher") {
+      throw InputError(path + ": a bev-teacher checkpoint (privileged: it drives from the BEV, which the sensors "
+                       "track has not); drive it as --agent bev-teacher:" + path + " --track privileged");
+    }
     CheckSamplerSettings(settings, config_, path);
     net_->eval();
   }
@@ -126,6 +153,38 @@ class StudentPolicy : public Policy {
   StudentConfig config_;
   StudentNet net_;
   SamplerSettings settings_;
+};
+
+// the BEV teacher: packed BEV cells and measurements to every command's waypoints
+class BevTeacherPolicy : public BevPolicy {
+ public:
+  explicit BevTeacherPolicy(const std::string& path) : net_(LoadStudentNet(path, &config_)) {
+    if (config_.head != "bev-teacher") {
+      throw InputError(path + ": a " + config_.method + " checkpoint, not a bev-teacher (train one with roadschool "
+                       "train --method bev-teacher)");
+    }
+    ParseBevLayout(config_.bev_layout, &layout_);
+    net_->eval();
+  }
+  const StudentConfig& config() const override { return config_; }
+  PolicyOutput Predict(const BevTeacherInput& in) override {
+    c10::InferenceMode inference;
+    float row[3 + kCommands];
+    MeasurementRow(in.speed_mps, in.target_point, in.command, nullptr, row);
+    const torch::Tensor m = torch::from_blob(row, {1, 3 + kCommands}, torch::kFloat32);
+    const torch::Tensor cells = torch::from_blob(const_cast<uint16_t*>(in.cells), {1, layout_.rows(), layout_.cols()},
+                                                 torch::kInt16);
+    const StudentOutput o = net_->FromBev(cells, m);
+    PolicyOutput out;
+    out.waypoints = ToWaypoints(o.waypoints, "bev-teacher");
+    for (int64_t k = 0; k < kCommands; ++k) out.modes.push_back(ToWaypoints(o.branches.select(1, k), "bev-teacher"));
+    return out;
+  }
+
+ private:
+  StudentConfig config_;
+  StudentNet net_;
+  BevLayout layout_;
 };
 
 class TorchScriptPolicy : public Policy {
@@ -222,10 +281,12 @@ StudentNet LoadStudentNet(const std::string& path, StudentConfig* config) {
     throw InputError(path + ": the checkpoint's 'modes' is not in 1.." + std::to_string(kMaxModes) + " (corrupt file?)");
   }
   c.head = m.count("head") ? m["head"] : "regression";
-  if (c.head != "regression" && c.head != "gmm" && c.head != "cvae" && c.head != "diffusion") {
-    throw InputError(path + ": the checkpoint's head '" + c.head + "' is none of regression, gmm, cvae, diffusion "
-                     "(made by a newer roadschool?)");
+  if (c.head != "regression" && c.head != "gmm" && c.head != "cvae" && c.head != "diffusion" &&
+      c.head != "bev-teacher" && c.head != "branched" && c.head != "latent" && c.head != "perception") {
+    throw InputError(path + ": the checkpoint's head '" + c.head + "' is none of regression, gmm, cvae, diffusion, "
+                     "bev-teacher, branched, latent, perception (made by a newer roadschool?)");
   }
+  ReadTeacherKeys(m, path, &c);
   if (c.head == "cvae") c.latent = IntKey(m, "latent", path);
   if (c.head == "cvae") c.kl_weight = m.count("kl_weight") ? std::stod(m["kl_weight"]) : 10.0;
   if (c.head == "diffusion") c.diffusion_steps = IntKey(m, "diffusion_steps", path);
@@ -234,7 +295,7 @@ StudentNet LoadStudentNet(const std::string& path, StudentConfig* config) {
   }
   for (const char* k : {"format", "method", "history", "history_gap", "width", "height", "channels", "aux",
                         "speed_input", "bev_aux", "radar", "tele", "modes", "head", "latent", "kl_weight",
-                        "diffusion_steps"}) {
+                        "diffusion_steps", "bev_layout", "teacher_channels", "finetune_head"}) {
     m.erase(k);
   }
   c.info = m;
@@ -256,3 +317,4 @@ Policy* roadschool_torch_load_student(const std::string& path, const SamplerSett
   return new StudentPolicy(path, settings);
 }
 Policy* roadschool_torch_load_torchscript(const std::string& path) { return new TorchScriptPolicy(path); }
+BevPolicy* roadschool_torch_load_bev_teacher(const std::string& path) { return new BevTeacherPolicy(path); }

@@ -11,6 +11,7 @@
 
 #include "frames.h"
 #include "heads.h"
+#include "privileged.h"
 #include "roadschool/learn/dataset.h"
 #include "roadschool/learn/student.h"
 
@@ -25,9 +26,14 @@ namespace roadschool::learn {
 /// In training with the teacher's waypoints given, a generative head's loss (`loss`: gmm's
 /// negative log-likelihood a value, cvae's L1 + KL, diffusion's noise MSE); then a diffusion
 /// student's `waypoints` are undefined (they would need sampling).
+/// The BEV teacher and its students: every command's waypoints [B, kCommands, K, 2] (`branches`,
+/// of which `waypoints` is the sample's command's), a latent student's predicted teacher features
+/// [B, kTeacherLatent] (`latent`), a perception student's BEV logits [B, C, rows, cols] (`teacher_bev`).
 struct StudentOutput {
-  torch::Tensor waypoints, light, reason, stop, bev, modes, mode_logits, loss;
+  torch::Tensor waypoints, light, reason, stop, bev, modes, mode_logits, loss, branches, latent, teacher_bev;
 };
+/// The measurements row the BEV teacher reads (speed, target point, command one-hot).
+inline constexpr int kTeacherMeasurements = 3 + kCommands;
 inline constexpr int kReasons = 8;
 
 /// The measurements row's length: speed, target point, command one-hot, and the radar if the
@@ -37,6 +43,11 @@ inline int MeasurementSize(const StudentConfig& c) { return 3 + kCommands + (c.r
 struct StudentNetImpl : torch::nn::Module {
   explicit StudentNetImpl(const StudentConfig& c) {
     namespace nn = torch::nn;
+    head_kind = c.head;
+    if (c.head == "bev-teacher") {  // the BEV teacher alone: no camera
+      teacher = register_module("teacher", BevTeacher(Layout(c), c.channels, kTeacherMeasurements));
+      return;
+    }
     const int w = c.channels;
     // the first convolution sees one frame at a time (3 channels, shared weights); its outputs of
     // the frames go side by side into the second ("late fusion": over more than 8 input channels,
@@ -77,8 +88,16 @@ struct StudentNetImpl : torch::nn::Module {
       tele_fc = register_module("tele_fc", nn::Linear(tele_features, 128));
       joint += 128;
     }
-    head_kind = c.head;
-    if (c.head == "gmm") {
+    if (c.head == "latent" || c.head == "perception") {
+      // the BEV teacher inside: its head (latent) or all of it (perception) drives
+      teacher = register_module("teacher", BevTeacher(Layout(c), c.teacher_channels, kTeacherMeasurements));
+      if (c.head == "latent") {
+        latent_fc = register_module("latent_fc", nn::Sequential(nn::Linear(joint, 256), nn::ReLU(),
+                                                                nn::Linear(256, kTeacherLatent)));
+      } else {
+        bev_predictor = register_module("bev_predictor", BevDecoder(joint, Layout(c)));
+      }
+    } else if (c.head == "gmm") {
       gmm = register_module("gmm", GmmHead(joint, c.modes));
     } else if (c.head == "cvae") {
       const int64_t map_channels = 4 * w;
@@ -88,9 +107,10 @@ struct StudentNetImpl : torch::nn::Module {
       diffusion = register_module("diffusion", DiffusionHead(joint, c.diffusion_steps));
       sampler_steps = std::min(SamplerSettings{}.steps, c.diffusion_steps);
     } else {
-      // M proposals of K waypoints, and with more than one, a logit each
+      // M proposals of K waypoints, and with more than one, a logit each (lbc: a branch a command)
       modes = c.modes;
-      const int64_t outputs = modes * 2 * kWaypoints + (modes > 1 ? modes : 0);
+      const int64_t outputs =
+          c.head == "branched" ? kCommands * 2 * kWaypoints : modes * 2 * kWaypoints + (modes > 1 ? modes : 0);
       head = register_module("head", nn::Sequential(nn::Linear(joint, 256), nn::ReLU(), nn::Linear(256, outputs)));
     }
     if (c.aux) aux = register_module("aux", nn::Linear(joint, kLights + kReasons + 1));
@@ -139,10 +159,11 @@ struct StudentNetImpl : torch::nn::Module {
   /// What the heads see: the joint features [B, J] (image, measurements, tele), the image's last
   /// feature map [B, C, HW] and the joint features without the image's [B, J - 256].
   struct Features {
-    torch::Tensor joint, map, extra;
+    torch::Tensor joint, map, extra, measurements;  // measurements: as given (unscaled)
   };
   Features Encoded(const torch::Tensor& x, const torch::Tensor& measurements, const torch::Tensor& tele) {
     Features out;
+    out.measurements = measurements;
     const torch::Tensor e = Encode(x);
     if (cvae) out.map = e.view({e.size(0), cvae->map_proj->weight.size(1), -1});
     const torch::Tensor f = dropout->forward(torch::relu(image_fc->forward(e)));
@@ -162,13 +183,55 @@ struct StudentNetImpl : torch::nn::Module {
     const Features feats = Encoded(x, measurements, tele);
     const torch::Tensor& joint = feats.joint;
     StudentOutput out;
-    if (head_kind != "regression") {
+    if (head_kind == "branched" || head_kind == "latent" || head_kind == "perception") {
+      TeacherStudentHead(joint, measurements, &out);
+    } else if (head_kind != "regression") {
       GenerativeHead(feats, teacher, &out);
     } else {
       RegressionHead(joint, &out);
     }
     AuxHeads(joint, &out);
     return out;
+  }
+
+  /// The BEV teacher alone: packed BEV cells int16 [B, rows, cols] and the measurements [B, 9] to
+  /// its branches, its latent features and the waypoints of each sample's command.
+  StudentOutput FromBev(const torch::Tensor& cells, const torch::Tensor& measurements) {
+    StudentOutput out;
+    const torch::Tensor m = measurements.slice(1, 0, kTeacherMeasurements);
+    out.latent = teacher->Latent(UnpackBev(cells, teacher->channels));
+    out.branches = teacher->Branches(out.latent, m * teacher_scale);
+    out.waypoints = SelectCommand(out.branches, m);
+    return out;
+  }
+
+  // lbc: a branch a command from the camera's features; latent: the teacher's features predicted,
+  // through its head; perception: the BEV predicted, through the whole teacher (on its
+  // probabilities)
+  void TeacherStudentHead(const torch::Tensor& joint, const torch::Tensor& measurements, StudentOutput* out) {
+    const torch::Tensor m = measurements.slice(1, 0, kTeacherMeasurements);
+    if (head_kind == "branched") {
+      out->branches = head->forward(joint).mul(10.0).view({-1, kCommands, kWaypoints, 2});
+    } else if (head_kind == "latent") {
+      out->latent = latent_fc->forward(joint);
+      out->branches = teacher->Branches(torch::relu(out->latent), m * teacher_scale);
+    } else {
+      out->teacher_bev = bev_predictor->forward(joint);
+      out->branches = teacher->Branches(teacher->Latent(torch::sigmoid(out->teacher_bev)), m * teacher_scale);
+    }
+    out->waypoints = SelectCommand(out->branches, m);
+  }
+
+  /// train() but the embedded teacher's batch norms stay in eval mode (frozen statistics)
+  void TrainMode() {
+    train();
+    if (teacher && head_kind != "bev-teacher") teacher->eval();
+  }
+
+  static BevLayout Layout(const StudentConfig& c) {
+    BevLayout l;
+    if (!ParseBevLayout(c.bev_layout, &l)) throw InputError("bev layout '" + c.bev_layout + "' is not one this roadschool reads");
+    return l;
   }
 
   void RegressionHead(const torch::Tensor& joint, StudentOutput* o) {
@@ -218,6 +281,10 @@ struct StudentNetImpl : torch::nn::Module {
   torch::Tensor Samples(const Features& f, int64_t k, const SamplerSettings& s) {
     const int64_t b = f.joint.size(0);
     StudentOutput o;
+    if (head_kind == "branched" || head_kind == "latent" || head_kind == "perception") {
+      TeacherStudentHead(f.joint, f.measurements, &o);
+      return o.waypoints.unsqueeze(1).expand({b, k, kWaypoints, 2});
+    }
     if (head_kind == "regression" || (gmm && !s.sample)) {
       if (head) RegressionHead(f.joint, &o);
       if (gmm) GenerativeHead(f, {}, &o);
@@ -260,6 +327,11 @@ struct StudentNetImpl : torch::nn::Module {
   GmmHead gmm{nullptr};
   CvaeHead cvae{nullptr};
   DiffusionHead diffusion{nullptr};
+  BevTeacher teacher{nullptr};  // bev-teacher: the net; latent, perception: the teacher inside
+  torch::nn::Sequential latent_fc{nullptr};
+  BevDecoder bev_predictor{nullptr};
+  // the BEV teacher's measurement scale (its own: a student without the speed input gives it the speed)
+  torch::Tensor teacher_scale = torch::tensor({0.1f, 0.05f, 0.05f, 1.f, 1.f, 1.f, 1.f, 1.f, 1.f});
   std::string head_kind = "regression";
   double kl_weight = 10.0;
   int sampler_steps = 4;                                                   // diffusion: DDIM steps in forward()

@@ -3,14 +3,55 @@
 
 #include <deque>
 
+#include "frames.h"
 #include "generative.h"
 #include "roadschool/agents/agent.h"
 #include "roadschool/learn/dataset.h"
 #include "roadschool/learn/student.h"
 #include "roadschool/planner/control.h"
+#include "roadschool/render/renderer.h"
 
 namespace roadschool::learn {
 namespace {
+
+// What every student agent does with its waypoints: the students' controller (planner/control.h),
+// never faster than the lane's limit, and the way out of a wait with no end.
+class StudentControl {
+ public:
+  void Reset() { stopped_s_ = creep_s_ = 0.0; }
+  /// The controls for `waypoints` (and the light head's probabilities, `light`; empty: none) dt
+  /// after the last step; *path: what is driven (the waypoints, or the creep's).
+  vehicle::Controls Step(const std::vector<Vec2>& waypoints, const std::vector<double>& light,
+                         const agents::Measurements& m, const vehicle::VehicleParams& car, double dt,
+                         const std::vector<Vec2>** path) {
+    // the way out of a wait with no end (a student's "inertia": stopped, it predicts staying
+    // stopped), as TransFuser's agents: stopped for kStuck_s, it creeps for kCreep_s; but not
+    // while its own light head sees the light ahead red or amber (reds outlast 30 s), up to
+    // kStuckAtRed_s
+    stopped_s_ = m.speed_mps < 0.1 ? stopped_s_ + dt : 0.0;
+    const bool sees_red = light.size() == kLights && light[kRedLight] + light[kAmberLight] > 0.5;
+    if (stopped_s_ > (sees_red ? kStuckAtRed_s : kStuck_s)) creep_s_ = kCreep_s, stopped_s_ = 0.0;
+    *path = &waypoints;
+    if (creep_s_ > 0.0) {
+      creep_s_ -= dt;
+      creep_ = waypoints;
+      const double scale = std::max(1.0, kCreep_mps * 2.0 * kWaypointDt_s / std::max(0.1, Norm(creep_[1])));
+      for (Vec2& p : creep_) p = scale * p;
+      if (Norm(creep_.back()) < 1.0) creep_ = {{1.0, 0.0}, {kCreep_mps, 0.0}};  // no direction: straight on
+      *path = &creep_;
+    }
+    // the waypoints alone drive: the stop head shapes the features in training and decides nothing
+    // (braking on it too scored no better, docs/students.md). Never faster than the lane's limit (0:
+    // none known), as the teacher (a student that takes a wide arterial for a motorway would be)
+    return follower_.Follow(**path, kWaypointDt_s, m.speed_mps, car, m.speed_limit_mps);
+  }
+
+ private:
+  planner::WaypointFollower follower_;
+  std::vector<Vec2> creep_;  // the waypoints scaled to the creep's speed while creeping
+  static constexpr double kStuck_s = 30.0, kStuckAtRed_s = 60.0, kCreep_s = 1.5, kCreep_mps = 2.0;
+  double stopped_s_ = 0.0, creep_s_ = 0.0;  // [s] stopped so far; creeping still due
+};
 
 class StudentAgent : public agents::Agent {
  public:
@@ -36,7 +77,7 @@ class StudentAgent : public agents::Agent {
     SetThreads(1);
     policy_->Reseed(config.seed);
     history_.clear();
-    stopped_s_ = creep_s_ = 0.0;
+    control_.Reset();
     last_time_s_ = -1.0;
     odometry_.Reset();
     chunks_.Clear();
@@ -88,27 +129,8 @@ class StudentAgent : public agents::Agent {
     // where the car is now in the frame of the episode's start, from its speed and steer since
     odometry_.Step(0.5 * (last_speed_mps_ + m.speed_mps), last_steer_, dt, *obs.vehicle);
     Plan(in, obs.time_s);
-    // the way out of a wait with no end (a student's "inertia": stopped, it predicts staying
-    // stopped), as TransFuser's agents: stopped for kStuck_s, it creeps for kCreep_s; but not
-    // while its own light head sees the light ahead red or amber (reds outlast 30 s), up to
-    // kStuckAtRed_s
-    const PolicyOutput& out = last_;
-    stopped_s_ = m.speed_mps < 0.1 ? stopped_s_ + dt : 0.0;
-    const bool sees_red = out.light.size() == kLights && out.light[kRedLight] + out.light[kAmberLight] > 0.5;
-    if (stopped_s_ > (sees_red ? kStuckAtRed_s : kStuck_s)) creep_s_ = kCreep_s, stopped_s_ = 0.0;
-    const std::vector<Vec2>* path = &waypoints_;
-    if (creep_s_ > 0.0) {
-      creep_s_ -= dt;
-      creep_ = waypoints_;
-      const double scale = std::max(1.0, kCreep_mps * 2.0 * kWaypointDt_s / std::max(0.1, Norm(creep_[1])));
-      for (Vec2& p : creep_) p = scale * p;
-      if (Norm(creep_.back()) < 1.0) creep_ = {{1.0, 0.0}, {kCreep_mps, 0.0}};  // no direction: straight on
-      path = &creep_;
-    }
-    // the waypoints alone drive: the stop head shapes the features in training and decides nothing
-    // (braking on it too scored no better, docs/students.md). Never faster than the lane's limit (0:
-    // none known), as the teacher (a student that takes a wide arterial for a motorway would be)
-    vehicle::Controls u = follower_.Follow(*path, kWaypointDt_s, m.speed_mps, *obs.vehicle, m.speed_limit_mps);
+    const std::vector<Vec2>* path = nullptr;
+    vehicle::Controls u = control_.Step(waypoints_, last_.light, m, *obs.vehicle, dt, &path);
     if (aeb_ && agents::RadarEmergency(m.radar, *path, *obs.vehicle)) u.throttle = 0.0, u.brake = 1.0;
     last_speed_mps_ = m.speed_mps, last_steer_ = u.steer;
     return u;
@@ -135,10 +157,9 @@ class StudentAgent : public agents::Agent {
   std::unique_ptr<Policy> policy_;
   bool aeb_;
   std::deque<std::vector<uint8_t>> history_;
-  planner::WaypointFollower follower_;
-  std::vector<Vec2> waypoints_, creep_;  // the network's; scaled to the creep's speed while creeping
-  static constexpr double kStuck_s = 30.0, kStuckAtRed_s = 60.0, kCreep_s = 1.5, kCreep_mps = 2.0;
-  double stopped_s_ = 0.0, creep_s_ = 0.0, last_time_s_ = -1.0;  // [s] stopped so far; creeping still due
+  StudentControl control_;
+  std::vector<Vec2> waypoints_;  // the network's
+  double last_time_s_ = -1.0;
   static constexpr int kChunkSteps = 80;  // a chunk's 4 s at 20 Hz: the chunks that overlap now
   SamplerSettings settings_;
   std::string head_;
@@ -147,6 +168,73 @@ class StudentAgent : public agents::Agent {
   PolicyOutput last_;
   int since_plan_ = 0;
   double last_speed_mps_ = 0.0, last_steer_ = 0.0;
+};
+
+// The BEV teacher (privileged): it renders the BEV of the world state (as collect does for the
+// datasets), packs it in its layout and drives its waypoints through the students' controller.
+class BevTeacherAgent : public agents::Agent {
+ public:
+  BevTeacherAgent(std::unique_ptr<BevPolicy> policy, const std::string& path) : policy_(std::move(policy)) {
+    if (!ParseBevLayout(policy_->config().bev_layout, &layout_)) {
+      throw InputError(path + ": its BEV layout '" + policy_->config().bev_layout + "' is not one this roadschool reads");
+    }
+    const render::BevConfig bev;
+    const BevLayout here{render::kBevChannelCount, bev.height_px, bev.width_px, layout_.pool};
+    if (!(here == layout_)) {
+      throw InputError(path + ": it reads the BEV as " + layout_.Text() + ", the renderer draws " + here.Text() +
+                       " (a teacher of other data: train it on this roadschool's datasets)");
+    }
+    cells_.resize(layout_.cells());
+  }
+  agents::Track track() const override { return agents::Track::kPrivileged; }
+  agents::SensorSpec sensors() const override {
+    agents::SensorSpec s;
+    s.privileged = true;
+    s.bev = true;
+    return s;
+  }
+  void Setup(const agents::AgentConfig&) override {
+    SetThreads(1);
+    renderer_.reset(), model_ = nullptr;
+    control_.Reset();
+    last_time_s_ = -1.0;
+  }
+  vehicle::Controls RunStep(const agents::Observation& obs, double) override {
+    if (!obs.model || !obs.world || !obs.vehicle) {
+      throw agents::AgentError("bev-teacher: no world state (it drives on the privileged track)");
+    }
+    if (!renderer_ || model_ != obs.model) {  // a new episode's map and route
+      render::RenderConfig c;
+      c.cameras.clear();
+      renderer_ = std::make_unique<render::Renderer>(*obs.model, c);
+      model_ = obs.model;
+    }
+    renderer_->RenderBev(*obs.world, &bev_);
+    PackBev(bev_.data.data(), layout_, cells_.data());
+    const agents::Measurements& m = obs.measurements;
+    BevTeacherInput in;
+    in.cells = cells_.data();
+    in.speed_mps = static_cast<float>(m.speed_mps);
+    in.command = static_cast<int>(m.command);
+    in.target_point[0] = static_cast<float>(m.target_point.x);
+    in.target_point[1] = static_cast<float>(m.target_point.y);
+    waypoints_ = policy_->Predict(in).waypoints;
+    const double dt = last_time_s_ < 0.0 ? 0.0 : obs.time_s - last_time_s_;
+    last_time_s_ = obs.time_s;
+    const std::vector<Vec2>* path = nullptr;
+    return control_.Step(waypoints_, {}, m, *obs.vehicle, dt, &path);
+  }
+
+ private:
+  std::unique_ptr<BevPolicy> policy_;
+  BevLayout layout_;
+  std::unique_ptr<render::Renderer> renderer_;
+  const sim::WorldModel* model_ = nullptr;  // the renderer's
+  render::BevImage bev_;
+  std::vector<uint16_t> cells_;
+  StudentControl control_;
+  std::vector<Vec2> waypoints_;
+  double last_time_s_ = -1.0;
 };
 
 class Ensemble : public Policy {
@@ -226,6 +314,12 @@ void RegisterStudentAgents() {
   agents::RegisterAgentKind(
       "student-aeb", [](const std::string& spec) { return FromSpec(spec, true); },
       "student-aeb:MODEL.pt[,MODEL2.pt...][;key=value...]");
+  agents::RegisterAgentKind(
+      "bev-teacher",
+      [](const std::string& path) -> std::unique_ptr<agents::Agent> {
+        return std::make_unique<BevTeacherAgent>(LoadBevTeacher(path), path);
+      },
+      "bev-teacher:MODEL.pt (privileged)");
   agents::RegisterAgentKind(
       "torchscript", [](const std::string& path) { return MakeStudentAgent(LoadTorchScript(path), false); },
       "torchscript:MODEL.pt");

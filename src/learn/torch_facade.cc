@@ -16,6 +16,7 @@ struct Plugin {
   decltype(&roadschool_torch_measure_train) measure_train;
   decltype(&roadschool_torch_write_untrained) write_untrained;
   decltype(&roadschool_torch_open_loop) open_loop;
+  decltype(&roadschool_torch_load_bev_teacher) load_bev_teacher;
 };
 
 template <typename F>
@@ -39,6 +40,7 @@ const Plugin& Torch() {
     Bind(h, "roadschool_torch_measure_train", &p.measure_train);
     Bind(h, "roadschool_torch_write_untrained", &p.write_untrained);
     Bind(h, "roadschool_torch_open_loop", &p.open_loop);
+    Bind(h, "roadschool_torch_load_bev_teacher", &p.load_bev_teacher);
     return p;  // never closed: policies made by it live as long as the process
   }();
   return plugin;
@@ -49,6 +51,9 @@ const Plugin& Torch() {
 void SetThreads(int n) { Torch().set_threads(n); }
 std::unique_ptr<Policy> LoadStudent(const std::string& path, const SamplerSettings& settings) {
   return std::unique_ptr<Policy>(Torch().load_student(path, settings));
+}
+std::unique_ptr<BevPolicy> LoadBevTeacher(const std::string& path) {
+  return std::unique_ptr<BevPolicy>(Torch().load_bev_teacher(path));
 }
 std::unique_ptr<Policy> LoadTorchScript(const std::string& path) {
   return std::unique_ptr<Policy>(Torch().load_torchscript(path));

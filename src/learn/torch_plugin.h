@@ -13,6 +13,7 @@ void roadschool_torch_set_threads(int n);
 roadschool::learn::Policy* roadschool_torch_load_student(const std::string& path,
                                                          const roadschool::learn::SamplerSettings& settings);
 roadschool::learn::Policy* roadschool_torch_load_torchscript(const std::string& path);
+roadschool::learn::BevPolicy* roadschool_torch_load_bev_teacher(const std::string& path);
 void roadschool_torch_train(const roadschool::learn::TrainOptions& options,
                             const roadschool::learn::TrainProgress& progress, roadschool::learn::TrainResult* out);
 double roadschool_torch_measure_train(const roadschool::learn::StudentConfig& config, int batch, int steps,

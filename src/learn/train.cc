@@ -20,9 +20,14 @@ double Now() {
 
 // a batch of samples as tensors: images uint8 [B, 3F, H, W], measurements, the tele's uint8
 // [B, 3, h, w] (a tele student's), and the labels
+// (and the BEV teacher's: its layout's packed cells, int16 [B, rows, cols])
 struct Batch {
-  torch::Tensor images, measurements, tele, waypoints, light, reason, stop, bev;
+  torch::Tensor images, measurements, tele, waypoints, light, reason, stop, bev, cells;
 };
+
+// the methods that learn from the BEV teacher (stage 2: a --teacher), and the teacher itself
+bool Taught(const std::string& head) { return head == "branched" || head == "latent" || head == "perception"; }
+bool IsBevTeacher(const std::string& head) { return head == "bev-teacher"; }
 
 // the teacher means to stop: its mean speed to the second waypoint is below the follower's stop speed
 bool StopLabel(const float* waypoints) {
@@ -35,7 +40,8 @@ Batch MakeBatch(const FrameSet& d, const StudentConfig& c, const std::vector<int
   const size_t bytes = static_cast<size_t>(d.width) * d.height * 3;
   std::vector<uint8_t> scratch;  // a compressed frame's full size, before halving
   Batch out;
-  torch::Tensor raw = torch::empty({b, f, d.height, d.width, 3}, torch::kUInt8);
+  const bool camera = d.compressed || !d.images.empty();  // the BEV teacher's training loads none
+  torch::Tensor raw = torch::empty({camera ? b : 0, f, d.height, d.width, 3}, torch::kUInt8);
   const int row = MeasurementSize(c);
   out.measurements = torch::empty({b, row});
   out.waypoints = torch::empty({b, kWaypoints, 2});
@@ -48,7 +54,7 @@ Batch MakeBatch(const FrameSet& d, const StudentConfig& c, const std::vector<int
   for (int64_t k = 0; k < b; ++k) {
     const int64_t i = idx[begin + k];
     // frames oldest first: t - H*gap, ..., t (clamped to the episode's first frame)
-    for (int64_t j = 0; j < f; ++j) {
+    for (int64_t j = 0; camera && j < f; ++j) {
       const int64_t src = std::max(d.first[i], i - (f - 1 - j) * c.history_gap);
       d.Image(src, img + (k * f + j) * bytes, &scratch);
     }
@@ -66,7 +72,14 @@ Batch MakeBatch(const FrameSet& d, const StudentConfig& c, const std::vector<int
     }
     out.bev = bev.to(torch::kFloat32);
   }
-  out.images = raw.permute({0, 1, 4, 2, 3}).reshape({b, 3 * f, d.height, d.width}).contiguous();
+  if (!d.bev_bits.empty()) {
+    const BevLayout& l = d.teacher_bev;
+    out.cells = torch::empty({b, l.rows(), l.cols()}, torch::kInt16);
+    for (int64_t k = 0; k < b; ++k) {
+      std::memcpy(out.cells.data_ptr<int16_t>() + k * l.cells(), d.bev_cells(idx[begin + k]), 2 * l.cells());
+    }
+  }
+  if (camera) out.images = raw.permute({0, 1, 4, 2, 3}).reshape({b, 3 * f, d.height, d.width}).contiguous();
   if (c.tele) {
     torch::Tensor tele = torch::empty({b, kTeleHeight, kTeleWidth, 3}, torch::kUInt8);
     for (int64_t k = 0; k < b; ++k) {
@@ -92,10 +105,12 @@ torch::Tensor MultimodalLoss(const StudentOutput& y, const Batch& x) {
 
 // L1 of the waypoints [m] (or the multimodal head's loss), plus the auxiliary heads'
 // cross-entropies when the net has them
-torch::Tensor Loss(const StudentOutput& y, const Batch& x) {
-  torch::Tensor loss = y.loss.defined()      ? y.loss
-                       : y.modes.defined() ? MultimodalLoss(y, x)
-                                           : torch::l1_loss(y.waypoints, x.waypoints);
+// (the BEV teacher's students learn from the teacher instead: Distill)
+torch::Tensor Loss(const StudentOutput& y, const Batch& x, bool taught) {
+  torch::Tensor loss = taught               ? torch::zeros({})
+                       : y.loss.defined()   ? y.loss
+                       : y.modes.defined()  ? MultimodalLoss(y, x)
+                                            : torch::l1_loss(y.waypoints, x.waypoints);
   if (y.stop.defined()) {
     loss = loss + 0.2 * torch::cross_entropy_loss(y.light, x.light) +
            0.2 * torch::cross_entropy_loss(y.reason, x.reason) +
@@ -120,9 +135,19 @@ void CheckOptions(const TrainOptions& o) {
                      "--history >= 0, --val-fraction in [0, 1), --modes in 1.." + std::to_string(kMaxModes));
   }
   const StudentConfig& s = o.student;
-  if (s.head != "regression" && s.head != "gmm" && s.head != "cvae" && s.head != "diffusion") {
-    throw InputError("train: unknown head '" + s.head + "' (regression, gmm, cvae, diffusion)");
+  if (s.head != "regression" && s.head != "gmm" && s.head != "cvae" && s.head != "diffusion" &&
+      !IsBevTeacher(s.head) && !Taught(s.head)) {
+    throw InputError("train: unknown head '" + s.head +
+                     "' (regression, gmm, cvae, diffusion, bev-teacher, branched, latent, perception)");
   }
+  if (Taught(s.head) && o.teacher.empty()) {
+    throw InputError("train: --method " + s.method + " learns from a BEV teacher: give --teacher M.pt (roadschool "
+                     "train --method bev-teacher)");
+  }
+  if (!Taught(s.head) && !o.teacher.empty()) {
+    throw InputError("train: --teacher applies to --method lbc, latent and perception, not " + s.method);
+  }
+
   if (s.latent < 1 || s.latent > 1024 || !(s.kl_weight >= 0) || s.diffusion_steps < 2 || s.diffusion_steps > 1000) {
     throw InputError("train: --latent must be in 1..1024, --kl-weight >= 0, --diffusion-steps in 2..1000");
   }
@@ -158,7 +183,12 @@ StudentNet MakeNet(const TrainOptions& o, const StudentConfig& config) {
         init.history_gap != config.history_gap || init.channels != config.channels ||
         init.speed_input != config.speed_input || init.bev_aux != config.bev_aux ||
         init.radar != config.radar || init.tele != config.tele || init.modes != config.modes ||
-        init.latent != config.latent || init.diffusion_steps != config.diffusion_steps) {
+        init.latent != config.latent || init.diffusion_steps != config.diffusion_steps ||
+        init.bev_layout != config.bev_layout || init.teacher_channels != config.teacher_channels) {
+      if (init.bev_layout != config.bev_layout) {
+        throw InputError(o.init + ": --init checkpoint reads the BEV as " + init.bev_layout + ", the teacher " +
+                         (o.teacher.empty() ? std::string("asked for") : o.teacher) + " as " + config.bev_layout);
+      }
       throw InputError(o.init + ": --init checkpoint has another architecture (resolution/history/channels/"
                        "speed input/BEV decoder/radar/tele/modes) than asked");
     }
@@ -185,6 +215,39 @@ void SetWaypointRange(const FrameSet& d, const std::vector<int64_t>& train, Diff
   head->high.copy_(torch::tensor({high[0], high[1]}));
 }
 
+// the --teacher of a stage-2 method: a bev-teacher checkpoint (InputError naming the file and what
+// it is otherwise); its layout and width go into the student's config
+StudentNet LoadLabeller(const TrainOptions& o, StudentConfig* student) {
+  StudentConfig tc;
+  StudentNet teacher = LoadStudentNet(o.teacher, &tc);
+  if (!IsBevTeacher(tc.head)) {
+    throw InputError(o.teacher + ": --teacher is a " + tc.method + " checkpoint, not a bev-teacher (train one with "
+                     "roadschool train --method bev-teacher)");
+  }
+  student->bev_layout = tc.bev_layout;
+  student->teacher_channels = tc.channels;
+  student->info["teacher"] = o.teacher;
+  teacher->eval();
+  for (torch::Tensor& p : teacher->parameters()) p.set_requires_grad(false);
+  return teacher;
+}
+
+// a latent or perception student's teacher inside: the --teacher's parameters and statistics,
+// frozen (latent with --finetune-head: its head trains on)
+void EmbedTeacher(StudentNetImpl* labeller, bool fresh, const StudentConfig& c, StudentNetImpl* net) {
+  if (!net->teacher) return;
+  torch::NoGradGuard no_grad;
+  if (fresh) {
+    auto dst = net->teacher->named_parameters(), dst_buffers = net->teacher->named_buffers();
+    for (const auto& p : labeller->teacher->named_parameters()) dst[p.key()].copy_(p.value());
+    for (const auto& b : labeller->teacher->named_buffers()) dst_buffers[b.key()].copy_(b.value());
+  }
+  for (torch::Tensor& p : net->teacher->parameters()) p.set_requires_grad(false);
+  if (c.head == "latent" && c.finetune_head) {
+    for (torch::Tensor& p : net->teacher->HeadParameters()) p.set_requires_grad(true);
+  }
+}
+
 // what the epochs of one training run share
 struct Trainer {
   const TrainOptions* o;
@@ -195,7 +258,62 @@ struct Trainer {
   std::mt19937_64* rng;  // the shuffles
   double* batch_s;       // [s] accumulates the time waiting for the loader thread
   double* loader_s;      // [s] accumulates the loader thread's time assembling batches
+  StudentNetImpl* labeller = nullptr;  // the BEV teacher of a stage-2 method (frozen)
+  torch::Tensor bev_positive;          // perception: each channel's weight of its set cells [C, 1, 1]
 };
+
+// perception: the share of set cells a BEV channel over the training frames; the decoder's last
+// biases start at its log-odds (so that a rare channel starts rare) and its set cells weigh
+// sqrt(unset / set), within 1..10 (so that a channel of a few cells, a car or a light, still learns)
+torch::Tensor PerceptionWeights(const FrameSet& d, const std::vector<int64_t>& train, bool fresh, StudentNetImpl* net) {
+  const int channels = d.teacher_bev.channels;
+  std::vector<double> set(static_cast<size_t>(channels), 0.0);
+  for (const int64_t i : train) {
+    const uint16_t* c = d.bev_cells(i);
+    for (size_t k = 0; k < d.teacher_bev.cells(); ++k) {
+      for (int ch = 0; c[k] && ch < channels; ++ch) set[static_cast<size_t>(ch)] += (c[k] >> ch) & 1;
+    }
+  }
+  const double total = static_cast<double>(train.size() * d.teacher_bev.cells());
+  torch::Tensor weight = torch::ones({channels, 1, 1}), bias = torch::zeros({channels});
+  for (int ch = 0; ch < channels; ++ch) {
+    const double p = std::clamp(set[static_cast<size_t>(ch)] / total, 1e-4, 1 - 1e-4);
+    weight[ch] = std::clamp(std::sqrt((1 - p) / p), 1.0, 10.0);
+    bias[ch] = std::log(p / (1 - p));
+  }
+  if (fresh) {
+    torch::NoGradGuard no_grad;
+    auto& last = *net->bev_predictor->decoder->children().back()->as<torch::nn::Conv2d>();
+    last.bias.copy_(bias);
+  }
+  return weight;
+}
+
+// a step's figures: the waypoints' L1 [m] to the planner's and the distillation term (NaN: none)
+struct StepLoss {
+  double l1 = 0, match = std::nan("");
+};
+
+// the distillation term of a stage-2 method, against the BEV teacher on the frame's BEV (no
+// gradient into it): lbc, every command's branch (L1, m); latent, the teacher's latent features
+// (MSE; with --finetune-head also the branches' L1); perception, the BEV itself (binary
+// cross-entropy a cell and channel, set cells weighted as PerceptionWeights says)
+torch::Tensor Distill(const Trainer& t, const StudentOutput& y, const Batch& x) {
+  const std::string& head = t.config->head;
+  if (head == "perception") {
+    return torch::binary_cross_entropy_with_logits(y.teacher_bev, UnpackBev(x.cells, t.net->teacher->channels), {},
+                                                   t.bev_positive);
+  }
+  StudentOutput label;
+  {
+    torch::NoGradGuard no_grad;
+    label = t.labeller->FromBev(x.cells, x.measurements);
+  }
+  if (head == "branched") return torch::l1_loss(y.branches, label.branches);
+  torch::Tensor loss = torch::mse_loss(y.latent, label.latent);
+  if (t.config->finetune_head) loss = loss + torch::l1_loss(y.branches, label.branches);
+  return loss;
+}
 
 // a step's loss was not finite (thrown by Step, reported by TorchTrain with the epoch and step)
 struct Diverged {
@@ -203,8 +321,22 @@ struct Diverged {
   int64_t step = 0;
 };
 
+// one optimiser step of the BEV teacher: the frame's command's branch against the planner's waypoints
+StepLoss BevTeacherStep(const Trainer& t, const Batch& x) {
+  t.opt->zero_grad();
+  const StudentOutput y = t.net->FromBev(x.cells, x.measurements);
+  const torch::Tensor loss = torch::l1_loss(y.waypoints, x.waypoints);
+  const double value = loss.item<double>();
+  if (!std::isfinite(value)) throw Diverged{};
+  loss.backward();
+  t.opt->step();
+  return {value, std::nan("")};
+}
+
 // one optimiser step on batch x, its images photometrically augmented; returns the waypoints' L1 [m]
-double Step(const Trainer& t, const Batch& x) {
+// (and a stage-2 method's distillation term)
+StepLoss Step(const Trainer& t, const Batch& x) {
+  if (IsBevTeacher(t.config->head)) return BevTeacherStep(t, x);
   t.opt->zero_grad();
   // photometric augmentation, a draw a sample: contrast 0.6-1.4, brightness -0.25..0.15, a colour
   // cast of +-0.05 a channel (the same for every frame of its history); the geometry stays
@@ -219,13 +351,18 @@ double Step(const Trainer& t, const Batch& x) {
       t.config->tele ? StudentNetImpl::Normalise(x.tele).mul(gain).add(bias.slice(1, 0, 3)) : torch::Tensor();
   const bool generative = t.config->head != "regression";
   const StudentOutput y = t.net->FromNormalised(input, x.measurements, tele, generative ? x.waypoints : torch::Tensor());
-  const torch::Tensor loss = Loss(y, x);
+  const bool taught = Taught(t.config->head);
+  const torch::Tensor match = taught ? Distill(t, y, x) : torch::Tensor();
+  const torch::Tensor loss = taught ? Loss(y, x, true) + match : Loss(y, x, false);
   const double value = loss.item<double>();
   if (!std::isfinite(value)) throw Diverged{};
   loss.backward();
   t.opt->step();
   // the waypoints' L1 [m] where the step predicts them (a diffusion student's: its loss)
-  return y.waypoints.defined() ? torch::l1_loss(y.waypoints, x.waypoints).item<double>() : y.loss.item<double>();
+  StepLoss out;
+  out.l1 = y.waypoints.defined() ? torch::l1_loss(y.waypoints, x.waypoints).item<double>() : y.loss.item<double>();
+  if (taught) out.match = match.item<double>();
+  return out;
 }
 
 // epoch e (of o.epochs) over the shuffled training frames at its cosine-scheduled learning rate;
@@ -237,8 +374,8 @@ EpochLog TrainEpoch(const Trainer& t, int e, std::vector<int64_t>* train, const 
   const double lr = o.lr * 0.5 * (1 + std::cos(kPi * (e - 1) / o.epochs));
   for (auto& g : t.opt->param_groups()) static_cast<torch::optim::AdamWOptions&>(g.options()).lr(lr);
   std::shuffle(train->begin(), train->end(), *t.rng);
-  t.net->train();
-  double sum = 0;
+  t.net->TrainMode();
+  double sum = 0, match = 0;
   int64_t seen = 0;
   const double te = Now();
   // the loader thread assembles (and with compressed frames, inflates) the next batch while this
@@ -264,7 +401,9 @@ EpochLog TrainEpoch(const Trainer& t, int e, std::vector<int64_t>* train, const 
     *t.batch_s += Now() - tb;  // the wait for the loader
     if (s + 1 < steps_per_epoch) next = load(s + 1);
     try {
-      sum += Step(t, x) * static_cast<double>(end - b);
+      const StepLoss l = Step(t, x);
+      sum += l.l1 * static_cast<double>(end - b);
+      match += l.match * static_cast<double>(end - b);
     } catch (Diverged& d) {
       d.epoch = e, d.step = s + 1;
       throw;
@@ -275,6 +414,7 @@ EpochLog TrainEpoch(const Trainer& t, int e, std::vector<int64_t>* train, const 
   EpochLog log;
   log.epoch = e;
   log.train_loss = sum / std::max<int64_t>(1, seen);
+  log.train_match = match / std::max<int64_t>(1, seen);  // NaN unless a stage-2 method
   log.images_per_s = seen / std::max(1e-9, Now() - te);
   return log;
 }
@@ -288,18 +428,33 @@ void Validate(const Trainer& t, const std::vector<int64_t>& val, EpochLog* log) 
     return;
   }
   torch::NoGradGuard no_grad;
-  double vs = 0, stop_right = 0;
+  const bool taught = Taught(t.config->head), perception = t.config->head == "perception";
+  double vs = 0, stop_right = 0, match = 0;
+  torch::Tensor both, either;  // perception: cells predicted and set, predicted or set, a channel
   for (size_t b = 0; b < val.size(); b += 256) {
     const size_t end = std::min(val.size(), b + 256);
     const Batch x = MakeBatch(*t.d, *t.config, val, b, end);
-    const StudentOutput y = t.net->forward(x.images, x.measurements, x.tele);
+    const StudentOutput y = IsBevTeacher(t.config->head) ? t.net->FromBev(x.cells, x.measurements)
+                                                         : t.net->forward(x.images, x.measurements, x.tele);
     vs += torch::l1_loss(y.waypoints, x.waypoints).item<double>() * static_cast<double>(end - b);
     if (y.stop.defined()) {
       stop_right += (y.stop.gt(0) == x.stop.gt(0.5)).sum().item<double>();
     }
+    if (taught) match += Distill(t, y, x).item<double>() * static_cast<double>(end - b);
+    if (perception) {
+      const torch::Tensor p = y.teacher_bev.gt(0), truth = UnpackBev(x.cells, t.net->teacher->channels).gt(0.5);
+      const torch::Tensor i = (p & truth).sum({0, 2, 3}).to(torch::kFloat64), u = (p | truth).sum({0, 2, 3}).to(torch::kFloat64);
+      both = both.defined() ? both + i : i, either = either.defined() ? either + u : u;
+    }
   }
   log->val_loss = vs / static_cast<double>(val.size());
   log->val_stop_accuracy = t.config->aux ? stop_right / static_cast<double>(val.size()) : std::nan("");
+  if (taught) log->val_match = match / static_cast<double>(val.size());
+  log->val_iou.clear();
+  for (int64_t c = 0; perception && c < both.size(0); ++c) {
+    const double u = either[c].item<double>();
+    log->val_iou.push_back(u > 0 ? both[c].item<double>() / u : std::nan(""));
+  }
 }
 
 // the run's facts the checkpoint keeps in its info: data, sizes, options, final losses, time
@@ -321,6 +476,11 @@ void RecordInfo(const TrainOptions& o, const TrainResult& r, int64_t frames, Stu
   config->info["val_loss"] = std::to_string(r.epochs.back().val_loss);
   config->info["val_stop_accuracy"] = std::to_string(r.epochs.back().val_stop_accuracy);
   config->info["train_s"] = std::to_string(r.train_s);
+  const EpochLog& last = r.epochs.back();
+  if (std::isfinite(last.val_match)) config->info["val_match"] = std::to_string(last.val_match);
+  std::string iou;
+  for (const double v : last.val_iou) iou += (iou.empty() ? "" : ",") + std::to_string(v);
+  if (!iou.empty()) config->info["val_iou"] = iou;
 }
 
 }  // namespace
@@ -330,13 +490,30 @@ TrainResult TorchTrain(const TrainOptions& o, const TrainProgress& progress) {
   TorchSetThreads(o.threads);
   torch::manual_seed(o.seed);
   TrainResult r;
+  StudentConfig config = o.student;
+  // a stage-2 method's teacher (its layout is the data's BEV's and the student's)
+  StudentNet labeller = Taught(config.head) ? LoadLabeller(o, &config) : StudentNet(nullptr);
+  if (IsBevTeacher(config.head)) {
+    if (o.bev_pool != 1 && o.bev_pool != 2 && o.bev_pool != 4) throw InputError("train: --bev-pool must be 1, 2 or 4");
+    config.bev_layout = DataBevLayout(o.data, o.bev_pool).Text();
+  }
+  BevLayout layout;
+  const bool bev_input = IsBevTeacher(config.head) || Taught(config.head);
+  if (bev_input) ParseBevLayout(config.bev_layout, &layout);
   const double t0 = Now();
-  const FrameSet d = LoadFrames(o.data, o.max_frames, o.student.width, o.student.height, o.student.bev_aux,
-                                o.student.radar, o.student.tele, o.compressed_frames);
+  FrameSet d;
+  try {
+    d = LoadFrames(o.data, o.max_frames, config.width, config.height, config.bev_aux, config.radar, config.tele,
+                   o.compressed_frames, bev_input ? &layout : nullptr, !IsBevTeacher(config.head));
+  } catch (const InputError& e) {
+    if (!Taught(config.head)) throw;
+    throw InputError(std::string(e.what()) + " [the teacher: " + o.teacher + "]");
+  }
   r.load_s = Now() - t0;
   r.episodes = static_cast<int64_t>(d.episode_files.size());
-  r.dataset_mb =
-      (d.image_bytes() + d.tele.size() + d.bev.size() + 4.0 * (d.speed.size() * 3 + d.waypoints.size())) / 1e6;
+  r.dataset_mb = (d.image_bytes() + d.tele.size() + d.bev.size() + 2.0 * d.bev_bits.size() +
+                  4.0 * (d.speed.size() * 3 + d.waypoints.size())) /
+                 1e6;
 
   std::vector<int64_t> train, val;
   SplitFrames(d, o, r.episodes, &train, &val);
@@ -344,12 +521,14 @@ TrainResult TorchTrain(const TrainOptions& o, const TrainProgress& progress) {
   r.train_samples = static_cast<int64_t>(train.size());
   r.val_samples = static_cast<int64_t>(val.size());
 
-  StudentConfig config = o.student;
   StudentNet net = MakeNet(o, config);
   if (net->diffusion && o.init.empty()) SetWaypointRange(d, train, net->diffusion.get());
+  if (labeller) EmbedTeacher(labeller.get(), o.init.empty(), config, net.get());
   torch::optim::AdamW opt(net->parameters(), torch::optim::AdamWOptions(o.lr).weight_decay(1e-4));
   std::mt19937_64 rng(o.seed);
-  const Trainer t{&o, &d, &config, net.get(), &opt, &rng, &r.batch_s, &r.loader_s};
+  Trainer t{&o, &d, &config, net.get(), &opt, &rng, &r.batch_s, &r.loader_s, labeller ? labeller.get() : nullptr, {}};
+  if (net->bev_predictor) t.bev_positive = PerceptionWeights(d, train, o.init.empty(), net.get());
+  if (labeller) Validate(t, val, &r.before);  // where a stage-2 student starts from
   const double t1 = Now();
   for (int e = 1; e <= o.epochs; ++e) {
     EpochLog log;
@@ -432,7 +611,12 @@ OpenLoopResult TorchOpenLoop(const OpenLoopOptions& o) {
   CheckSamplerSettings(settings, config, path);
   net->eval();
   net->generator.set_current_seed(o.seed);
-  const FrameSet d = LoadFrames(o.data, o.max_frames, config.width, config.height, false, config.radar, config.tele);
+  // the BEV teacher reads the frames' BEV (and no camera)
+  const bool bev = IsBevTeacher(config.head);
+  BevLayout layout;
+  if (bev) ParseBevLayout(config.bev_layout, &layout);
+  const FrameSet d = LoadFrames(o.data, o.max_frames, config.width, config.height, false, config.radar, config.tele,
+                                false, bev ? &layout : nullptr, !bev);
   std::vector<int64_t> frames;
   for (int64_t i = 0; i < d.size(); ++i) {
     if ((i - d.first[i]) % o.frame_stride == 0) frames.push_back(i);
@@ -447,6 +631,11 @@ OpenLoopResult TorchOpenLoop(const OpenLoopOptions& o) {
   torch::NoGradGuard no_grad;
   for (size_t b = 0; b < frames.size(); b += static_cast<size_t>(o.batch)) {
     const Batch x = MakeBatch(d, config, frames, b, std::min(frames.size(), b + o.batch));
+    if (bev) {
+      AddOpenLoop(net->FromBev(x.cells, x.measurements).waypoints.unsqueeze(1).expand({-1, kmax, kWaypoints, 2}),
+                  x.waypoints, &r);
+      continue;
+    }
     const StudentNetImpl::Features f = net->Encoded(StudentNetImpl::Normalise(x.images), x.measurements,
                                                     config.tele ? StudentNetImpl::Normalise(x.tele) : x.tele);
     AddOpenLoop(net->Samples(f, kmax, settings), x.waypoints, &r);

@@ -4,6 +4,7 @@
 // models users export from Python. libtorch is private to learn/: this header
 // does not include it. Contracts and figures: docs/students.md.
 
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -38,12 +39,23 @@ void Downsample2x(const uint8_t* rgb, int width, int height, uint8_t* out);
 
 /// What a student is: stored whole in its checkpoint.
 struct StudentConfig {
-  std::string method = "bc";  // how it was trained: bc | gmm | cvae | diffusion | dagger
+  /// how it was trained: bc | gmm | cvae | diffusion | dagger | bev-teacher | lbc | latent | perception
+  std::string method = "bc";
   /// What its head is (docs/students.md): "regression" (BC's waypoints, or --modes proposals),
   /// "gmm" (a mixture of `modes` Gaussians over the trajectory), "cvae" (ACT: a conditional VAE
   /// over the chunk of waypoints, `latent` values of z), "diffusion" (Diffusion Policy: a denoiser
   /// over the waypoints, `diffusion_steps` noise levels). Checkpoints without the key: regression.
+  /// The privileged teacher and its students (docs/students.md, "A learned privileged teacher"):
+  /// "bev-teacher" (the BEV and the measurements to a waypoint branch per command: no camera),
+  /// "branched" (lbc: the camera's network with a branch per command), "latent" (the camera's
+  /// network predicts the BEV teacher's latent features and drives through the teacher's head),
+  /// "perception" (the camera's network paints the BEV and the frozen BEV teacher drives on it).
   std::string head = "regression";
+  /// bev-teacher: its input's layout (frames.h BevLayout, "13x192x192/max2"); latent, perception,
+  /// lbc: their teacher's. Empty for the other methods.
+  std::string bev_layout;
+  int teacher_channels = 0;    // latent, perception: the embedded teacher's first convolution's width
+  bool finetune_head = false;  // latent: the teacher's head is trained on with the student (off: frozen)
   int latent = 32;             // cvae: z's size (ACT's latent_dim)
   double kl_weight = 10.0;     // cvae: the KL term's weight in training (ACT's kl_weight)
   int diffusion_steps = 100;   // diffusion: the DDPM's noise levels in training (Diffusion Policy's)
@@ -156,6 +168,25 @@ std::unique_ptr<Policy> MakeEnsemble(std::vector<std::unique_ptr<Policy>> member
 /// `settings` for each.
 std::unique_ptr<Policy> LoadStudents(const std::string& paths, const SamplerSettings& settings = {});
 
+/// One step's input of the BEV teacher: the BEV packed in its layout (PackBev, src/learn/frames.h),
+/// rows x cols cells of a bit a channel, and the measurements.
+struct BevTeacherInput {
+  const uint16_t* cells = nullptr;
+  float speed_mps = 0.0f;
+  int command = 0;
+  float target_point[2] = {0, 0};  // [m] ego frame
+};
+/// A loaded BEV teacher (privileged): its waypoints for the input's command, and in `modes` the
+/// branches of every command (kCommands of them, in agents::Command's order).
+class BevPolicy {
+ public:
+  virtual ~BevPolicy() = default;
+  virtual const StudentConfig& config() const = 0;
+  virtual PolicyOutput Predict(const BevTeacherInput& input) = 0;
+};
+/// A bev-teacher checkpoint; InputError naming the file when it is not one (another method's).
+std::unique_ptr<BevPolicy> LoadBevTeacher(const std::string& path);
+
 /// Threads of torch's intra-op pool and of OpenBLAS (1 BLAS thread under
 /// torch's threads: two of each oversubscribe two cores).
 void SetThreads(int n);
@@ -174,6 +205,10 @@ struct TrainOptions {
   int threads = 2;
   int64_t max_frames = 0;         // 0: all frames
   std::string init;               // start from this checkpoint (DAgger rounds)
+  /// lbc, latent, perception: the BEV teacher's checkpoint (roadschool train --method bev-teacher).
+  std::string teacher;
+  /// bev-teacher: its input is the data's BEV max-pooled bev_pool x bev_pool (1, 2 or 4).
+  int bev_pool = 2;
   /// The camera's frames stay compressed in memory as the episode files store them (~10-20 KB a
   /// frame against 110.6 KB raw), inflated a batch at a time by the loader thread.
   bool compressed_frames = false;
@@ -186,6 +221,13 @@ struct EpochLog {
   double val_stop_accuracy = 0;         // the stop head's, on the validation frames (NaN without it)
   double images_per_s = 0;              // training images (forward + backward) per wall second
   double elapsed_s = 0;
+  /// The BEV teacher's students: the distillation term alone, in training and on the validation
+  /// frames (lbc: L1 [m] to the teacher's branches; latent: the squared distance to the teacher's
+  /// latent features, a feature; perception: the BEV's binary cross-entropy). NaN for the others.
+  double train_match = std::nan(""), val_match = std::nan("");
+  /// perception: the predicted BEV's intersection over union a channel (cells above one half),
+  /// over the validation frames (NaN for a channel set nowhere in them and never predicted).
+  std::vector<double> val_iou;
 };
 
 struct TrainResult {
@@ -195,6 +237,8 @@ struct TrainResult {
   double batch_s = 0;                 // of train_s: waiting for the loader thread's next batch
   double loader_s = 0;                // the loader thread's time assembling batches (inflating frames)
   double dataset_mb = 0;              // in memory
+  /// The BEV teacher's students: the validation before the first step (epoch 0), to compare with.
+  EpochLog before;
 };
 
 using TrainProgress = std::function<void(int epoch, int64_t done, int64_t total, double loss)>;
@@ -254,7 +298,9 @@ std::unique_ptr<agents::Agent> MakeStudentAgent(std::unique_ptr<Policy> policy, 
 /// radar's emergency braking over its controls, agents::RadarEmergency) and "torchscript:PATH.pt"
 /// (LoadTorchScript) to agents::MakeAgent. All are sensors-track agents: the front camera and
 /// radar, speed, the navigation command and target point, nothing more.
-/// Each uses one torch thread (an evaluation worker a core).
+/// Each uses one torch thread (an evaluation worker a core). And "bev-teacher:PATH.pt"
+/// (LoadBevTeacher), a privileged-track agent: it renders the BEV of the world state and drives
+/// its waypoints through the same controller.
 void RegisterStudentAgents();
 
 }  // namespace roadschool::learn
