@@ -53,8 +53,11 @@ struct BevTeacherImpl : torch::nn::Module {
                                                   nn::Linear(256, kCommands * kWaypoints * 2)));
   }
   /// BEV floats [B, C, rows, cols] to the latent features [B, kTeacherLatent] (after a ReLU)
-  torch::Tensor Latent(const torch::Tensor& bev) { return torch::relu(bev_fc->forward(encoder->forward(bev))); }
-  /// latent features and scaled measurements [B, M] to every command's waypoints [B, kCommands, K, 2] in metres
+  torch::Tensor Latent(const torch::Tensor& bev) {
+    return torch::relu(bev_fc->forward(encoder->forward(bev)));
+  }
+  /// latent features and scaled measurements [B, M] to every command's waypoints [B, kCommands, K, 2] in
+  /// metres
   torch::Tensor Branches(const torch::Tensor& latent, const torch::Tensor& scaled_measurements) {
     const torch::Tensor m = torch::relu(measurement_fc->forward(scaled_measurements));
     return head->forward(torch::cat({latent, m}, 1)).mul(10.0).view({-1, kCommands, kWaypoints, 2});
@@ -86,7 +89,8 @@ struct BevDecoderImpl : torch::nn::Module {
     int64_t w = 64;
     for (int i = 0; i < ups; ++i) {
       const int64_t next = std::max<int64_t>(16, w / 2);
-      up->push_back(nn::Upsample(nn::UpsampleOptions().scale_factor(std::vector<double>{2, 2}).mode(torch::kNearest)));
+      up->push_back(
+          nn::Upsample(nn::UpsampleOptions().scale_factor(std::vector<double>{2, 2}).mode(torch::kNearest)));
       up->push_back(nn::Conv2d(nn::Conv2dOptions(w, next, 3).padding(1)));
       up->push_back(nn::BatchNorm2d(next));
       up->push_back(nn::ReLU());

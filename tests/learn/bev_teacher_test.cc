@@ -87,7 +87,8 @@ class BevTeacher : public ::testing::Test {
         const auto set = [&](int ch, int r0, int r1, int c0, int c1) {
           if (ch >= channels) return;
           for (int r = std::max(0, r0); r < std::min(size, r1); ++r) {
-            for (int c = std::max(0, c0); c < std::min(size, c1); ++c) bev[(static_cast<size_t>(ch) * size + r) * size + c] = 255;
+            for (int c = std::max(0, c0); c < std::min(size, c1); ++c)
+              bev[(static_cast<size_t>(ch) * size + r) * size + c] = 255;
           }
         };
         const int band = 96 + static_cast<int>(40 * s);
@@ -98,7 +99,8 @@ class BevTeacher : public ::testing::Test {
         const int cam_band = 128 + static_cast<int>(60 * s);
         for (int r = 0; r < kCameraHeight; ++r) {
           for (int c = 0; c < kCameraWidth; ++c) {
-            const bool road = r >= 72 && std::abs(c - cam_band) < 40, box = car && r >= 60 && r < 80 && std::abs(c - cam_band) < 15;
+            const bool road = r >= 72 && std::abs(c - cam_band) < 40,
+                       box = car && r >= 60 && r < 80 && std::abs(c - cam_band) < 15;
             uint8_t* p = &cam[(static_cast<size_t>(r) * kCameraWidth + c) * 3];
             for (int k = 0; k < 3; ++k) {
               const int v = box ? (k == 0 ? 220 : 30) : road ? 200 : 80;
@@ -107,7 +109,8 @@ class BevTeacher : public ::testing::Test {
           }
         }
         std::vector<float> wp;
-        for (int j = 1; j <= kWaypoints; ++j) wp.insert(wp.end(), {(car ? 0.5f : 2.0f) * j, -8.0f * s * j / 8.0f});
+        for (int j = 1; j <= kWaypoints; ++j)
+          wp.insert(wp.end(), {(car ? 0.5f : 2.0f) * j, -8.0f * s * j / 8.0f});
         Sample x;
         x.camera = cam.data(), x.bev = bev.data(), x.waypoints = wp.data();
         x.speed_mps = 5.0f, x.target_point[0] = 20.0f, x.target_point[1] = -8.0f * s;
@@ -164,8 +167,8 @@ TEST_F(BevTeacher, ItsLossFallsAndItDrivesOnThePrivilegedTrack) {
   ASSERT_EQ(out.modes.size(), static_cast<size_t>(kCommands));
   EXPECT_EQ(out.waypoints.back().x, out.modes[0].back().x);
   for (const Vec2& v : out.waypoints) EXPECT_TRUE(std::isfinite(v.x) && std::isfinite(v.y));
-  const auto d = RunCli("drive --suite " + Source("scenarios/smoke.yaml") + " --route grid_left --agent bev-teacher:" +
-                        Model("bev-teacher") + " --max-steps 40");
+  const auto d = RunCli("drive --suite " + Source("scenarios/smoke.yaml") +
+                        " --route grid_left --agent bev-teacher:" + Model("bev-teacher") + " --max-steps 40");
   EXPECT_EQ(d.code, 0) << d.out;
   EXPECT_NE(d.out.find("grid_left:"), std::string::npos) << d.out;
 }
@@ -189,8 +192,8 @@ TEST_F(BevTeacher, EachStudentsDistillationTermFalls) {
     for (const Vec2& v : out.waypoints) EXPECT_TRUE(std::isfinite(v.x) && std::isfinite(v.y)) << method;
   }
   // a camera student drives on the sensors track
-  const auto d = RunCli("drive --suite " + Source("scenarios/smoke.yaml") + " --route grid_left --agent student:" +
-                        Model("perception") + " --max-steps 30");
+  const auto d = RunCli("drive --suite " + Source("scenarios/smoke.yaml") +
+                        " --route grid_left --agent student:" + Model("perception") + " --max-steps 30");
   EXPECT_EQ(d.code, 0) << d.out;
 }
 
@@ -208,23 +211,26 @@ TEST_F(BevTeacher, ThePerceptionHeadsIouRises) {
   ASSERT_EQ(r.before.val_iou.size(), 13u);
   ASSERT_EQ(r.epochs.back().val_iou.size(), 13u);
   double before = 0, after = 0;
-  for (const int c : {0, 6, 10, 12}) before += r.before.val_iou[c] / 4, after += r.epochs.back().val_iou[c] / 4;
-  EXPECT_GT(after, before + 0.1) << before << " -> " << after << "; road " << r.epochs.back().val_iou[0] << ", route "
-                                 << r.epochs.back().val_iou[6] << ", vehicle " << r.epochs.back().val_iou[10]
-                                 << ", ego " << r.epochs.back().val_iou[12];
+  for (const int c : {0, 6, 10, 12})
+    before += r.before.val_iou[c] / 4, after += r.epochs.back().val_iou[c] / 4;
+  EXPECT_GT(after, before + 0.1) << before << " -> " << after << "; road " << r.epochs.back().val_iou[0]
+                                 << ", route " << r.epochs.back().val_iou[6] << ", vehicle "
+                                 << r.epochs.back().val_iou[10] << ", ego " << r.epochs.back().val_iou[12];
   EXPECT_GT(r.epochs.back().val_iou[0], 0.5);  // the road
 }
 
 // DAgger: lbc's rounds driven by the camera student and labelled by the BEV teacher on the frames'
 // BEV; the BEV teacher's own, driven by it on the privileged track and labelled by the planner
 TEST_F(BevTeacher, DaggerRunsForTheTeacherAndForLbc) {
-  const std::string common = " --suite " + Source("scenarios/smoke.yaml") + " --data " + (dir_ / "data").string() +
+  const std::string common = " --suite " + Source("scenarios/smoke.yaml") + " --data " +
+                             (dir_ / "data").string() +
                              " --rounds 1 --beta 0.5 --epochs 1 --batch 8 --channels 8 --resolution half"
                              " --frame-stride 4 --max-steps 40 --jobs 1 --threads 1";
   for (const std::string method : {"lbc", "bev-teacher"}) {
     const std::string model = (dir_ / (method + "_dagger.pt")).string();
-    const auto r = RunCli("dagger --method " + method + (method == "lbc" ? " --teacher " + Model("bev-teacher") : "") +
-                          common + " --out " + model);
+    const auto r =
+        RunCli("dagger --method " + method + (method == "lbc" ? " --teacher " + Model("bev-teacher") : "") +
+               common + " --out " + model);
     ASSERT_EQ(r.code, 0) << r.out;
     StudentConfig c;
     if (method == "lbc") {
@@ -234,38 +240,44 @@ TEST_F(BevTeacher, DaggerRunsForTheTeacherAndForLbc) {
     }
     EXPECT_EQ(c.method, method + "-dagger");
     EXPECT_EQ(c.info.at("dagger_round"), "1");
-    EXPECT_EQ(c.info.at("frames"), std::to_string(2 * kFrames + 3 * 40)) << method;  // the toy data + smoke's 3 routes
+    EXPECT_EQ(c.info.at("frames"), std::to_string(2 * kFrames + 3 * 40))
+        << method;  // the toy data + smoke's 3 routes
   }
 }
 
 // bad input: one line, exit 2, naming the file and the mismatch; nothing written
 TEST_F(BevTeacher, MismatchedTeachersAndTracksAreOneLineErrors) {
   const std::string data = " --data " + (dir_ / "data").string(), out = (dir_ / "bad.pt").string();
-  const std::string small = " --epochs 1 --batch 8 --channels 8 --resolution half --threads 1 --frame-stride 4";
+  const std::string small =
+      " --epochs 1 --batch 8 --channels 8 --resolution half --threads 1 --frame-stride 4";
   const auto expect = [&](const std::string& args, const std::string& text) {
     const auto r = RunCli(args);
     EXPECT_EQ(r.code, 2) << args << ": " << r.out;
     EXPECT_NE(r.out.find(text), std::string::npos) << args << ": " << r.out;
     size_t lines = 0;
-    for (size_t at = r.out.find("roadschool: "); at != std::string::npos; at = r.out.find("roadschool: ", at + 1)) ++lines;
+    for (size_t at = r.out.find("roadschool: "); at != std::string::npos;
+         at = r.out.find("roadschool: ", at + 1))
+      ++lines;
     EXPECT_EQ(lines, 1u) << r.out;
     EXPECT_FALSE(fs::exists(out)) << args;
   };
   const std::string teacher = Model("bev-teacher"), lbc = Model("lbc");
-  expect("train --method lbc" + small + data + " --out " + out, "--method lbc learns from a BEV teacher: give --teacher");
+  expect("train --method lbc" + small + data + " --out " + out,
+         "--method lbc learns from a BEV teacher: give --teacher");
   expect("train --method bc --teacher " + teacher + small + data + " --out " + out,
          "--teacher does not apply to --method bc");
   expect("train --method latent --teacher " + lbc + small + data + " --out " + out,
          "lbc.pt: --teacher is a lbc checkpoint, not a bev-teacher");
   // the data's BEV is not the teacher's layout
-  expect("train --method perception --teacher " + teacher + small + " --data " + (dir_ / "other_layout").string() +
-             " --out " + out,
+  expect("train --method perception --teacher " + teacher + small + " --data " +
+             (dir_ / "other_layout").string() + " --out " + out,
          "its bev is 1x2x2; the BEV teacher's layout is 13x192x192/max2");
   // a student of one teacher's layout continued with a teacher of another
   const std::string coarse = (dir_ / "teacher4.pt").string();
   const auto t = RunCli("train --method bev-teacher --bev-pool 4" + small + data + " --out " + coarse);
   ASSERT_EQ(t.code, 0) << t.out;
-  expect("train --method latent --teacher " + coarse + " --init " + Model("latent") + small + data + " --out " + out,
+  expect("train --method latent --teacher " + coarse + " --init " + Model("latent") + small + data +
+             " --out " + out,
          "latent.pt: --init checkpoint reads the BEV as 13x192x192/max2, the teacher " + coarse +
              " as 13x192x192/max4");
   // the privileged teacher on the sensors track, as a camera student, and a student as the teacher
