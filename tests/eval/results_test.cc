@@ -74,7 +74,7 @@ TEST(ReadResults, ReadsBackWhatItWrote) {
 TEST(ReadResults, ScenariosKeepTheirChoiceFlag) {
   sim::RouteSpec route = roadschool::testing::Route("highway", "EB1", "EB3");
   route.events.resize(2);
-  route.events[0].type = "ParkedObstacle", route.events[0].at_m = 500, route.events[0].side = "either";
+  route.events[0].type = "ParkedObstacle", route.events[0].at_m = 520, route.events[0].side = "either";
   route.events[1].type = "ParkedObstacle", route.events[1].at_m = 900, route.events[1].side = "left";
   const sim::WorldModel model = sim::BuildWorldModel(route, roadschool::testing::Net("highway"));
   std::vector<sim::EventStatus> status(2);

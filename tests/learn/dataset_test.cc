@@ -208,13 +208,13 @@ TEST(Collect, EpisodesRecordTheTeachersStyleAndTheModeAtEachEvent) {
   std::ofstream(suite_file) << R"(suite: modes
 routes:
   - {id: either, map: highway, start: {edge: EB1}, end: {edge: EB3}, traffic: empty, pedestrians: none, seed: 7,
-     teacher_style: random, events: [{type: ParkedObstacle, at: 500, side: either}]}
+     teacher_style: random, events: [{type: ParkedObstacle, at: 520, side: either}]}
   - {id: plain, map: grid, start: {edge: A0B0}, end: {edge: B0C0}, traffic: empty, pedestrians: none, seed: 3}
 )";
   const io::Suite suite = io::LoadSuite(suite_file.string());
   CollectConfig config;
   config.suite_file = suite_file.string();
-  config.max_steps = 600;  // 30 s: past the parked car at 500 m
+  config.max_steps = 600;  // 30 s: past the parked car at 520 m
   // the teacher stops behind the car; a driver that holds straight on meets it
   config.driver = "scripted:0,0.7,0@60";
   config.beta = 0.0;
@@ -241,7 +241,7 @@ routes:
   EXPECT_EQ(m.teacher_style, planner::StyleName(planner::EpisodeStyle(styled)));
   EXPECT_EQ(m.teacher_style.rfind("side=", 0), 0u) << m.teacher_style;
   EXPECT_EQ(m.events_json,
-            "[{\"type\": \"ParkedObstacle\", \"at_m\": 500.00, \"choice\": true, \"mode\": \"" + st.mode +
+            "[{\"type\": \"ParkedObstacle\", \"at_m\": 520.00, \"choice\": true, \"mode\": \"" + st.mode +
                 "\", \"collided\": true, \"outcome\": \"" + st.outcome + "\"}]");
   EXPECT_EQ(m.camera_width, 256);
   EXPECT_EQ(m.bev_channels, 13);
@@ -259,7 +259,7 @@ events = json.loads(f.attrs['events'].decode())
 assert len(events) == 1, events
 e = events[0]
 assert sorted(e) == ['at_m', 'choice', 'collided', 'mode', 'outcome', 'type'], e
-assert e['type'] == 'ParkedObstacle' and e['at_m'] == 500.0 and e['choice'] is True, e
+assert e['type'] == 'ParkedObstacle' and e['at_m'] == 520.0 and e['choice'] is True, e
 assert e['mode'] in ('left', 'right', 'through') and e['collided'] is True and isinstance(e['outcome'], str), e
 g = h5py.File(d + '/plain_rep0.h5', 'r')
 assert g.attrs['teacher_style'].decode() == '' and json.loads(g.attrs['events'].decode()) == []
