@@ -80,6 +80,7 @@ roadschool_module(agents SOURCES src/agents/agent.cc src/agents/builtin.cc src/a
 roadschool_module(io SOURCES src/io/suite.cc src/io/carla_import.cc DEPS roadschool_sim PRIVATE_DEPS roadschool_planner yaml-cpp)
 target_compile_definitions(roadschool_io PRIVATE
   ROADSCHOOL_DEFAULT_MAPS_DIR="${ROADSCHOOL_MAPS_DIR}"
+  ROADSCHOOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ROADSCHOOL_SUMO_HOME="${ROADSCHOOL_SUMO_HOME}")
 roadschool_module(eval SOURCES src/eval/criteria.cc src/eval/results.cc src/eval/runlog.cc
                   src/eval/runner.cc src/eval/episode.cc src/eval/leaderboard.cc

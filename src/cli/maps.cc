@@ -13,13 +13,6 @@
 namespace roadschool::cli {
 namespace fs = std::filesystem;
 
-std::string DataFile(const std::string& path) {
-  std::error_code ec;
-  if (fs::exists(path, ec) || fs::path(path).is_absolute()) return path;
-  const fs::path shipped = fs::path(ROADSCHOOL_SOURCE_DIR) / path;
-  return fs::exists(shipped, ec) ? shipped.string() : path;
-}
-
 Verb AddMaps(CLI::App& app) {
   Verb v;
   v.command = app.add_subcommand("maps", "list the built maps");

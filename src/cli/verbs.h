@@ -7,6 +7,7 @@
 #include <functional>
 #include <string>
 
+#include "roadschool/io/suite.h"
 #include "roadschool/learn/student.h"
 
 namespace roadschool::cli {
@@ -16,8 +17,7 @@ struct Verb {
   std::function<int()> run;  // returns the exit code; InputError means exit 2
 };
 
-/// Shipped data (suites) resolves from the working folder, then from the source tree.
-std::string DataFile(const std::string& path);
+using io::DataFile;
 
 /// --shard i/N into its index and count (eval_verbs.cc); "" leaves them; InputError otherwise.
 void ParseShard(const std::string& text, int* index, int* count);

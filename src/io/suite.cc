@@ -370,6 +370,13 @@ void WarnFrozen(const Ctx& ctx, const YAML::Node& map_node, const std::string& m
 
 }  // namespace
 
+std::string DataFile(const std::string& path) {
+  std::error_code ec;
+  if (fs::exists(path, ec) || fs::path(path).is_absolute()) return path;
+  const fs::path shipped = fs::path(ROADSCHOOL_SOURCE_DIR) / path;
+  return fs::exists(shipped, ec) ? shipped.string() : path;
+}
+
 std::string MapsDir() {
   if (const char* env = std::getenv("ROADSCHOOL_MAPS_DIR"); env && *env) return env;
   return ROADSCHOOL_DEFAULT_MAPS_DIR;

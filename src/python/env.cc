@@ -14,13 +14,6 @@
 namespace roadschool::python {
 namespace fs = std::filesystem;
 
-std::string DataFile(const std::string& path) {
-  std::error_code ec;
-  if (fs::exists(path, ec) || fs::path(path).is_absolute()) return path;
-  const fs::path shipped = fs::path(ROADSCHOOL_SOURCE_DIR) / path;
-  return fs::exists(shipped, ec) ? shipped.string() : path;
-}
-
 namespace {
 
 // the agent an Env's episode runs: it declares the sensors; the controls come from outside

@@ -21,8 +21,7 @@ namespace roadschool::python {
 /// Whether an Env's episode holds this process's simulation (libsumo runs one a process).
 bool ActiveEnv();
 
-/// Shipped data (suites) resolves from the working folder, then from the source tree (as the CLI).
-std::string DataFile(const std::string& path);
+using io::DataFile;
 
 struct EnvOptions {
   std::string suite_file;                 // e.g. "scenarios/smoke.yaml"

@@ -160,19 +160,20 @@ struct Planner {
   }
   bool Left() const { return spec.side != "right"; }  // "" and "either": left first
 
-  // the way round (side: 0 the oncoming lane, 1 the lane on the left, -1 on the right, 2 both)
-  // runs beside the route for kObstacleRoom_m before the obstacle at least (junctions let be),
-  // so that there is room to go out round it
-  void RoomToGoRound(const PlannedEvent& e, int side) const {
+  // the way round (the oncoming lane, the lane beside on its side, or both sides at a choice
+  // point) runs beside the route for kObstacleRoom_m before the obstacle at least (junctions let
+  // be), so that there is room to go out round it
+  void RoomToGoRound(const PlannedEvent& e) const {
     constexpr double kStep_m = 1.0;
+    const bool left = net.lanes()[e.side_lane].index > net.lanes()[e.lane].index;
     for (double s = e.at_m; s >= e.at_m - kObstacleRoom_m; s -= kStep_m) {
       if (s < 0.0) Fail(Fmt("the obstacle stands %.1f m after the route's start", e.at_m) +
                         Fmt(" (at least %.0f m: room to go round it); move `at` on", kObstacleRoom_m));
       const int lane = path.SegmentAt(s).lane;
       if (net.edges()[net.lanes()[lane].edge].function != map::EdgeFunction::kNormal) continue;
-      const bool room = side == 0   ? net.OncomingCarLane(lane) >= 0
-                        : side == 2 ? net.CarLaneBeside(lane, true) >= 0 && net.CarLaneBeside(lane, false) >= 0
-                                    : net.CarLaneBeside(lane, side > 0) >= 0;
+      const bool room = e.two_ways ? net.OncomingCarLane(lane) >= 0
+                        : e.choice ? net.CarLaneBeside(lane, true) >= 0 && net.CarLaneBeside(lane, false) >= 0
+                                   : net.CarLaneBeside(lane, left) >= 0;
       if (!room) {
         Fail(Fmt("the lane to go round by begins %.1f m before the obstacle", e.at_m - s) + " (on '" +
              net.edges()[net.lanes()[lane].edge].id + Fmt("' there is none; at least %.0f m needed); move `at` on",
@@ -216,7 +217,7 @@ struct Planner {
              ") to go round by; use " + spec.type + "TwoWays on a two-way road, or move `at`");
       }
     }
-    RoomToGoRound(*e, e->two_ways ? 0 : e->choice ? 2 : net.lanes()[e->side_lane].index > l.index ? 1 : -1);
+    RoomToGoRound(*e);
     e->trigger_m = std::max(0.0, e->at_m - kObstacleLead_m);
     e->end_m = e->at_m + len + kObstacleEnd_m;  // the way round rejoins by here (clamped to the route)
   }

@@ -46,6 +46,8 @@ void PrintWarnings(const Suite& suite);
 
 /// Where map names resolve: $ROADSCHOOL_MAPS_DIR, else the build's maps folder.
 std::string MapsDir();
+/// Shipped data (suites) resolves from the working folder, then from the source tree.
+std::string DataFile(const std::string& path);
 /// Resolves a suite's `map` value: a name in MapsDir(), "sumo:RELATIVE" (a
 /// network shipped with SUMO, under $SUMO_HOME), or a path to a .net.xml
 /// (relative to the suite file's folder). Returns "" if no such file exists.
