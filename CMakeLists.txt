@@ -72,7 +72,7 @@ roadschool_module(traffic SOURCES src/traffic/traffic.cc
                   DEPS roadschool_map PRIVATE_DEPS SUMO::libsumocpp)
 roadschool_module(vehicle SOURCES src/vehicle/physics.cc
                   DEPS roadschool_core PRIVATE_DEPS box2d::box2d)
-roadschool_module(sim SOURCES src/sim/world.cc src/sim/events.cc
+roadschool_module(sim SOURCES src/sim/world.cc src/sim/events.cc src/sim/ego_in_the_way.cc
                   DEPS roadschool_map roadschool_traffic roadschool_vehicle)
 roadschool_module(planner SOURCES src/planner/control.cc src/planner/teacher.cc src/planner/teacher_detour.cc
                   src/planner/style.cc DEPS roadschool_sim)

@@ -202,7 +202,7 @@ double Teacher::SpeedLimitAhead(double ego_s, double v, Reason* reason) const {
   return accel;
 }
 
-bool Teacher::GapOnLane(int lane, const sim::WorldState& s) const {
+bool Teacher::GapOnLane(int lane, const sim::WorldState& s, bool cooperative) const {
   const double v = s.ego.speed_mps, len = model_.vehicle.length_m;
   for (const Actor& a : s.actors) {
     if (a.lane != lane || a.kind != ActorKind::kVehicle) continue;
@@ -215,8 +215,13 @@ bool Teacher::GapOnLane(int lane, const sim::WorldState& s) const {
     if (std::abs(b.x) < half + config_.gap_beside_m) return false;  // beside us
     if (b.x < 0.0) {
       const double gap = -b.x - half, closing = a.speed_mps - v;
-      if (gap < std::max(config_.gap_behind_min_m, config_.gap_behind_s * a.speed_mps) ||
-          (closing > 0.0 && gap / closing < config_.gap_closing_s)) {
+      if (cooperative) {
+        if (gap < std::max(config_.gap_behind_min_m,
+                           a.speed_mps * a.speed_mps / (2.0 * config_.merge_follower_decel_mps2))) {
+          return false;
+        }
+      } else if (gap < std::max(config_.gap_behind_min_m, config_.gap_behind_s * a.speed_mps) ||
+                 (closing > 0.0 && gap / closing < config_.gap_closing_s)) {
         return false;
       }
     } else {

@@ -247,7 +247,8 @@ int Teacher::WaysRound(const ObstacleGroup& g, Way ways[2]) const {
 // whether we may take the way round now: a gap on its lane, as for a lane change; on the oncoming
 // lane, no vehicle in the stretch we use while we are in it
 bool Teacher::WayFree(const Frame& f, const Way& w, double in_s0, double in_s1, double out_s1) const {
-  return w.oncoming ? OncomingFree(f, w, in_s0, in_s1, out_s1) : GapOnLane(w.lane, f.s);
+  return w.oncoming ? OncomingFree(f, w, in_s0, in_s1, out_s1)
+                    : GapOnLane(w.lane, f.s, detour_wait_s_ > config_.deadlock_s);
 }
 
 bool Teacher::OncomingFree(const Frame& f, const Way& w, double in_s0, double in_s1, double out_s1) const {
@@ -274,6 +275,8 @@ bool Teacher::OncomingFree(const Frame& f, const Way& w, double in_s0, double in
       const double t_reach = (near - (out_s1 + half_len)) / -along;
       const double t_gone = (far - (in_s0 - half_len)) / -along;
       if (t_reach < t_out + margin && t_gone > t_in - config_.oncoming_gone_s) return false;
+    } else if (std::abs(along) < config_.moving_mps && far < in_s0 - half_len + 0.25 * (in_s1 - in_s0)) {
+      continue;  // standing where our back is past it before we are out by a seventh of the offset
     } else if (far < f.ego_s - half_len) {
       // going our way behind us (overtaking us by the oncoming lane): not if it closes in
       if (along > f.v && (f.ego_s - half_len - far) / (along - f.v) < t_out + margin) return false;
@@ -320,7 +323,10 @@ void Teacher::GoRound(Frame& f) {
   const vehicle::VehicleParams& car = model_.vehicle;
   const double half_len = 0.5 * car.length_m;
   ObstacleGroup g;
-  if (!FindObstacleGroup(f, &g)) return;
+  if (!FindObstacleGroup(f, &g)) {
+    detour_wait_s_ = 0.0;
+    return;
+  }
   Way ways[2];
   const int n = WaysRound(g, ways);
   if (n == 0) return;  // no way round: ConsiderActor stops behind it as behind any standing car
@@ -339,9 +345,15 @@ void Teacher::GoRound(Frame& f) {
     const double fit = BlendLength(f.v, w.offset_m, config_.detour_lat_accel_max_mps2, config_.detour_radius_tight_m);
     double hold_s = g.back_s_m - half_len - config_.obstacle_before_m;
     const double after_junction_s = BlendClearOfJunctions(design, w.offset_m, &hold_s);  // may move hold_s
-    const double start_s =
-        std::max({hold_s - design, after_junction_s, WayBeginsAt(w, hold_s - design, hold_s)});
+    double start_s = std::max({hold_s - design, after_junction_s, WayBeginsAt(w, hold_s - design, hold_s)});
     if (k == 0) wait_hold_s = hold_s, wait_room = BlendMin(w.offset_m, config_.detour_radius_min_m) + config_.obstacle_wait_slack_m;
+    if (w.oncoming && hold_s - start_s < BlendMin(w.offset_m, config_.detour_radius_tight_m)) {
+      // an oncoming lane that begins past a junction box before the obstacle: out over the box's
+      // last metres, on our own lane through it (no other movement is taken, as from a lane beside)
+      const double own_hold = g.back_s_m - half_len - config_.obstacle_before_m;
+      const double own_start = std::max(own_hold - design, WayBeginsAt(w, own_hold - design, own_hold));
+      if (own_hold - own_start >= BlendMin(w.offset_m, config_.detour_radius_tight_m)) hold_s = own_hold, start_s = own_start;
+    }
     if (hold_s - start_s < BlendMin(w.offset_m, config_.detour_radius_tight_m)) continue;  // no room for it
     const double out_s1 = release_s + BlendLength(std::max(f.v, f.v0), w.offset_m, lat_accel, config_.detour_radius_min_m);
     if (!WayFree(f, w, std::max(f.ego_s, start_s), hold_s, out_s1)) continue;
@@ -365,9 +377,11 @@ void Teacher::GoRound(Frame& f) {
     d.in_s1_m = hold_s;
     d.release_s_m = release_s;
     detour_ = d;
+    detour_wait_s_ = 0.0;
     return;
   }
   // no way round yet: wait with room for the tightest blend before the bumper, and some to spare
+  if (f.v < config_.standstill_mps) detour_wait_s_ += model_.dt_s;
   const double wait_front_s = wait_hold_s + half_len - wait_room;
   StopAt(f, wait_front_s + config_.stop_gap_m, Reason::kYield);
 }

@@ -323,27 +323,6 @@ class Clearance {
   double max_half_width_ = 0.0;
 };
 
-bool RectsOverlap(const std::array<Vec2, 4>& a, const std::array<Vec2, 4>& b, double gap) {
-  // separating axes of two rectangles
-  for (const auto* r : {&a, &b}) {
-    for (int i = 0; i < 2; ++i) {
-      Vec2 axis = (*r)[i + 1] - (*r)[i];
-      axis = (1.0 / std::max(Norm(axis), 1e-9)) * axis;
-      double amin = 1e18, amax = -1e18, bmin = 1e18, bmax = -1e18;
-      for (Vec2 p : a) {
-        amin = std::min(amin, Dot(p, axis));
-        amax = std::max(amax, Dot(p, axis));
-      }
-      for (Vec2 p : b) {
-        bmin = std::min(bmin, Dot(p, axis));
-        bmax = std::max(bmax, Dot(p, axis));
-      }
-      if (amax + gap < bmin || bmax + gap < amin) return false;
-    }
-  }
-  return true;
-}
-
 uint64_t MapSeed(const map::RoadNetwork& net) {
   Hasher h;
   for (const auto& lane : net.lanes()) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "ego_in_the_way.h"
 #include "roadschool/core/timer.h"
 #include "roadschool/map/signals.h"
 
@@ -293,6 +294,10 @@ void Simulation::EndStep(const vehicle::Controls& controls) {
   // 6. push: SUMO learns where the ego is, so traffic reacts to it
   // (near its path: within a lane's half width of it at the last projection)
   traffic_->PushEgo(s.ego.pose, *edge_hint_, std::abs(s.route_lateral_m) < kOnRouteLateral_m);
+  // and cars whose way ahead the ego's footprint lies across brake for it (ego_in_the_way.h)
+  if (traffic_->ego_in_sumo()) {
+    traffic_->CapSpeeds(CapsForEgoInTheWay(*model_.net, s.ego, s.ego_z_m, model_.vehicle, s.actors));
+  }
   lap(kPhasePush);
 
   // 7. criteria: progress, collisions, and the end of the episode

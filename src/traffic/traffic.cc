@@ -91,6 +91,8 @@ struct TrafficSim::Impl {
     double placed_speed_mps = -1.0;  // >= 0: placed by an event this step, reported at this speed
   };
   std::unordered_map<std::string, Known> known;
+  std::unordered_map<ActorHandle, std::string> id_of;  // the inverse of known, for background vehicles
+  std::unordered_map<ActorHandle, double> capped;      // CapSpeeds' vehicles now, at their caps
   // event actors: handle -> SUMO id, and whether a person
   struct EventActor {
     std::string id;
@@ -116,6 +118,7 @@ struct TrafficSim::Impl {
     k.handle = next_handle++;
     k.length_m = person ? libsumo::Person::getLength(id) : libsumo::Vehicle::getLength(id);
     k.width_m = person ? libsumo::Person::getWidth(id) : libsumo::Vehicle::getWidth(id);
+    if (!person) id_of.emplace(k.handle, id);
     return known.emplace(id, k).first->second;
   }
 
@@ -459,6 +462,35 @@ void TrafficSim::RemoveBackgroundVehicles(const std::vector<ActorHandle>& handle
       break;
     }
   }
+}
+
+void TrafficSim::CapSpeeds(const std::vector<std::pair<ActorHandle, double>>& caps) {
+  Impl& m = *impl_;
+  constexpr double kResend_mps = 0.05;  // a cap this near the one SUMO has is not sent again
+  std::unordered_map<ActorHandle, double> now;
+  const auto set = [&](ActorHandle h, double speed) {
+    const auto id = m.id_of.find(h);
+    if (id == m.id_of.end()) return false;
+    try {
+      libsumo::Vehicle::setSpeed(id->second, speed);  // -1: SUMO's own speed again
+      return true;
+    } catch (const libsumo::TraCIException&) {
+      return false;  // gone (arrived, teleported away)
+    }
+  };
+  for (const auto& [h, cap] : caps) {
+    if (m.event_actors.count(h)) continue;  // an event's script drives it
+    const auto was = m.capped.find(h);
+    if (was != m.capped.end() && std::abs(was->second - cap) < kResend_mps) {
+      now.emplace(h, was->second);
+    } else if (set(h, cap)) {
+      now.emplace(h, cap);
+    }
+  }
+  for (const auto& [h, cap] : m.capped) {
+    if (!now.count(h)) set(h, -1.0);
+  }
+  m.capped.swap(now);
 }
 
 void TrafficSim::ForceSignal(const std::string& tl, const std::string& letters) {

@@ -261,5 +261,41 @@ TEST(TrafficReactsToEgo, ChangesLanesAroundAStoppedEgo) {
   EXPECT_GE(overtook.size(), 1u) << "no vehicle changed lanes around the ego";
 }
 
+// The ego stands astride the two lanes of its street, half in each: SUMO maps it onto one of them,
+// so its car-following sees it only there. The cars coming up on the other lane brake for it too
+// (sim/ego_in_the_way.h), and none drives into it.
+TEST(TrafficReactsToEgo, CarsOnEitherLaneStopForAnEgoAstrideThem) {
+  const auto net = Net("grid");
+  sim::RouteSpec r = Route("grid", "A0B0", "B0C0");
+  r.start.pos_m = 60.0;
+  r.traffic = "custom";
+  r.vehicles = 0;
+  r.flows = {{"A0B0", "B0C0", 1200.0}};
+  sim::WorldModel model = sim::BuildWorldModel(r, net);
+  const int ego_lane = model.path.segments().front().lane;
+  const int left = net->CarLaneBeside(ego_lane, true);
+  ASSERT_GE(left, 0);
+  // the ego's centre on the line between the two lanes
+  const map::Lane& l0 = net->lanes()[ego_lane];
+  const map::Lane& l1 = net->lanes()[left];
+  const Vec2 between = 0.5 * (l0.PointAt(l0.Project(model.start_pose.Position())) +
+                              l1.PointAt(l1.Project(model.start_pose.Position())));
+  model.start_pose.x = between.x, model.start_pose.y = between.y;
+  sim::Simulation sim(model);
+  agents::IdleAgent idle_agent;
+  agents::AgentDriver idle(&idle_agent, model);
+  std::set<ActorHandle> stood_behind;
+  for (int i = 0; i < 1200 && !sim.done(); ++i) {  // 60 s
+    sim.Step(idle);
+    for (const Actor& a : sim.state().actors) {
+      const Vec2 b = sim.state().ego.pose.ToBody(a.pose.Position());
+      if (a.speed_mps < 0.1 && b.x < -4.0 && b.x > -12.0) stood_behind.insert(a.handle);
+    }
+  }
+  ASSERT_FALSE(sim.done()) << "ended at step " << sim.state().step << ", reason " << static_cast<int>(sim.state().end);
+  EXPECT_EQ(sim.state().collisions, 0) << "a car drove into the ego";
+  EXPECT_GE(stood_behind.size(), 2u) << "no queue behind the ego";
+}
+
 }  // namespace
 }  // namespace roadschool::traffic

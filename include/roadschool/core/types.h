@@ -1,6 +1,7 @@
 #pragma once
 // Core value types shared by every module: planar poses, errors, hashing.
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
@@ -46,6 +47,16 @@ struct Pose2 {
     return {c * dx + s * dy, -s * dx + c * dy};
   }
 };
+
+/// The corners of a rectangle (a footprint) centred on `centre`, in order round it.
+inline std::array<Vec2, 4> RectCorners(const Pose2& centre, double length_m, double width_m) {
+  const double l = 0.5 * length_m, w = 0.5 * width_m;
+  return {centre.ToWorld({-l, -w}), centre.ToWorld({l, -w}), centre.ToWorld({l, w}), centre.ToWorld({-l, w})};
+}
+
+/// Whether two rectangles (corners in order round each) come closer than `gap_m` along any of
+/// their axes (separating axes: 0 = they overlap).
+bool RectsOverlap(const std::array<Vec2, 4>& a, const std::array<Vec2, 4>& b, double gap_m = 0.0);
 
 /// Wraps an angle to (-pi, pi].
 inline double WrapAngle(double a) {

@@ -133,6 +133,9 @@ struct TeacherConfig {
   double gap_closing_s = 3.0;             // [s] ... or closing in on us within this
   double gap_ahead_min_m = 4.0;           // [m] ... or one ahead nearer than max(this,
   double gap_ahead_s = 0.5;               // [s]    this times our speed)
+  double merge_follower_decel_mps2 = 3.0;  // [m/s^2] held back deadlock_s from a way round by a lane beside: a
+                                           // gap behind is one its car stops in at this (SUMO's cars brake for
+                                           // the ego in their way, sim/ego_in_the_way.h), closing or not
   double lane_end_margin_m = 0.5;         // [m] still on the old lane up to this before its end
   double lane_end_stop_m = 1.0;           // [m] a held lane change stops this before its lane's end
   double creep_speed_mps = 2.0;           // [m/s] creeping out of a deadlock
@@ -226,7 +229,7 @@ class Teacher {
   double SpeedLimitAhead(double ego_s, double v, Reason* reason) const;
   bool FoesComing(size_t junction, const sim::WorldState& s) const;
   void FindFoeApproaches();  // fills foe_approaches_ from foe_lanes_
-  bool GapOnLane(int lane, const sim::WorldState& s) const;
+  bool GapOnLane(int lane, const sim::WorldState& s, bool cooperative = false) const;
 
   // the steps of Plan, in order
   Frame Begin(const sim::WorldState& s) const;
@@ -281,6 +284,7 @@ class Teacher {
   double lane_change_wait_s_ = 0.0;          // time held back from a lane change at a standstill
   double standstill_s_ = 0.0;                // stopped behind a leader this long
   double creep_s_ = 0.0;                     // > 0: creeping out of a deadlock, seconds left
+  double detour_wait_s_ = 0.0;               // time held back at a standstill from a way round
   std::vector<Vec2> centreline_;             // scratch: path ahead in the ego frame
   std::vector<char> kerb_waits_;             // scratch, per crossing of the path: its pedestrians wait
   Detour detour_;                            // the offset of the driven line under way, if any

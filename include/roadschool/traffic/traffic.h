@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "roadschool/core/actor.h"
@@ -115,6 +116,10 @@ class TrafficSim {
   void PlaceEventActor(ActorHandle h, const Pose2& centre, double speed_mps);
   /// Takes an event actor out of the simulation.
   void RemoveEventActor(ActorHandle h);
+  /// Caps background vehicles' speeds from SUMO's next step until the next call: each vehicle
+  /// given at its speed (m/s; a cap, not a speed: SUMO's car-following may go slower), the ones
+  /// of the last call not given now released. Event vehicles and vehicles gone are skipped.
+  void CapSpeeds(const std::vector<std::pair<ActorHandle, double>>& caps);
   /// Takes background vehicles out of the simulation, in the order given (the queue SUMO's cars
   /// form behind an obstacle they cannot pass, as the Leaderboard's RemoveRoadLane clears its lane).
   void RemoveBackgroundVehicles(const std::vector<ActorHandle>& handles);
