@@ -470,6 +470,13 @@ void Teacher::ConsiderActor(Frame& f, const Actor& a) const {
                             : (f.creeping ? config_.creep_margin_m : config_.vehicle_margin_m);
   const double half = 0.5 * car.width_m + across + margin;
   const Reason why = a.kind == ActorKind::kPedestrian ? Reason::kPedestrian : Reason::kLeader;
+  const bool standing_vehicle = a.kind == ActorKind::kVehicle && a.speed_mps < config_.standing_mps;
+  const double sweep_look =
+      std::min(config_.horizon_m, config_.sweep_relax_m + v * v / (2.0 * config_.decel_comfort_mps2) + 0.5 * car.length_m);
+  // creeping, a standing vehicle that our footprint, swept along the driven line, clears is passed
+  if (sa > ego_s && std::abs(lat) < half && f.creeping && standing_vehicle && SweptHit(f, a, margin, sweep_look) < 0.0) {
+    return;
+  }
   if (sa > ego_s && std::abs(lat) < half) {
     const double along = a.speed_mps * std::cos(rel);
     const double gap = sa - ego_s - 0.5 * car.length_m - lengthwise;
@@ -493,6 +500,13 @@ void Teacher::ConsiderActor(Frame& f, const Actor& a) const {
       f.Consider(Idm(v, f.v0, gap, along, s0), why);
     }
     return;
+  }
+  // a vehicle standing just outside the corridor can still meet our body where it swings out (a
+  // sharp turn's outer front corner, our heading not yet the path's): our footprint swept along
+  // the driven line against its footprint
+  if (standing_vehicle && sa > ego_s - car.length_m && std::abs(lat) < half + config_.sweep_beside_m) {
+    const double hit = SweptHit(f, a, margin, sweep_look);
+    if (hit >= 0.0) StopAt(f, front_s + hit - config_.sweep_stop_m + config_.stop_gap_m, why);
   }
   // a scenario actor standing just beside our way (a car about to pull out, someone about to
   // step out: privileged knowledge) is passed at wary_mps, slow enough to stop if it does
@@ -541,6 +555,34 @@ void Teacher::ConsiderActor(Frame& f, const Actor& a) const {
       break;
     }
   }
+}
+
+// [m] how far our centre goes along the route before our footprint, swept along the driven line,
+// touches `a`'s (grown by margin_m a side); -1 if not within look_m. Our lateral offset from the
+// line and our heading error now fade out linearly over sweep_relax_m (pure pursuit's settling).
+double Teacher::SweptHit(const Frame& f, const Actor& a, double margin_m, double look_m) const {
+  const vehicle::VehicleParams& car = model_.vehicle;
+  std::array<Vec2, 4> other = RectCorners(a.pose, a.length_m + 2.0 * margin_m, a.width_m + 2.0 * margin_m);
+  // within the margin of it already (beside it): only touching it ahead holds us
+  if (RectsOverlap(RectCorners(f.s.ego.pose, car.length_m, car.width_m), other)) {
+    other = RectCorners(a.pose, a.length_m, a.width_m);
+  }
+  double heading0;
+  model_.path.PointAt(f.ego_s, &heading0);
+  const Vec2 line0 = DrivenPoint(f.ego_s);
+  const double lat0 = Cross(Vec2{std::cos(heading0), std::sin(heading0)}, f.ego - line0);
+  const double yaw0 = WrapAngle(f.s.ego.pose.yaw_rad - heading0);
+  constexpr double kStep_m = 0.5;
+  for (double g = 0.0; g <= look_m; g += kStep_m) {
+    const double s = std::min(f.ego_s + g, model_.path.length_m());
+    double heading;
+    model_.path.PointAt(s, &heading);
+    const double fade = std::max(0.0, 1.0 - g / config_.sweep_relax_m);
+    const Vec2 p = DrivenPoint(s) + (lat0 * fade) * Vec2{-std::sin(heading), std::cos(heading)};
+    const Pose2 pose{p.x, p.y, heading + yaw0 * fade};
+    if (RectsOverlap(RectCorners(pose, car.length_m, car.width_m), other)) return g > 0.0 ? g : -1.0;
+  }
+  return -1.0;
 }
 
 void Teacher::ConsiderJunctions(Frame& f) {

@@ -303,6 +303,25 @@ double Teacher::BlendClearOfJunctions(double design, double offset_m, double* ho
   return -kInf;
 }
 
+// whether the lane beside ours on the way's side, at the junction entry at route s entry_s, has a
+// link to the edge our route takes there (a way round that crosses the junction on it keeps our
+// movement); true where no junction entry is there
+bool Teacher::KeepsMovement(const Way& w, double entry_s) const {
+  const map::RoadNetwork& net = *model_.net;
+  for (const map::JunctionEntry& j : model_.path.junctions()) {
+    if (std::abs(j.s_m - entry_s) > 1e-6) continue;
+    const map::Connection& planned = net.connections()[j.connection];
+    const int beside = net.CarLaneBeside(planned.from_lane, w.offset_m > 0.0);
+    if (beside < 0) return false;
+    const int to_edge = net.lanes()[planned.to_lane].edge;
+    for (int c : net.lanes()[beside].outgoing) {
+      if (net.lanes()[net.connections()[c].to_lane].edge == to_edge) return true;
+    }
+    return false;
+  }
+  return true;
+}
+
 // [m] where the lane of a way round begins, looking back from hold_s to from_s along the route
 // (a lane added on the way: the blend cannot begin before it): the last place the route's lane
 // has none beside it on that side (junctions' lanes are let be), -inf if it is there throughout
@@ -347,12 +366,19 @@ void Teacher::GoRound(Frame& f) {
     const double after_junction_s = BlendClearOfJunctions(design, w.offset_m, &hold_s);  // may move hold_s
     double start_s = std::max({hold_s - design, after_junction_s, WayBeginsAt(w, hold_s - design, hold_s)});
     if (k == 0) wait_hold_s = hold_s, wait_room = BlendMin(w.offset_m, config_.detour_radius_min_m) + config_.obstacle_wait_slack_m;
-    if (w.oncoming && hold_s - start_s < BlendMin(w.offset_m, config_.detour_radius_tight_m)) {
-      // an oncoming lane that begins past a junction box before the obstacle: out over the box's
-      // last metres, on our own lane through it (no other movement is taken, as from a lane beside)
-      const double own_hold = g.back_s_m - half_len - config_.obstacle_before_m;
-      const double own_start = std::max(own_hold - design, WayBeginsAt(w, own_hold - design, own_hold));
-      if (own_hold - own_start >= BlendMin(w.offset_m, config_.detour_radius_tight_m)) hold_s = own_hold, start_s = own_start;
+    // the hold moved before a junction box, to cross it out on the way round: not where that
+    // lane turns another way there (its light is another link's), nor to an oncoming lane that
+    // begins only past the box. Instead through the box on our own lane, out over its last metres
+    const double own_hold = g.back_s_m - half_len - config_.obstacle_before_m;
+    const bool keeps = !w.oncoming && (hold_s >= own_hold || KeepsMovement(w, hold_s + half_len));
+    if (!keeps && (!w.oncoming || hold_s - start_s < BlendMin(w.offset_m, config_.detour_radius_tight_m))) {
+      double own_start = std::max(own_hold - design, WayBeginsAt(w, own_hold - design, own_hold));
+      if (!w.oncoming) own_start = std::max(own_start, hold_s + half_len);  // straight on the line: our link
+      if (own_hold - own_start >= BlendMin(w.offset_m, config_.detour_radius_tight_m)) {
+        hold_s = own_hold, start_s = own_start;
+      } else if (!w.oncoming) {
+        continue;
+      }
     }
     if (hold_s - start_s < BlendMin(w.offset_m, config_.detour_radius_tight_m)) continue;  // no room for it
     const double out_s1 = release_s + BlendLength(std::max(f.v, f.v0), w.offset_m, lat_accel, config_.detour_radius_min_m);

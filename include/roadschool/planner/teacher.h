@@ -64,6 +64,10 @@ struct TeacherConfig {
   double creep_margin_m = 0.1;       // [m] ... around a vehicle while creeping out of a deadlock
   double moving_mps = 0.3;           // [m/s] an actor slower than this stands (forecasts, foes, pedestrians)
   double standing_mps = 0.5;         // [m/s] a leader slower than this along the path is a stop line
+  double sweep_beside_m = 2.5;       // [m] a vehicle standing this far outside the corridor is checked against
+  double sweep_relax_m = 5.0;        // [m] ... our footprint swept along the driven line, our offset from it
+                                     //     and heading error now fading out over this distance
+  double sweep_stop_m = 0.5;         // [m] ... stopping this short of where the two would touch
   double walk_across_mps = 0.5;      // [m/s] a pedestrian crossing the corridor faster is let leave it...
   double walk_across_gap_m = 3.0;    // [m] ... when at least this far ahead
   double walk_across_spare_s = 1.5;  // [s] ... and out of it this long before we arrive
@@ -264,9 +268,11 @@ class Teacher {
   bool FindObstacleGroup(const Frame& f, ObstacleGroup* g);
   int WaysRound(const ObstacleGroup& g, Way ways[2]) const;
   bool WayFree(const Frame& f, const Way& w, double in_s0, double in_s1, double out_s1) const;
+  bool KeepsMovement(const Way& w, double entry_s) const;
   bool OncomingFree(const Frame& f, const Way& w, double in_s0, double in_s1, double out_s1) const;
   double BlendLength(double v, double offset_m, double lat_accel_mps2, double radius_m) const;
   double LateralOf(int lane, double s_m) const;
+  double SweptHit(const Frame& f, const Actor& a, double margin_m, double look_m) const;
   double BlendClearOfJunctions(double design, double offset_m, double* hold_s) const;
   double WayBeginsAt(const Way& w, double from_s, double hold_s) const;
   double LatAccel(bool oncoming) const;
