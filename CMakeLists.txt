@@ -107,21 +107,22 @@ roadschool_module(media SOURCES src/io/image.cc src/io/video.cc src/io/run_video
 target_sources(roadschool PRIVATE src/cli/snapshot.cc src/cli/render_log.cc)
 
 # learn: teacher datasets and students (HDF5 and libtorch are private to it; torch/torch.h is
-# included by model.cc and train.cc only, ~15 s of compile each). The torch part is a plugin
+# included by model.cc, train.cc and gail_torch.cc only, ~15 s of compile each). The torch part is a plugin
 # opened on first use (src/learn/torch_plugin.h): linked in, libtorch cost every process 0.6 s.
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
 find_package(ZLIB REQUIRED)  # HDF5's deflate: frames kept compressed in memory are inflated with it
 find_package(Torch REQUIRED CONFIG)
-add_library(roadschool_torch MODULE src/learn/model.cc src/learn/train.cc src/learn/frames.cc src/learn/generative.cc)
+add_library(roadschool_torch MODULE src/learn/model.cc src/learn/train.cc src/learn/frames.cc src/learn/generative.cc
+            src/learn/gail_torch.cc)
 target_include_directories(roadschool_torch PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(roadschool_torch PRIVATE PkgConfig::HDF5 ZLIB::ZLIB ${TORCH_LIBRARIES} roadschool_warnings)
 target_link_options(roadschool_torch PRIVATE -Wl,-Bsymbolic -Wl,--no-undefined)
 roadschool_module(learn SOURCES src/learn/dataset.cc src/learn/collect.cc src/learn/frames.cc
-                  src/learn/torch_facade.cc src/learn/student_agent.cc src/learn/generative.cc
-                  DEPS roadschool_agents roadschool_io PRIVATE_DEPS PkgConfig::HDF5 ZLIB::ZLIB ${CMAKE_DL_LIBS})
+                  src/learn/torch_facade.cc src/learn/student_agent.cc src/learn/generative.cc src/learn/gail.cc
+                  DEPS roadschool_agents roadschool_io roadschool_eval PRIVATE_DEPS PkgConfig::HDF5 ZLIB::ZLIB ${CMAKE_DL_LIBS})
 target_compile_definitions(roadschool_learn PRIVATE ROADSCHOOL_TORCH_PLUGIN="$<TARGET_FILE:roadschool_torch>")
 add_dependencies(roadschool_learn roadschool_torch)
-target_sources(roadschool PRIVATE src/cli/collect.cc src/cli/train.cc src/cli/dagger.cc)
+target_sources(roadschool PRIVATE src/cli/collect.cc src/cli/train.cc src/cli/dagger.cc src/cli/gail.cc)
 target_link_libraries(roadschool PRIVATE roadschool_learn)
 # bench: the throughput measurements behind `roadschool bench` (co-simulation, agents, eval,
 # rendering, students); cli/bench_verb.cc parses its options and calls it

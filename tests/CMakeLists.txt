@@ -32,7 +32,7 @@ roadschool_test(agents_test agents/builtin_test.cc agents/radar_test.cc LIBS ${W
 roadschool_test(cli_test cli/cli_test.cc cli/kernels_test.cc RUNS_CLI LIBS roadschool_core)
 roadschool_test(planner_test planner/teacher_test.cc planner/teacher_events_test.cc planner/style_test.cc LIBS ${WITH_GL} roadschool_planner roadschool_eval)
 roadschool_test(learn_test learn/dataset_test.cc learn/collect_test.cc learn/student_test.cc learn/determinism_test.cc
-                learn/generative_test.cc learn/bev_teacher_test.cc
+                learn/generative_test.cc learn/bev_teacher_test.cc learn/gail_test.cc
                 RUNS_CLI LIBS ${WITH_GL} roadschool_learn roadschool_media)
 roadschool_test(eval_test eval/criteria_test.cc eval/runner_test.cc eval/leaderboard_test.cc
                 eval/runlog_test.cc eval/results_test.cc eval/conformance_test.cc RUNS_CLI

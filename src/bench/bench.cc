@@ -139,6 +139,7 @@ std::string RunBench(const BenchOptions& options, std::ostream& log) {
   out["eval"] = MeasureEval(options.exe, log);   // eval.*
   out["render"] = MeasureRender(suite, *grid, log);  // render.* (src/cli/render_bench.cc)
   out["learn"] = MeasureLearn(suite, log);            // learn.* (src/cli/learn_bench.cc)
+  out["learn"]["gail"] = MeasureGail(suite, options.exe, log);  // learn.gail.*
 #ifdef ROADSCHOOL_PYTHON_BENCH
   out["python"] = MeasurePython(options.suite_file, log);  // python.* (src/bench/python_bench.cc)
 #endif

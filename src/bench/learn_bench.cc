@@ -9,6 +9,7 @@
 
 #include "roadschool/agents/agent.h"
 #include "roadschool/core/timer.h"
+#include "roadschool/learn/gail.h"
 #include "roadschool/learn/student.h"
 
 namespace roadschool::bench {
@@ -124,6 +125,23 @@ nlohmann::json MeasureLearn(const io::Suite& suite, std::ostream& log) {
                 steps_per_s, static_cast<long long>(done));
   log << line << std::flush;
   return out;
+}
+
+nlohmann::json MeasureGail(const io::Suite& suite, const std::string& exe, std::ostream& log) {
+  const learn::GailThroughput t = learn::MeasureGailThroughput(suite, "grid_regular", exe, 2, 1000);
+  char line[200];
+  std::snprintf(
+      line, sizeof line,
+      "gail iteration, grid regular, 2 workers  %.0f env steps/s (%lld steps: rollouts %.1f s, %.0f steps/s; "
+      "update %.1f s)\n",
+      t.env_steps_per_s, static_cast<long long>(t.env_steps), t.rollout_s, t.rollout_steps_per_s, t.update_s);
+  log << line << std::flush;
+  return {{"env_steps_per_s", t.env_steps_per_s},
+          {"rollout_steps_per_s", t.rollout_steps_per_s},
+          {"rollout_s", t.rollout_s},
+          {"update_s", t.update_s},
+          {"env_steps", t.env_steps},
+          {"jobs", t.jobs}};
 }
 
 }  // namespace roadschool::bench

@@ -18,4 +18,10 @@ namespace roadschool::bench {
 /// from its packed BEV, its camera students' from the front camera.
 nlohmann::json MeasureLearn(const io::Suite& bench_suite, std::ostream& log);
 
+/// learn.gail.{env_steps_per_s, rollout_steps_per_s, rollout_s, update_s, env_steps, jobs}: one GAIL
+/// iteration of an untrained student (the shipped architecture) on the grid route, an episode of
+/// 1000 steps in each of two workers (both cores), then its update; env steps a wall second of the
+/// whole. `exe`: this program (the workers run `exe gail-worker`).
+nlohmann::json MeasureGail(const io::Suite& bench_suite, const std::string& exe, std::ostream& log);
+
 }  // namespace roadschool::bench

@@ -21,15 +21,15 @@ int main(int argc, char** argv) {
 #ifdef ROADSCHOOL_WITH_PYTHON
   python::RegisterPythonAgents();  // python:package.module:ClassName (src/python/agent.cc)
 #endif
-  const std::vector<cli::Verb> verbs = {cli::AddMaps(app),       cli::AddSuites(app),
-                                        cli::AddDrive(app),      cli::AddEval(app),
-                                        cli::AddMerge(app),      cli::AddLeaderboard(app),
-                                        cli::AddBench(app),      cli::AddEvalWorker(app),
-                                        cli::AddSnapshot(app),   cli::AddRender(app),
-                                        cli::AddCollect(app),
-                                        cli::AddTrain(app),      cli::AddDagger(app),
-                                        cli::AddImportCarlaRoutes(app),
-                                        cli::AddEvalOpenLoop(app)};
+  const std::vector<cli::Verb> verbs = {cli::AddMaps(app),         cli::AddSuites(app),
+                                        cli::AddDrive(app),        cli::AddEval(app),
+                                        cli::AddMerge(app),        cli::AddLeaderboard(app),
+                                        cli::AddBench(app),        cli::AddEvalWorker(app),
+                                        cli::AddSnapshot(app),     cli::AddRender(app),
+                                        cli::AddCollect(app),      cli::AddTrain(app),
+                                        cli::AddDagger(app),       cli::AddImportCarlaRoutes(app),
+                                        cli::AddEvalOpenLoop(app), cli::AddGail(app),
+                                        cli::AddGailWorker(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

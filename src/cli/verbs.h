@@ -37,6 +37,11 @@ Verb AddTrain(CLI::App& app);        // train.cc
 Verb AddDagger(CLI::App& app);       // dagger.cc
 Verb AddImportCarlaRoutes(CLI::App& app);  // carla.cc
 Verb AddEvalOpenLoop(CLI::App& app); // train.cc
+Verb AddGail(CLI::App& app);         // gail.cc
+Verb AddGailWorker(CLI::App& app);   // gail.cc
+
+/// PATH without its extension + suffix (train.cc): OUT.pt -> OUT.csv beside it.
+std::string Replace(const std::string& path, const std::string& suffix);
 
 // train.cc: the training options every training verb shares, and a training
 // run that prints progress with an ETA and writes OUT, its CSV log and loss curve

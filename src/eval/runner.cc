@@ -29,20 +29,29 @@ std::string RouteId(int route_index, int repetition) {
 }
 
 RouteRecord RunRoute(const io::Suite& suite, const RouteRun& run, const agents::Observers& observers) {
-  // the loop of an agent run by the runner, a step at a time (eval/episode.h)
-  RouteEpisode episode(suite, run);
   std::unique_ptr<agents::Agent> agent;
   try {
     agent = agents::MakeAgent(run.agent);
+  } catch (const std::exception& e) {
+    return RouteEpisode(suite, run).SetupFailed(e.what());
+  }
+  return RunRoute(suite, run, agent.get(), observers);
+}
+
+RouteRecord RunRoute(const io::Suite& suite, const RouteRun& run, agents::Agent* agent,
+                     const agents::Observers& observers) {
+  // the loop of an agent run by the runner, a step at a time (eval/episode.h)
+  RouteEpisode episode(suite, run);
+  try {
     agents::CheckTrack(*agent, run.track, run.agent);
     agent->Setup({run.agent, episode.spec().id, episode.spec().seed});
   } catch (const std::exception& e) {
     return episode.SetupFailed(e.what());
   }
-  episode.Start(agent.get(), observers);
+  episode.Start(agent, observers);
   std::string failure, failure_message;
   try {
-    while (!episode.done()) {
+    for (int64_t step = 0; !episode.done() && (run.max_steps <= 0 || step < run.max_steps); ++step) {
       const agents::Observation& obs = episode.Observe();
       vehicle::Controls controls;
       try {

@@ -44,27 +44,6 @@ std::string Quote(const std::string& s) {
   return out + "\"";
 }
 
-// the shortest decimal that reads back as the same double (for configs and worker arguments)
-std::string Number(double v) {
-  char buf[32];
-  for (int precision = 1; precision <= 17; ++precision) {
-    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
-    if (std::strtod(buf, nullptr) == v) break;
-  }
-  return buf;
-}
-
-std::string Duration(double s) {
-  char buf[32];
-  const long t = std::lround(std::max(0.0, s));
-  if (t < 100) {
-    std::snprintf(buf, sizeof buf, "%ld s", t);
-  } else {
-    std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
-  }
-  return buf;
-}
-
 }  // namespace
 
 std::string CollectConfig::Json() const {
@@ -72,8 +51,8 @@ std::string CollectConfig::Json() const {
   for (const std::string& c : conditions) list += (list.empty() ? "" : ", ") + Quote(c);
   return "{\"suite_file\": " + Quote(suite_file) + ", \"agent\": " + Quote(agent) +
          ", \"max_steps\": " + std::to_string(max_steps) + ", \"repetitions\": " + std::to_string(repetitions) +
-         ", \"noise\": " + Number(noise) + ", \"conditions\": [" + list + "]" +
-         (driver.empty() ? "" : ", \"driver\": " + Quote(driver) + ", \"beta\": " + Number(beta) +
+         ", \"noise\": " + NumberText(noise) + ", \"conditions\": [" + list + "]" +
+         (driver.empty() ? "" : ", \"driver\": " + Quote(driver) + ", \"beta\": " + NumberText(beta) +
                                     ", \"beta_seed\": " + std::to_string(beta_seed)) + "}";
 }
 
@@ -537,7 +516,7 @@ std::vector<std::string> WorkerArgs(const io::Suite& suite, const CollectOptions
   std::vector<std::string> args = {o.exe, "collect", "--suite", suite.file, "--out", o.out, "--agent", c.agent,
                                    "--max-steps", std::to_string(c.max_steps),
                                    "--repetitions", std::to_string(c.repetitions),
-                                   "--noise", Number(c.noise),
+                                   "--noise", NumberText(c.noise),
                                    "--route", suite.routes[e.route].id,
                                    "--repetition", std::to_string(e.rep),
                                    "--parent", std::to_string(::getpid())};
@@ -545,7 +524,7 @@ std::vector<std::string> WorkerArgs(const io::Suite& suite, const CollectOptions
   for (const std::string& name : c.conditions) conditions += (conditions.empty() ? "" : ",") + name;
   if (!conditions.empty()) args.insert(args.end(), {"--conditions", conditions});
   if (!c.driver.empty()) {
-    args.insert(args.end(), {"--driver", c.driver, "--beta", Number(c.beta), "--beta-seed", std::to_string(c.beta_seed)});
+    args.insert(args.end(), {"--driver", c.driver, "--beta", NumberText(c.beta), "--beta-seed", std::to_string(c.beta_seed)});
   }
   if (!o.videos_dir.empty()) args.insert(args.end(), {"--video", (fs::path(o.videos_dir) / (e.name + ".mp4")).string()});
   return args;
@@ -592,7 +571,7 @@ std::vector<std::string> RunWorkers(const io::Suite& suite, const CollectOptions
       const double eta = elapsed / static_cast<double>(done) * static_cast<double>(todo.size() - done);
       std::fprintf(stderr, "[%zu/%zu] %-32s %6lld frames, %s | %lld frames, %s elapsed, ETA %s\n",
                    finished_before + done, total, name.c_str(), static_cast<long long>(r.frames), r.end.c_str(),
-                   static_cast<long long>(frames_done), Duration(elapsed).c_str(), Duration(eta).c_str());
+                   static_cast<long long>(frames_done), DurationText(elapsed).c_str(), DurationText(eta).c_str());
     }
   }
   return failed;

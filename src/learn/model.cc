@@ -27,6 +27,14 @@ void TorchSetThreads(int n) {
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
 }
 
+torch::Tensor Frames(const StudentInput& in, int width, int height) {
+  const int64_t f = static_cast<int64_t>(in.frames.size());
+  torch::Tensor t = torch::empty({1, f, height, width, 3}, torch::kUInt8);
+  const size_t bytes = static_cast<size_t>(width) * height * 3;
+  for (int64_t k = 0; k < f; ++k) std::memcpy(t.data_ptr<uint8_t>() + k * bytes, in.frames[k], bytes);
+  return t.permute({0, 1, 4, 2, 3}).reshape({1, 3 * f, height, width}).contiguous();
+}
+
 namespace {
 
 const char* const kFormat = "roadschool student 1";
@@ -79,14 +87,6 @@ void ReadTeacherKeys(const std::map<std::string, std::string>& m, const std::str
     }
   }
   c->finetune_head = m.count("finetune_head") && m.at("finetune_head") == "1";
-}
-
-torch::Tensor Frames(const StudentInput& in, int width, int height) {
-  const int64_t f = static_cast<int64_t>(in.frames.size());
-  torch::Tensor t = torch::empty({1, f, height, width, 3}, torch::kUInt8);
-  const size_t bytes = static_cast<size_t>(width) * height * 3;
-  for (int64_t k = 0; k < f; ++k) std::memcpy(t.data_ptr<uint8_t>() + k * bytes, in.frames[k], bytes);
-  return t.permute({0, 1, 4, 2, 3}).reshape({1, 3 * f, height, width}).contiguous();
 }
 
 // a batch of one's logits [1, N] as probabilities
@@ -228,17 +228,25 @@ class TorchScriptPolicy : public Policy {
 
 }  // namespace
 
+void WriteStudent(StudentNet& net, const StudentConfig& config, torch::serialize::OutputArchive* archive) {
+  net->save(*archive);
+  for (const auto& [k, v] : ConfigStrings(config)) archive->write("config." + k, torch::IValue(v));
+}
+
 void SaveStudent(StudentNet& net, const StudentConfig& config, const std::string& path) {
   torch::serialize::OutputArchive archive;
-  net->save(archive);
-  for (const auto& [k, v] : ConfigStrings(config)) archive.write("config." + k, torch::IValue(v));
+  WriteStudent(net, config, &archive);
+  SaveArchive(archive, path, "the checkpoint");
+}
+
+void SaveArchive(torch::serialize::OutputArchive& archive, const std::string& path, const std::string& what) {
   const std::filesystem::path p(path);
   if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
   const std::string tmp = path + ".tmp";
   try {
     archive.save_to(tmp);
   } catch (const c10::Error&) {
-    throw InputError(path + ": cannot write the checkpoint (is the folder writable?)");
+    throw InputError(path + ": cannot write " + what + " (is the folder writable?)");
   }
   std::filesystem::rename(tmp, path);
 }
@@ -253,6 +261,11 @@ StudentNet LoadStudentNet(const std::string& path, StudentConfig* config) {
   } catch (const c10::Error&) {
     throw InputError(path + ": not a roadschool student checkpoint (a TorchScript file? use torchscript:PATH)");
   }
+  return ReadStudent(archive, path, config);
+}
+
+StudentNet ReadStudent(torch::serialize::InputArchive& archive, const std::string& path,
+                       StudentConfig* config) {
   torch::IValue format;
   if (!archive.try_read("config.format", format) || !format.isString() || format.toStringRef() != kFormat) {
     throw InputError(path + ": not a roadschool student checkpoint (a TorchScript file? use torchscript:PATH)");

@@ -68,10 +68,10 @@ struct StudentNetImpl : torch::nn::Module {
     encoder = register_module("encoder", layers);
     frames = c.frames();
     const int64_t features = Encode(torch::zeros({1, 3 * c.frames(), c.height, c.width})).size(1);
-    image_fc = register_module("image_fc", nn::Linear(features, 256));
+    image_fc = register_module("image_fc", nn::Linear(features, kImageFeatures));
     register_module("dropout", dropout);
     measurement_fc = register_module("measurement_fc", nn::Linear(MeasurementSize(c), 64));
-    int64_t joint = 256 + 64;
+    int64_t joint = kImageFeatures + 64;
     if (c.tele) {
       // 128 x 72: 5x5/2 (a light's few pixels survive the first layer), then 3x3/2 three times: 8 x 5
       nn::Sequential t;
@@ -85,8 +85,8 @@ struct StudentNetImpl : torch::nn::Module {
       t->push_back(nn::Flatten());
       tele_encoder = register_module("tele_encoder", t);
       const int64_t tele_features = tele_encoder->forward(torch::zeros({1, 3, kTeleHeight, kTeleWidth})).size(1);
-      tele_fc = register_module("tele_fc", nn::Linear(tele_features, 128));
-      joint += 128;
+      tele_fc = register_module("tele_fc", nn::Linear(tele_features, kTeleFeatures));
+      joint += kTeleFeatures;
     }
     if (c.head == "latent" || c.head == "perception") {
       // the BEV teacher inside: its head (latent) or all of it (perception) drives
@@ -166,16 +166,27 @@ struct StudentNetImpl : torch::nn::Module {
     out.measurements = measurements;
     const torch::Tensor e = Encode(x);
     if (cvae) out.map = e.view({e.size(0), cvae->map_proj->weight.size(1), -1});
-    const torch::Tensor f = dropout->forward(torch::relu(image_fc->forward(e)));
-    out.extra = torch::relu(measurement_fc->forward(measurements * measurement_scale));
-    if (tele_encoder) {
-      TORCH_CHECK(tele.defined(), "a tele student needs the tele camera");
-      out.extra =
-          torch::cat({out.extra, dropout->forward(torch::relu(tele_fc->forward(tele_encoder->forward(tele))))}, 1);
-    }
-    out.joint = torch::cat({f, out.extra}, 1);
+    out.joint = Joint(ImageFeatures(e, tele), measurements, &out.extra);
     return out;
   }
+  /// The camera's features from the encoder's output e (and the tele's, after them): what the
+  /// layers above read of the pictures [B, kImageFeatures (+ kTeleFeatures)]. GAIL keeps them frozen.
+  torch::Tensor ImageFeatures(const torch::Tensor& e, const torch::Tensor& tele) {
+    const torch::Tensor f = dropout->forward(torch::relu(image_fc->forward(e)));
+    if (!tele_encoder) return f;
+    TORCH_CHECK(tele.defined(), "a tele student needs the tele camera");
+    return torch::cat({f, dropout->forward(torch::relu(tele_fc->forward(tele_encoder->forward(tele))))}, 1);
+  }
+  /// ImageFeatures and the measurements to the joint features (the camera's, the measurements',
+  /// the tele's); `extra`: those without the camera's.
+  torch::Tensor Joint(const torch::Tensor& image, const torch::Tensor& measurements,
+                      torch::Tensor* extra = nullptr) {
+    torch::Tensor rest = torch::relu(measurement_fc->forward(measurements * measurement_scale));
+    if (tele_encoder) rest = torch::cat({rest, image.slice(1, kImageFeatures)}, 1);
+    if (extra) *extra = rest;
+    return torch::cat({image.slice(1, 0, kImageFeatures), rest}, 1);
+  }
+  static constexpr int64_t kImageFeatures = 256, kTeleFeatures = 128;
 
   /// `teacher` [B, K, 2] (training): also the generative head's loss into `loss`.
   StudentOutput FromNormalised(const torch::Tensor& x, const torch::Tensor& measurements,
@@ -365,5 +376,15 @@ void TorchSetThreads(int n);
 /// Checkpoints: the network's parameters and buffers, and the config as strings.
 void SaveStudent(StudentNet& net, const StudentConfig& config, const std::string& path);
 StudentNet LoadStudentNet(const std::string& path, StudentConfig* config);
+/// The same into or from an archive (a student inside another file: GAIL's state); `path` names
+/// the file in errors.
+void WriteStudent(StudentNet& net, const StudentConfig& config, torch::serialize::OutputArchive* archive);
+StudentNet ReadStudent(torch::serialize::InputArchive& archive, const std::string& path,
+                       StudentConfig* config);
+/// Writes `archive` to a temporary beside `path`, then renames it; InputError naming the path
+/// (and `what` it is) when it cannot.
+void SaveArchive(torch::serialize::OutputArchive& archive, const std::string& path, const std::string& what);
+/// A step's frames (oldest first), width x height x 3 each, as uint8 [1, 3F, H, W].
+torch::Tensor Frames(const StudentInput& in, int width, int height);
 
 }  // namespace roadschool::learn

@@ -17,6 +17,8 @@ struct Plugin {
   decltype(&roadschool_torch_write_untrained) write_untrained;
   decltype(&roadschool_torch_open_loop) open_loop;
   decltype(&roadschool_torch_load_bev_teacher) load_bev_teacher;
+  decltype(&roadschool_torch_gail_learner) gail_learner;
+  decltype(&roadschool_torch_gail_policy) gail_policy;
 };
 
 template <typename F>
@@ -41,6 +43,8 @@ const Plugin& Torch() {
     Bind(h, "roadschool_torch_write_untrained", &p.write_untrained);
     Bind(h, "roadschool_torch_open_loop", &p.open_loop);
     Bind(h, "roadschool_torch_load_bev_teacher", &p.load_bev_teacher);
+    Bind(h, "roadschool_torch_gail_learner", &p.gail_learner);
+    Bind(h, "roadschool_torch_gail_policy", &p.gail_policy);
     return p;  // never closed: policies made by it live as long as the process
   }();
   return plugin;
@@ -70,6 +74,12 @@ OpenLoopResult EvaluateOpenLoop(const OpenLoopOptions& options) {
   OpenLoopResult r;
   Torch().open_loop(options, &r);
   return r;
+}
+std::unique_ptr<GailLearner> MakeGailLearner(const GailOptions& options, const std::string& state) {
+  return std::unique_ptr<GailLearner>(Torch().gail_learner(options, state));
+}
+std::unique_ptr<Policy> LoadGailRolloutPolicy(const std::string& state, uint64_t seed, Rollout* record) {
+  return std::unique_ptr<Policy>(Torch().gail_policy(state, seed, record));
 }
 void WriteUntrainedStudent(const StudentConfig& config, uint64_t seed, const std::string& path) {
   Torch().write_untrained(config, seed, path);

@@ -6,6 +6,7 @@
 
 #include <string>
 
+#include "gail_learner.h"
 #include "roadschool/learn/student.h"
 
 extern "C" {
@@ -20,6 +21,10 @@ double roadschool_torch_measure_train(const roadschool::learn::StudentConfig& co
                                       int threads);
 void roadschool_torch_open_loop(const roadschool::learn::OpenLoopOptions& options,
                                 roadschool::learn::OpenLoopResult* out);
+roadschool::learn::GailLearner* roadschool_torch_gail_learner(const roadschool::learn::GailOptions& options,
+                                                              const std::string& state);
+roadschool::learn::Policy* roadschool_torch_gail_policy(const std::string& state, uint64_t seed,
+                                                        roadschool::learn::Rollout* record);
 void roadschool_torch_write_untrained(const roadschool::learn::StudentConfig& config, uint64_t seed,
                                       const std::string& path);
 }

@@ -1,15 +1,16 @@
 // roadschool train: behaviour cloning of the teacher's waypoints (torch).
 
 #include <chrono>
-#include <future>
 #include <cmath>
+#include <future>
 #include <numeric>
 #include <random>
 
+#include "batch.h"
 #include "frames.h"
 #include "net.h"
-#include "torch_plugin.h"
 #include "roadschool/planner/control.h"
+#include "torch_plugin.h"
 
 namespace roadschool::learn {
 namespace {
@@ -17,13 +18,6 @@ namespace {
 double Now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
-
-// a batch of samples as tensors: images uint8 [B, 3F, H, W], measurements, the tele's uint8
-// [B, 3, h, w] (a tele student's), and the labels
-// (and the BEV teacher's: its layout's packed cells, int16 [B, rows, cols])
-struct Batch {
-  torch::Tensor images, measurements, tele, waypoints, light, reason, stop, bev, cells;
-};
 
 // the methods that learn from the BEV teacher (stage 2: a --teacher), and the teacher itself
 bool Taught(const std::string& head) { return head == "branched" || head == "latent" || head == "perception"; }
@@ -33,6 +27,8 @@ bool IsBevTeacher(const std::string& head) { return head == "bev-teacher"; }
 bool StopLabel(const float* waypoints) {
   return std::hypot(waypoints[2], waypoints[3]) / (2.0 * kWaypointDt_s) < planner::WaypointFollower{}.stop_mps;
 }
+
+}  // namespace
 
 Batch MakeBatch(const FrameSet& d, const StudentConfig& c, const std::vector<int64_t>& idx, size_t begin,
                 size_t end) {
@@ -89,6 +85,8 @@ Batch MakeBatch(const FrameSet& d, const StudentConfig& c, const std::vector<int
   }
   return out;
 }
+
+namespace {
 
 // Winner-takes-all over a multimodal head's proposals (multiple-choice learning):
 // the proposal nearest the teacher's waypoints (L1) takes the loss, the others a share of

@@ -1,7 +1,11 @@
 #pragma once
 // Wall-clock timing for phase profiles and benchmarks.
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
 
 namespace roadschool {
 
@@ -17,5 +21,17 @@ class Timer {
  private:
   std::chrono::steady_clock::time_point start_;
 };
+
+/// A duration for a progress line: "42 s" below 100 s, else "H:MM:SS".
+inline std::string DurationText(double s) {
+  char buf[32];
+  const long t = std::lround(std::max(0.0, s));
+  if (t < 100) {
+    std::snprintf(buf, sizeof buf, "%ld s", t);
+  } else {
+    std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
+  }
+  return buf;
+}
 
 }  // namespace roadschool

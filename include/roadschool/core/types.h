@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -63,6 +65,16 @@ inline double YawToCompassDeg(double yaw_rad) {
   double deg = 90.0 - yaw_rad * 180.0 / kPi;
   deg = std::fmod(deg, 360.0);
   return deg < 0.0 ? deg + 360.0 : deg;
+}
+
+/// The shortest decimal that reads back as the same double (configs, worker arguments, options).
+inline std::string NumberText(double v) {
+  char buf[32];
+  for (int precision = 1; precision <= 17; ++precision) {
+    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  return buf;
 }
 
 /// "a,b,,c" into its fields, empty ones kept ("" is one empty field): the caller says what an

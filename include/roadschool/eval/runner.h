@@ -4,6 +4,7 @@
 // per process), results written atomically after each route, resumable,
 // shardable. A route inside a worker: RunRoute.
 
+#include <cstdint>
 #include <functional>
 #include <iosfwd>
 #include <string>
@@ -28,12 +29,19 @@ struct RouteRun {
   std::string video;        // the route's video, written by the caller's io::VideoRecorder ("" = none)
   std::string traffic;      // overrides the route's density (empty | regular | dense; "" = the suite's)
   std::string rules;        // the rule set's name (eval::Rules; "" = the default)
+  /// At most this many steps (0: to the route's end); a run cut short is scored where it stopped
+  /// (its route completion so far), its end reason "running".
+  int64_t max_steps = 0;
 };
 
 /// Runs one route in this process and scores it. After every step it calls its run log
 /// (RouteRun::run_log) and then `observers` (agents::StepObserver: a video, a dataset), each
 /// shown the step's new events by name; OnEnd after the last step, a crash of the agent included.
 RouteRecord RunRoute(const io::Suite& suite, const RouteRun& run, const agents::Observers& observers = {});
+/// The same with an agent already made (not owned: a caller that keeps what its agent records);
+/// RouteRun::agent names it. Checked against the run's track and set up here.
+RouteRecord RunRoute(const io::Suite& suite, const RouteRun& run, agents::Agent* agent,
+                     const agents::Observers& observers = {});
 
 /// CARLA's route id for a route index and repetition.
 std::string RouteId(int route_index, int repetition);
