@@ -26,8 +26,7 @@ void WriteGailReport(const std::string& out, const std::vector<learn::GailIterat
     if (!f) throw InputError(csv + ": cannot write the GAIL log");
   }
   fs::rename(csv + ".tmp", csv);
-  io::Series ds{"mean DS of the iteration's rollouts", {}, {}},
-      expert{"D accuracy on expert pairs [%]", {}, {}}, policy{"D accuracy on policy pairs [%]", {}, {}};
+  io::Series ds{"mean DS", {}, {}}, expert{"D acc. expert %", {}, {}}, policy{"D acc. policy %", {}, {}};
   for (const learn::GailIterationLog& l : logs) {
     const double x = static_cast<double>(l.env_steps);
     ds.x.push_back(x), ds.y.push_back(l.mean_ds);
@@ -90,8 +89,9 @@ Verb AddGail(CLI::App& app) {
   c->add_option("--d-lr", o->d_lr, "discriminator: Adam's learning rate")->capture_default_str();
   c->add_option("--d-epochs", o->d_epochs, "discriminator: passes over an iteration's steps")
       ->capture_default_str();
-  c->add_option("--d-warmup-iterations", o->d_warmup_iterations,
-                "discriminator: the first iterations, which train it --d-warmup-epochs instead")
+  c->add_option(
+       "--d-warmup-steps", o->d_warmup_steps,
+       "discriminator: the iterations that start before this many env steps train it --d-warmup-epochs")
       ->capture_default_str();
   c->add_option("--d-warmup-epochs", o->d_warmup_epochs, "discriminator: its epochs in those iterations")
       ->capture_default_str();

@@ -336,7 +336,7 @@ std::map<std::string, std::string> Fingerprint(const GailOptions& o) {
           {"option.max-grad-norm", num(o.max_grad_norm)},
           {"option.d-lr", num(o.d_lr)},
           {"option.d-epochs", std::to_string(o.d_epochs)},
-          {"option.d-warmup-iterations", std::to_string(o.d_warmup_iterations)},
+          {"option.d-warmup-steps", std::to_string(o.d_warmup_steps)},
           {"option.d-warmup-epochs", std::to_string(o.d_warmup_epochs)},
           {"option.d-batch", std::to_string(o.d_batch)},
           {"option.grad-penalty", num(o.grad_penalty)},
@@ -381,7 +381,7 @@ void CheckOptions(const GailOptions& o) {
       {"--max-grad-norm", o.max_grad_norm, 0, 1e6, true, false},
       {"--d-lr", o.d_lr, 0, 1, true, false},
       {"--d-epochs", static_cast<double>(o.d_epochs), 1, 1000, false, false},
-      {"--d-warmup-iterations", static_cast<double>(o.d_warmup_iterations), 0, 1e6, false, false},
+      {"--d-warmup-steps", static_cast<double>(o.d_warmup_steps), 0, kBig, false, false},
       {"--d-warmup-epochs", static_cast<double>(o.d_warmup_epochs), 1, 10000, false, false},
       {"--d-batch", static_cast<double>(o.d_batch), 2, 1e6, false, false},
       {"--grad-penalty", o.grad_penalty, 0, 1e6, false, false},
@@ -546,6 +546,7 @@ GailIterationLog Iterate(Run* run) {
     log.mean_rc += r.route_completion / static_cast<double>(ran.size());
   }
   log.steps = steps;
+  log.env_steps = run->env_steps + steps;
   log.episodes = static_cast<int>(ran.size());
   Timer update;
   run->learner->Update(ran, Seed("gail update", o.seed, it), &log);
@@ -553,7 +554,6 @@ GailIterationLog Iterate(Run* run) {
   run->iteration = it;
   run->episodes += o.episodes;
   run->env_steps += steps;
-  log.env_steps = run->env_steps;
   log.elapsed_s = run->elapsed_before_s + run->clock.Seconds();
   return log;
 }
@@ -644,7 +644,7 @@ GailThroughput MeasureGailThroughput(const io::Suite& suite, const std::string& 
   learner->SetExpert(ran.front());
   Timer update;
   GailIterationLog log;
-  log.iteration = o.d_warmup_iterations + 1;  // an iteration past D's warm-up: most of a run's
+  log.steps = t.env_steps, log.env_steps = o.d_warmup_steps + t.env_steps;  // past D's warm-up: most of a run
   learner->Update(ran, 1, &log);
   t.update_s = update.Seconds();
   t.env_steps_per_s = static_cast<double>(t.env_steps) / (t.rollout_s + t.update_s);

@@ -61,10 +61,10 @@ class GailLearner {
   /// The expert's pairs given (tests, benchmarks): features, measurements and actions of `expert`.
   virtual void SetExpert(const Rollout& expert) = 0;
   virtual int64_t expert_size() const = 0;
-  /// One update on an iteration's rollouts: D (its epochs; its warm-up's while log->iteration is
-  /// at most d_warmup_iterations), then the rewards, then PPO; the figures into `log` (D's
-  /// accuracies and loss, the policy's losses, entropy, std). `seed`: the minibatches' and the
-  /// expert samples' draws.
+  /// One update on an iteration's rollouts: D (its epochs; its warm-up's while the env steps before
+  /// the iteration, log->env_steps - log->steps, are fewer than d_warmup_steps), then the rewards, then PPO;
+  /// the figures into `log` (D's accuracies and loss, the policy's losses, entropy, std). `seed`: the
+  /// minibatches' and the expert samples' draws.
   virtual void Update(const std::vector<Rollout>& rollouts, uint64_t seed, GailIterationLog* log) = 0;
   /// Samples the policy's actions for r's features and measurements (fills actions, log_probs,
   /// values), drawing with `seed`; the policy's mean actions [T, kGailAction].

@@ -452,7 +452,8 @@ class TorchGailLearner : public GailLearner {
     const int64_t n = policy_in.size(0);
     double sum = 0;
     int64_t count = 0;
-    const int epochs = log->iteration <= o_.d_warmup_iterations ? o_.d_warmup_epochs : o_.d_epochs;
+    const bool warmup = log->env_steps - log->steps < o_.d_warmup_steps;  // the steps before this iteration's
+    const int epochs = warmup ? o_.d_warmup_epochs : o_.d_epochs;
     for (int e = 0; e < epochs; ++e) {
       const torch::Tensor perm = torch::randperm(n, gen);
       for (int64_t b = 0; b < n; b += o_.d_batch) {

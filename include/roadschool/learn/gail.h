@@ -27,7 +27,7 @@ struct GailOptions {
   std::string work;               // the run's folder (state, rollouts); "": OUT without .pt + "_gail"
   int64_t env_steps = 200000;     // [steps] the run ends once its rollouts have driven this many
   int iterations = 0;             // and after this many iterations (0: no limit)
-  int episodes = 8;               // rollout episodes an iteration (routes cycled, a new seed each round)
+  int episodes = 4;               // rollout episodes an iteration (routes cycled, a new seed each round)
   int64_t max_steps = 0;          // [steps] an episode at most (0: to its route's end)
   int jobs = 2;                   // rollout worker processes at once
   double env_reward = 0.0;        // W: the reward also has -W x each step's infractions (EnvPenalty); 0: off
@@ -44,11 +44,12 @@ struct GailOptions {
   double entropy_coef = 0.0;   // the entropy bonus's weight
   double max_grad_norm = 0.5;  // gradients clipped to this norm
   // the discriminator (Ho & Ermon's two hidden layers of 100 tanh units; Kostrikov's GAIL: Adam at
-  // 1e-3, 5 epochs an iteration, 100 in the first 10 iterations (its warm-up), batches of 128, a
-  // gradient penalty of 10)
+  // 1e-3, 5 epochs an iteration, 100 in its first 10 updates of 2048 steps (its warm-up: here the
+  // iterations that start before 20480 env steps), batches of 128, a gradient penalty of 10)
   double d_lr = 1e-3;
   int d_epochs = 5;
-  int d_warmup_iterations = 10, d_warmup_epochs = 100;
+  int64_t d_warmup_steps = 20480;
+  int d_warmup_epochs = 100;
   int d_batch = 128;
   double grad_penalty = 10.0;
   int expert_stride = 2;          // every n-th frame of the demonstrations is an expert pair
