@@ -86,6 +86,9 @@ Verb AddGail(CLI::App& app) {
   c->add_option("--entropy-coef", o->entropy_coef, "PPO: the entropy bonus's weight")->capture_default_str();
   c->add_option("--max-grad-norm", o->max_grad_norm, "PPO: gradients clipped to this norm")
       ->capture_default_str();
+  c->add_option("--target-kl", o->target_kl,
+                "PPO: an update stops once a minibatch's approximate KL passes 1.5 x this (0: never)")
+      ->capture_default_str();
   c->add_option("--d-lr", o->d_lr, "discriminator: Adam's learning rate")->capture_default_str();
   c->add_option("--d-epochs", o->d_epochs, "discriminator: passes over an iteration's steps")
       ->capture_default_str();

@@ -541,9 +541,10 @@ class TorchGailLearner : public GailLearner {
       params.insert(params.end(), g.params().begin(), g.params().end());
     double pl_sum = 0, vl_sum = 0, kl_sum = 0, clip_sum = 0;
     int64_t count = 0;
-    for (int e = 0; e < o_.ppo_epochs; ++e) {
+    bool stop = false;  // Stable-Baselines3's target_kl: the update ends past 1.5 x target
+    for (int e = 0; e < o_.ppo_epochs && !stop; ++e) {
       const torch::Tensor perm = torch::randperm(n, gen);
-      for (int64_t b = 0; b < n; b += o_.minibatch) {
+      for (int64_t b = 0; b < n && !stop; b += o_.minibatch) {
         const torch::Tensor idx = perm.slice(0, b, std::min(n, b + o_.minibatch));
         if (idx.size(0) < 2) continue;
         const torch::Tensor f = s.features.index_select(0, idx), m = s.measurements.index_select(0, idx);
@@ -552,6 +553,11 @@ class TorchGailLearner : public GailLearner {
         const torch::Tensor log_ratio =
             p_.LogProb(s.actions.index_select(0, idx), p_.Mean(f, m)) - s.log_probs.index_select(0, idx);
         const torch::Tensor ratio = log_ratio.exp();
+        const double kl = ((ratio - 1) - log_ratio).mean().item<double>();
+        if (o_.target_kl > 0 && kl > 1.5 * o_.target_kl) {
+          stop = true;
+          break;
+        }
         const torch::Tensor policy_loss =
             -torch::min(ratio * adv, ratio.clamp(1 - o_.clip, 1 + o_.clip) * adv).mean();
         const torch::Tensor value_loss = torch::mse_loss(p_.Value(f, m), returns.index_select(0, idx));
@@ -563,7 +569,7 @@ class TorchGailLearner : public GailLearner {
         policy_opt_->step();
         torch::NoGradGuard no_grad;
         pl_sum += policy_loss.item<double>(), vl_sum += value_loss.item<double>();
-        kl_sum += ((ratio - 1) - log_ratio).mean().item<double>();
+        kl_sum += kl;
         clip_sum += (ratio - 1).abs().gt(o_.clip).to(torch::kFloat64).mean().item<double>();
         ++count;
       }

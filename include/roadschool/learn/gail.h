@@ -43,6 +43,7 @@ struct GailOptions {
   double value_coef = 0.5;     // the value loss's weight
   double entropy_coef = 0.0;   // the entropy bonus's weight
   double max_grad_norm = 0.5;  // gradients clipped to this norm
+  double target_kl = 0.0;      // > 0: an update stops once a minibatch's approximate KL passes 1.5 x this
   // the discriminator (Ho & Ermon's two hidden layers of 100 tanh units; Kostrikov's GAIL: Adam at
   // 1e-3, 5 epochs an iteration, 100 in its first 10 updates of 2048 steps (its warm-up: here the
   // iterations that start before 20480 env steps), batches of 128, a gradient penalty of 10)
