@@ -93,6 +93,7 @@ struct TrafficSim::Impl {
   std::unordered_map<std::string, Known> known;
   std::unordered_map<ActorHandle, std::string> id_of;  // the inverse of known, for background vehicles
   std::unordered_map<ActorHandle, double> capped;      // CapSpeeds' vehicles now, at their caps
+  std::unordered_map<ActorHandle, double> capped_next;  // CapSpeeds' scratch (kept: no allocation a step)
   // event actors: handle -> SUMO id, and whether a person
   struct EventActor {
     std::string id;
@@ -467,7 +468,8 @@ void TrafficSim::RemoveBackgroundVehicles(const std::vector<ActorHandle>& handle
 void TrafficSim::CapSpeeds(const std::vector<std::pair<ActorHandle, double>>& caps) {
   Impl& m = *impl_;
   constexpr double kResend_mps = 0.05;  // a cap this near the one SUMO has is not sent again
-  std::unordered_map<ActorHandle, double> now;
+  std::unordered_map<ActorHandle, double>& now = m.capped_next;
+  now.clear();
   const auto set = [&](ActorHandle h, double speed) {
     const auto id = m.id_of.find(h);
     if (id == m.id_of.end()) return false;

@@ -227,14 +227,20 @@ TEST(TrafficReactsToEgo, QueuesBehindAStoppedEgo) {
   EXPECT_GE(with_ego.behind_stopped, 2);
 }
 
-TEST(TrafficReactsToEgo, ChangesLanesAroundAStoppedEgo) {
-  const auto net = Net("grid");
+// A grid street of two lanes (A0B0), empty but for a flow of `vehicles_per_h` along it; the ego
+// starts 60 m in.
+sim::WorldModel TwoLaneStreetWithAFlow(const std::shared_ptr<const map::RoadNetwork>& net, double vehicles_per_h) {
   sim::RouteSpec r = Route("grid", "A0B0", "B0C0");
   r.start.pos_m = 60.0;
   r.traffic = "custom";
   r.vehicles = 0;
-  r.flows = {{"A0B0", "B0C0", 900.0}};
-  const sim::WorldModel model = sim::BuildWorldModel(r, net);
+  r.flows = {{"A0B0", "B0C0", vehicles_per_h}};
+  return sim::BuildWorldModel(r, net);
+}
+
+TEST(TrafficReactsToEgo, ChangesLanesAroundAStoppedEgo) {
+  const auto net = Net("grid");
+  const sim::WorldModel model = TwoLaneStreetWithAFlow(net, 900.0);
   sim::Simulation sim(model);
   agents::IdleAgent idle_agent;
   agents::AgentDriver idle(&idle_agent, model);
@@ -266,12 +272,7 @@ TEST(TrafficReactsToEgo, ChangesLanesAroundAStoppedEgo) {
 // (sim/ego_in_the_way.h), and none drives into it.
 TEST(TrafficReactsToEgo, CarsOnEitherLaneStopForAnEgoAstrideThem) {
   const auto net = Net("grid");
-  sim::RouteSpec r = Route("grid", "A0B0", "B0C0");
-  r.start.pos_m = 60.0;
-  r.traffic = "custom";
-  r.vehicles = 0;
-  r.flows = {{"A0B0", "B0C0", 1200.0}};
-  sim::WorldModel model = sim::BuildWorldModel(r, net);
+  sim::WorldModel model = TwoLaneStreetWithAFlow(net, 1200.0);
   const int ego_lane = model.path.segments().front().lane;
   const int left = net->CarLaneBeside(ego_lane, true);
   ASSERT_GE(left, 0);
